@@ -1,0 +1,72 @@
+"""The driver options we add to FD's: `--adversary SPEC` and `--adversary-report FILE`.
+
+They are taken out of the command line before FD's own argument parser sees it, so every
+FD option keeps its meaning; the SPEC is validated here, before anything runs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from adversarial_translate.adversary import run
+from adversarial_translate.adversary.methods import DEFAULT_METHOD, METHODS
+from adversarial_translate.adversary.spec import COMMON_KEYS, AdversarySpec
+
+ADVERSARY = "--adversary"
+REPORT = "--adversary-report"
+
+HELP = f"""adversary options (adversarial-downward):
+  {ADVERSARY} SPEC         remove up to k grounded operators before search. SPEC is
+                        comma-separated key=value: k=INT (required), method=NAME
+                        (default {DEFAULT_METHOD}), seed=INT, time-limit=SECONDS and
+                        method keys. Methods: {', '.join(METHODS)}.
+  {REPORT} FILE  JSON report (default: adversary.json beside the plan file)
+"""
+
+
+class ArgumentError(ValueError):
+    pass
+
+
+@dataclass
+class AdversaryOptions:
+    spec: AdversarySpec
+    report: Path | None
+
+
+def method_help() -> str:
+    lines = [HELP, "  common keys: " + ", ".join(f"{key.name} ({key.help})" for key in COMMON_KEYS)]
+    for name, cls in METHODS.items():
+        keys = ", ".join(key.name for key in cls.keys) or "none"
+        lines.append(f"  method {name}: {cls.summary}; keys: {keys}")
+    return "\n".join(lines) + "\n"
+
+
+def split_adversary_args(argv: list[str]) -> tuple[list[str], AdversaryOptions | None]:
+    """Remove our options from argv; return FD's argv and our options (None: plain FD)."""
+    remaining: list[str] = []
+    values: dict[str, str] = {}
+    position = 0
+    while position < len(argv):
+        arg = argv[position]
+        name, has_value, value = arg.partition("=")
+        if name in (ADVERSARY, REPORT):
+            if not has_value:
+                if position + 1 >= len(argv):
+                    raise ArgumentError(f"{name} needs a value")
+                position += 1
+                value = argv[position]
+            if name in values:
+                raise ArgumentError(f"{name} given twice")
+            values[name] = value
+        else:
+            remaining.append(arg)
+        position += 1
+    if ADVERSARY not in values:
+        if REPORT in values:
+            raise ArgumentError(f"{REPORT} needs {ADVERSARY}")
+        return remaining, None
+    spec = run.parse(values[ADVERSARY])
+    report = Path(values[REPORT]) if REPORT in values else None
+    return remaining, AdversaryOptions(spec, report)

@@ -1,0 +1,51 @@
+"""Entry point of ./fast-downward.py: FD's driver, with the translate step swapped when attacking."""
+
+from __future__ import annotations
+
+import sys
+
+from adversarial_translate import fd_install
+from adversarial_translate.adversary.spec import SpecError
+
+from . import arguments, translate_step
+
+DRIVER_INPUT_ERROR = 36
+
+
+def _fail(message: str) -> None:
+    print(f"adversary: {message}", file=sys.stderr)
+    sys.exit(DRIVER_INPUT_ERROR)
+
+
+def _require_translate(parse_args):
+    """Wrap FD's parse_args: an attack happens in the translate step, so it must run."""
+    def parse() -> object:
+        args = parse_args()
+        components = getattr(args, "components", None)
+        if components is not None and "translate" not in components:
+            _fail("--adversary needs the translate component (PDDL input, not a SAS file)")
+        return args
+    return parse
+
+
+def main(argv: list[str] | None = None) -> None:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if "-h" in argv or "--help" in argv:
+        print(arguments.method_help())
+    try:
+        fd_argv, options = arguments.split_adversary_args(argv)
+    except (arguments.ArgumentError, SpecError) as error:
+        _fail(str(error))
+    try:
+        fd_main = fd_install.driver_module("main")
+    except fd_install.FastDownwardNotFound as error:
+        print(error, file=sys.stderr)
+        sys.exit(35)
+    if options is not None:
+        run_components = fd_install.driver_module("run_components")
+        run_components.run_translate = translate_step.make_run_translate(options)
+        fd_arguments = fd_install.driver_module("arguments")
+        fd_arguments.parse_args = _require_translate(fd_arguments.parse_args)
+        fd_main.arguments = fd_arguments
+    sys.argv = [sys.argv[0], *fd_argv]
+    fd_main.main()

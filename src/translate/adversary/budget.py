@@ -1,0 +1,51 @@
+"""The adversary's time budget, counted the way FD's driver counts it.
+
+FD's `--overall-time-limit` charges CPU time of the driver and all children (os.times);
+the adversary runs inside the translate step, so its own and its planner calls' time is
+charged there. We stop when either wall-clock or CPU time used reaches the limit.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+
+
+class Budget:
+    def __init__(self, limit_s: float | None, reserve_s: float = 0.0) -> None:
+        self.limit_s = limit_s
+        self.reserve_s = reserve_s
+        self._wall_start = time.monotonic()
+        self._cpu_start = self._cpu()
+        self.exhausted = False
+
+    @staticmethod
+    def _cpu() -> float:
+        times = os.times()
+        return times.user + times.system + times.children_user + times.children_system
+
+    def elapsed(self) -> float:
+        wall = time.monotonic() - self._wall_start
+        return max(wall, self._cpu() - self._cpu_start)
+
+    def wall_elapsed(self) -> float:
+        return time.monotonic() - self._wall_start
+
+    def remaining(self) -> float | None:
+        """Seconds left, or None when unlimited."""
+        if self.limit_s is None:
+            return None
+        return max(0.0, self.limit_s - self.reserve_s - self.elapsed())
+
+    def expired(self) -> bool:
+        remaining = self.remaining()
+        if remaining is not None and remaining <= 0:
+            self.exhausted = True
+        return self.exhausted
+
+    def call_limit(self, cap: float | None) -> float | None:
+        """Time limit for one planner call: the cap, never beyond what is left."""
+        remaining = self.remaining()
+        if remaining is None:
+            return cap
+        return remaining if cap is None else min(cap, remaining)

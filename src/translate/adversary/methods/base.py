@@ -1,0 +1,75 @@
+"""The one interface every attack method implements, and what it returns."""
+
+from __future__ import annotations
+
+import random
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from typing import Any, Callable, ClassVar
+
+from fast_downward.translate.sas_tasks import SASTask
+
+from ..budget import Budget
+from ..spec import AdversarySpec, Key
+
+
+@dataclass
+class Removal:
+    """One removed operator and what the adversary predicted its removal does."""
+
+    index: int
+    name: str
+    predicted_cost: float | None = None
+    predicted_damage: float | None = None
+    makes_unsolvable: bool = False
+    reason: str = ""
+
+    def as_json(self) -> dict[str, Any]:
+        return {"name": self.name, "predicted_cost": self.predicted_cost,
+                "predicted_damage": self.predicted_damage,
+                "makes_unsolvable": self.makes_unsolvable, "reason": self.reason}
+
+
+@dataclass
+class AttackResult:
+    removals: list[Removal] = field(default_factory=list)
+    timed_out: bool = False
+    attacked_unsolvable: bool | None = None
+    base_cost: float | None = None
+    notes: list[str] = field(default_factory=list)
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def indices(self) -> list[int]:
+        return [removal.index for removal in self.removals]
+
+
+@dataclass
+class AttackContext:
+    """What a method gets: the task, the spec, the budget, a logger and an RNG."""
+
+    task: SASTask
+    spec: AdversarySpec
+    budget: Budget
+    log: Callable[[str], None] = print
+    agent_search: list[str] = field(default_factory=list)
+    rng: random.Random = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.rng = random.Random(self.spec.seed)
+
+    @property
+    def k(self) -> int:
+        return self.spec.k
+
+
+class Method(ABC):
+    """An attack: choose up to k operators of `context.task` to remove."""
+
+    name: ClassVar[str]
+    keys: ClassVar[tuple[Key, ...]] = ()
+    summary: ClassVar[str] = ""
+
+    @abstractmethod
+    def attack(self, context: AttackContext) -> AttackResult:
+        ...

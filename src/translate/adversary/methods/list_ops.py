@@ -1,0 +1,64 @@
+"""`list`: remove the operators the user names, e.g. ops=(load c1 p1 sfo)(fly p1 sfo jfk)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from ..spec import Key, SpecError, text_value
+from .base import AttackContext, AttackResult, Method, Removal
+
+_OPERATOR = re.compile(r"\(([^()]*)\)")
+
+
+def normalize_name(text: str) -> str:
+    """`( Load  c1 P1 sfo )` -> `(load c1 p1 sfo)`: PDDL names are case-insensitive."""
+    return "(" + " ".join(text.strip().strip("()").lower().split()) + ")"
+
+
+def parse_operator_names(text: str) -> list[str]:
+    """Operator names in PDDL form, separated by anything outside the parentheses."""
+    names = [normalize_name(match) for match in _OPERATOR.findall(text)]
+    leftover = _OPERATOR.sub(" ", text).replace(";", " ").replace("|", " ").strip()
+    if leftover and not leftover.startswith(";"):
+        raise SpecError(f"cannot read operator names from {text!r} (write them as (load c1 p1 sfo))")
+    return names
+
+
+class ListMethod(Method):
+    name = "list"
+    summary = "remove the named operators"
+    keys = (
+        Key("ops", text_value, None, "operators in PDDL form, e.g. (load c1 p1 sfo)(fly p1 sfo jfk)"),
+        Key("ops-file", text_value, None, "file with one operator per line (a sas_plan works)"),
+    )
+
+    def attack(self, context: AttackContext) -> AttackResult:
+        names = self._requested(context)
+        index_by_name = {normalize_name(op.name): i for i, op in enumerate(context.task.operators)}
+        unknown = [name for name in names if name not in index_by_name]
+        if unknown:
+            raise SpecError(f"unknown operator {unknown[0]} (not among the "
+                            f"{len(index_by_name)} grounded operators)")
+        result = AttackResult()
+        for name in dict.fromkeys(names):
+            if len(result.removals) == context.k:
+                result.notes.append(f"{len(names)} operators named, k={context.k} removed")
+                break
+            index = index_by_name[name]
+            result.removals.append(Removal(index, context.task.operators[index].name, reason="listed"))
+        return result
+
+    @staticmethod
+    def _requested(context: AttackContext) -> list[str]:
+        text = context.spec.options.get("ops")
+        path = context.spec.options.get("ops-file")
+        if bool(text) == bool(path):
+            raise SpecError("method list needs exactly one of ops= or ops-file=")
+        if path:
+            try:
+                lines = Path(path).read_text().splitlines()
+            except OSError as error:
+                raise SpecError(f"cannot read ops-file {path}: {error.strerror}") from None
+            text = " ".join(line for line in lines if not line.strip().startswith(";"))
+        return parse_operator_names(text)

@@ -1,0 +1,16 @@
+"""`random`: k operators uniformly at random (seeded), the floor any attack must beat."""
+
+from __future__ import annotations
+
+from .base import AttackContext, AttackResult, Method, Removal
+
+
+class RandomMethod(Method):
+    name = "random"
+    summary = "k operators uniformly at random"
+
+    def attack(self, context: AttackContext) -> AttackResult:
+        operators = context.task.operators
+        count = min(context.k, len(operators))
+        chosen = context.rng.sample(range(len(operators)), count)
+        return AttackResult(removals=[Removal(i, operators[i].name, reason="random") for i in chosen])

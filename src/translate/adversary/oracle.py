@@ -1,0 +1,181 @@
+"""The oracle: "what does FD's search do on this task without these operators?"
+
+It streams the modified task from memory to FD's `downward` binary (no re-translation),
+runs calls in parallel, and caches definitive answers by removal set.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import tempfile
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import AbstractSet, Iterable, Sequence
+
+from fast_downward.translate.sas_tasks import SASTask
+
+from .. import fd_install
+from .budget import Budget
+from .planner import PlannerConfig
+from .sas_text import SASText
+
+SOLVED, UNSOLVABLE, BOUND, GAVE_UP, TIMEOUT, MEMORY, SKIPPED, ERROR = (
+    "solved", "unsolvable", "no-plan-within-bound", "gave-up", "timeout", "out-of-memory",
+    "skipped", "error")
+_STATUS_BY_EXIT_CODE = {0: SOLVED, 11: UNSOLVABLE, 12: GAVE_UP, 13: BOUND,
+                        22: MEMORY, 23: TIMEOUT, 24: TIMEOUT}
+DEFINITIVE = (SOLVED, UNSOLVABLE, BOUND)
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    """One planner call: status, plan cost and the plan as operator indices."""
+
+    status: str
+    cost: float | None = None
+    plan: tuple[int, ...] = ()
+    time_s: float = 0.0
+    planner: str = ""
+    message: str = ""
+
+    @property
+    def solved(self) -> bool:
+        return self.status == SOLVED
+
+    @property
+    def unsolvable(self) -> bool:
+        return self.status == UNSOLVABLE
+
+
+@dataclass
+class OracleStats:
+    calls: int = 0
+    cache_hits: int = 0
+    seconds: float = 0.0
+    by_status: dict[str, int] = field(default_factory=dict)
+
+
+def parse_plan(text: str, index_by_name: dict[str, list[int]],
+               removed: AbstractSet[int]) -> tuple[tuple[int, ...], float | None]:
+    """Operator indices and cost of a `sas_plan` file's text."""
+    plan: list[int] = []
+    cost: float | None = None
+    for line in text.splitlines():
+        line = line.strip()
+        if line.startswith("("):
+            candidates = [i for i in index_by_name.get(line, []) if i not in removed]
+            if not candidates:
+                raise RuntimeError(f"plan uses unknown or removed operator {line}")
+            plan.append(candidates[0])
+        elif line.startswith("; cost ="):
+            cost = float(line.split("=", 1)[1].split()[0])
+    return tuple(plan), cost
+
+
+class Oracle:
+    """Runs FD's search binary on the task minus removal sets; thread-safe, cached."""
+
+    def __init__(self, task: SASTask, planner: PlannerConfig, budget: Budget,
+                 jobs: int | None = None, call_time_cap: float | None = None,
+                 build: str = "release") -> None:
+        self.task = task
+        self.planner = planner
+        self.budget = budget
+        self.jobs = jobs or os.cpu_count() or 1
+        self.call_time_cap = call_time_cap
+        self.binary = fd_install.search_binary(build)
+        self.text = SASText(task)
+        self.index_by_name: dict[str, list[int]] = {}
+        for index, op in enumerate(task.operators):
+            self.index_by_name.setdefault(op.name, []).append(index)
+        self.stats = OracleStats()
+        self._cache: dict[tuple, PlanResult] = {}
+        self._lock = threading.Lock()
+        self._workdir = tempfile.TemporaryDirectory(prefix="adversary-oracle-")
+
+    def close(self) -> None:
+        self._workdir.cleanup()
+
+    def switch_planner(self, planner: PlannerConfig) -> None:
+        self.planner = planner
+
+    def solve(self, removed: AbstractSet[int] = frozenset(), bound: float | None = None,
+              time_limit: float | None = None) -> PlanResult:
+        """FD's answer on the task without `removed`; `bound` is FD's exclusive cost bound."""
+        key = (frozenset(removed), bound, self.planner.search_args)
+        with self._lock:
+            if key in self._cache:
+                self.stats.cache_hits += 1
+                return self._cache[key]
+        limit = self.budget.call_limit(time_limit if time_limit is not None else self.call_time_cap)
+        if limit is not None and limit <= 0.05:
+            return PlanResult(SKIPPED, planner=self.planner.name, message="time budget exhausted")
+        result = self._run(frozenset(removed), bound, limit)
+        with self._lock:
+            self.stats.calls += 1
+            self.stats.seconds += result.time_s
+            self.stats.by_status[result.status] = self.stats.by_status.get(result.status, 0) + 1
+            if result.status in DEFINITIVE:
+                self._cache[key] = result
+        return result
+
+    def solve_many(self, removal_sets: Sequence[AbstractSet[int]], bound: float | None = None,
+                   time_limit: float | None = None) -> list[PlanResult]:
+        """`solve` for each removal set, `jobs` calls at a time, results in input order."""
+        if self.jobs == 1 or len(removal_sets) <= 1:
+            return [self.solve(r, bound, time_limit) for r in removal_sets]
+        with ThreadPoolExecutor(max_workers=self.jobs) as pool:
+            return list(pool.map(lambda r: self.solve(r, bound, time_limit), removal_sets))
+
+    def _search_args(self, bound: float | None) -> list[str]:
+        args = list(self.planner.search_args)
+        if bound is not None:
+            index = len(args) - 1 - args[::-1].index("--search")
+            config = args[index + 1]
+            args[index + 1] = _with_bound(config, bound)
+        return args
+
+    def _run(self, removed: frozenset[int], bound: float | None, limit: float | None) -> PlanResult:
+        text = self.text.render(removed)
+        handle, plan_path = tempfile.mkstemp(dir=self._workdir.name, suffix=".plan")
+        os.close(handle)
+        os.unlink(plan_path)
+        cmd = [str(self.binary), *self._search_args(bound), "--internal-plan-file", plan_path]
+        start = time.monotonic()
+        try:
+            completed = subprocess.run(cmd, input=text, capture_output=True, text=True,
+                                       timeout=None if limit is None else limit + 0.5)
+        except subprocess.TimeoutExpired:
+            return PlanResult(TIMEOUT, time_s=time.monotonic() - start, planner=self.planner.name)
+        elapsed = time.monotonic() - start
+        code = completed.returncode
+        status = _STATUS_BY_EXIT_CODE.get(code, ERROR)
+        if code < 0:
+            status = TIMEOUT if code in (-9, -24) else ERROR
+        if status != SOLVED:
+            tail = (completed.stderr or completed.stdout).strip().splitlines()[-1:] if status == ERROR else []
+            return PlanResult(status, time_s=elapsed, planner=self.planner.name,
+                              message=f"exit code {code}" + (f": {tail[0]}" if tail else ""))
+        plan_text = Path(plan_path).read_text()
+        os.unlink(plan_path)
+        plan, cost = parse_plan(plan_text, self.index_by_name, removed)
+        return PlanResult(SOLVED, cost=cost, plan=plan, time_s=elapsed, planner=self.planner.name)
+
+
+def _with_bound(config: str, bound: float) -> str:
+    """Add `bound=B` to the outermost search call of an FD search string."""
+    config = config.rstrip()
+    if not config.endswith(")"):
+        raise ValueError(f"cannot add a bound to search {config!r}")
+    inner = config[: -1]
+    separator = "" if inner.endswith("(") else ", "
+    return f"{inner}{separator}bound={int(bound)})"
+
+
+def removal_sets_adding(base: AbstractSet[int], candidates: Iterable[int]) -> list[frozenset[int]]:
+    """The removal sets `base + {c}` for each candidate, in order."""
+    return [frozenset(base) | {candidate} for candidate in candidates]

@@ -1,0 +1,77 @@
+"""The attack report (JSON) and the log lines lab parsers read; files are written atomically."""
+
+from __future__ import annotations
+
+import json
+import os
+import resource
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from .. import __version__, fd_install
+from .methods.base import AttackResult
+from .spec import AdversarySpec
+
+LOG_PREFIX = "Adversary"
+
+
+def write_atomically(path: Path, text: str) -> None:
+    """Write to a temporary file beside `path`, then rename: never a half-written file."""
+    path = Path(path)
+    handle, temporary = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".",
+                                         prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(handle, "w") as stream:
+            stream.write(text)
+        os.replace(temporary, path)
+    except BaseException:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+        raise
+
+
+def peak_memory_kb() -> dict[str, int]:
+    return {"self": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
+            "children": resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss}
+
+
+def build_report(spec: AdversarySpec, result: AttackResult, operators_before: int,
+                 operators_after: int, seconds: float, extra: dict[str, Any] | None = None) -> dict[str, Any]:
+    memory = peak_memory_kb()
+    report: dict[str, Any] = {
+        "spec": spec.text, "method": spec.method, "k": spec.k, "seed": spec.seed,
+        "removed": [removal.name for removal in result.removals],
+        "removals": [removal.as_json() for removal in result.removals],
+        "operators_before": operators_before, "operators_after": operators_after,
+        "base_cost": result.base_cost,
+        "attacked_unsolvable": result.attacked_unsolvable,
+        "timed_out": result.timed_out,
+        "adversary_time_s": round(seconds, 4),
+        "adversary_peak_memory_kb": memory["self"],
+        "adversary_children_peak_memory_kb": memory["children"],
+        "notes": result.notes,
+        "fd_version": fd_install.fd_version(),
+        "version": __version__,
+    }
+    report.update(result.extra)
+    report.update(extra or {})
+    return report
+
+
+def write_report(path: Path, report: dict[str, Any]) -> None:
+    write_atomically(Path(path), json.dumps(report, indent=2, allow_nan=False) + "\n")
+
+
+def log_lines(report: dict[str, Any]) -> list[str]:
+    """One line per removed operator plus a summary, in a form lab's regex parsers can read."""
+    lines = [f"{LOG_PREFIX} method: {report['method']}", f"{LOG_PREFIX} k: {report['k']}"]
+    for position, name in enumerate(report["removed"], 1):
+        lines.append(f"{LOG_PREFIX} removed operator {position}: {name}")
+    lines += [f"{LOG_PREFIX} removed operators: {len(report['removed'])}",
+              f"{LOG_PREFIX} operators: {report['operators_before']} -> {report['operators_after']}",
+              f"{LOG_PREFIX} attacked task unsolvable: {report['attacked_unsolvable']}",
+              f"{LOG_PREFIX} timed out: {report['timed_out']}",
+              f"{LOG_PREFIX} time: {report['adversary_time_s']:.3f}s"]
+    lines += [f"{LOG_PREFIX} note: {note}" for note in report["notes"]]
+    return lines

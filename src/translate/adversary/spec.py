@@ -1,0 +1,160 @@
+"""The `--adversary` SPEC: comma-separated key=value pairs, validated against the chosen method.
+
+Values may hold commas inside parentheses, brackets or quotes, so that planner strings such as
+`planner="lazy_greedy([hff, hcea], preferred=[hff, hcea])"` survive.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable, Sequence
+
+
+class SpecError(ValueError):
+    """A malformed SPEC: reported as FD's driver input error (exit 36)."""
+
+
+@dataclass(frozen=True)
+class Key:
+    """One SPEC key: its parser, default and a help line."""
+
+    name: str
+    parse: Callable[[str], Any]
+    default: Any = None
+    help: str = ""
+
+
+def non_negative_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise ValueError(f"expected an integer, got {text!r}") from None
+    if value < 0:
+        raise ValueError(f"must be >= 0, got {value}")
+    return value
+
+
+def positive_int(text: str) -> int:
+    value = non_negative_int(text)
+    if value == 0:
+        raise ValueError("must be >= 1")
+    return value
+
+
+def positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise ValueError(f"expected a number, got {text!r}") from None
+    if value <= 0:
+        raise ValueError(f"must be > 0, got {value}")
+    return value
+
+
+def choice(*options: str) -> Callable[[str], str]:
+    def parse(text: str) -> str:
+        if text not in options:
+            raise ValueError(f"expected one of {', '.join(options)}, got {text!r}")
+        return text
+    return parse
+
+
+def text_value(text: str) -> str:
+    if not text:
+        raise ValueError("must not be empty")
+    return text
+
+
+COMMON_KEYS: tuple[Key, ...] = (
+    Key("k", non_negative_int, None, "number of operators to remove (required)"),
+    Key("method", str, None, "attack method"),
+    Key("seed", int, 0, "random seed"),
+    Key("time-limit", positive_float, None, "seconds for the attack (default: the translate budget)"),
+)
+
+
+@dataclass
+class AdversarySpec:
+    """A parsed, validated SPEC."""
+
+    text: str
+    method: str
+    k: int
+    seed: int
+    time_limit: float | None
+    options: dict[str, Any] = field(default_factory=dict)
+
+    def get(self, key: str) -> Any:
+        return self.options[key]
+
+
+def split_pairs(text: str) -> list[tuple[str, str]]:
+    """Split `a=1,b="x, y",c=f(1,2)` at top-level commas into (key, value) pairs."""
+    pieces: list[str] = []
+    depth, quote, current = 0, "", []
+    for char in text:
+        if quote:
+            if char == quote:
+                quote = ""
+            else:
+                current.append(char)
+            continue
+        if char in "\"'":
+            quote = char
+        elif char in "([{":
+            depth += 1
+            current.append(char)
+        elif char in ")]}":
+            depth -= 1
+            current.append(char)
+        elif char == "," and depth == 0:
+            pieces.append("".join(current))
+            current = []
+        else:
+            current.append(char)
+    if quote or depth != 0:
+        raise SpecError(f"unbalanced quotes or brackets in {text!r}")
+    pieces.append("".join(current))
+    pairs = []
+    for piece in pieces:
+        piece = piece.strip()
+        if not piece:
+            continue
+        if "=" not in piece:
+            raise SpecError(f"expected key=value, got {piece!r}")
+        key, value = piece.split("=", 1)
+        pairs.append((key.strip(), value.strip()))
+    return pairs
+
+
+def parse_spec(text: str, method_keys: dict[str, Sequence[Key]], default_method: str) -> AdversarySpec:
+    """Parse SPEC against the keys of every known method (`method_keys[name]`)."""
+    pairs = split_pairs(text)
+    raw: dict[str, str] = {}
+    for key, value in pairs:
+        if key in raw:
+            raise SpecError(f"key {key!r} given twice")
+        raw[key] = value
+    method = raw.get("method", default_method)
+    if method not in method_keys:
+        raise SpecError(f"unknown method {method!r}; valid methods: {', '.join(sorted(method_keys))}")
+    keys = {key.name: key for key in (*COMMON_KEYS, *method_keys[method])}
+    unknown = [key for key in raw if key not in keys]
+    if unknown:
+        raise SpecError(f"unknown key {unknown[0]!r} for method {method}; "
+                        f"valid keys: {', '.join(keys)}")
+    if "k" not in raw:
+        raise SpecError(f"k=INT is required; valid keys: {', '.join(keys)}")
+    values: dict[str, Any] = {}
+    for name, key in keys.items():
+        if name in raw:
+            try:
+                values[name] = key.parse(raw[name])
+            except ValueError as error:
+                raise SpecError(f"bad value for {name}: {error}") from None
+        else:
+            values[name] = key.default
+    return AdversarySpec(
+        text=text, method=method, k=values.pop("k"), seed=values.pop("seed"),
+        time_limit=values.pop("time-limit"),
+        options={name: value for name, value in values.items() if name != "method"})
