@@ -18,6 +18,7 @@ from adversarial_translate import fd_install
 from .arguments import AdversaryOptions
 
 TRANSLATE_CRITICAL_ERROR = 30
+DRIVER_INPUT_ERROR = 36
 
 
 def report_path(options: AdversaryOptions, plan_file: Path) -> Path:
@@ -30,11 +31,15 @@ def make_run_translate(options: AdversaryOptions) -> Callable:
 
     def run_translate(args) -> tuple[int, bool]:
         logging.info("Running translator with adversary.")
+        report = report_path(options, args.plan_file)
+        if not report.parent.is_dir():
+            print(f"adversary: the directory of the report {report} does not exist", file=sys.stderr)
+            return DRIVER_INPUT_ERROR, False
         time_limit = limits.get_time_limit(args.translate_time_limit, args.overall_time_limit)
         memory_limit = limits.get_memory_limit(args.translate_memory_limit, args.overall_memory_limit)
         cmd = [sys.executable, "-m", "adversarial_translate",
                "--adversary", options.spec.text,
-               "--adversary-report", str(report_path(options, args.plan_file)),
+               "--adversary-report", str(report),
                "--agent-search", json.dumps(list(args.search_options or []))]
         if time_limit is not None:
             cmd += ["--adversary-time-limit", str(time_limit)]

@@ -27,8 +27,8 @@ TRANSLATE_OUT_OF_MEMORY = 20
 TRANSLATE_OUT_OF_TIME = 21
 TRANSLATE_INPUT_ERROR = 31
 DRIVER_INPUT_ERROR = 36
-# Seconds kept back from the translate budget for writing output.sas and the report.
-WRITE_RESERVE_S = 1.0
+# Share of the translate budget (at most 1 s) kept back for writing output.sas and the report.
+WRITE_RESERVE_SHARE, WRITE_RESERVE_MAX_S = 0.1, 1.0
 
 
 def parse_args(argv: list[str]) -> tuple[argparse.Namespace, list[str]]:
@@ -91,7 +91,7 @@ def main(argv: list[str] | None = None) -> None:
         budget_limit = min(filter(None, [budget_limit, args.adversary_time_limit]))
     try:
         sas_task = translate(options.options.domain, options.options.problem)
-        budget = Budget(budget_limit, reserve_s=WRITE_RESERVE_S if budget_limit else 0.0)
+        budget = Budget(budget_limit, reserve_s=min(WRITE_RESERVE_MAX_S, WRITE_RESERVE_SHARE * (budget_limit or 0)))
         with timers.timing("Attacking task", block=True):
             report = run.attack(sas_task, spec, budget, log=lambda line: print(line, flush=True),
                                 agent_search=json.loads(args.agent_search))

@@ -11,6 +11,10 @@ import os
 import time
 
 
+# Below this many seconds left, no planner call is worth starting.
+MIN_CALL_S = 0.05
+
+
 class Budget:
     def __init__(self, limit_s: float | None, reserve_s: float = 0.0) -> None:
         self.limit_s = limit_s
@@ -39,7 +43,7 @@ class Budget:
 
     def expired(self) -> bool:
         remaining = self.remaining()
-        if remaining is not None and remaining <= 0:
+        if remaining is not None and remaining <= MIN_CALL_S:
             self.exhausted = True
         return self.exhausted
 

@@ -19,7 +19,7 @@ from typing import AbstractSet, Iterable, Sequence
 from fast_downward.translate.sas_tasks import SASTask
 
 from .. import fd_install
-from .budget import Budget
+from .budget import MIN_CALL_S, Budget
 from .planner import PlannerConfig
 from .sas_text import SASText
 
@@ -112,7 +112,8 @@ class Oracle:
                 self.stats.cache_hits += 1
                 return self._cache[key]
         limit = self.budget.call_limit(time_limit if time_limit is not None else self.call_time_cap)
-        if limit is not None and limit <= 0.05:
+        if limit is not None and limit <= MIN_CALL_S:
+            self.budget.exhausted = True
             return PlanResult(SKIPPED, planner=self.planner.name, message="time budget exhausted")
         result = self._run(frozenset(removed), bound, limit)
         with self._lock:

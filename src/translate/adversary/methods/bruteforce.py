@@ -73,8 +73,7 @@ class BruteforceMethod(Method):
             base = best_result
             if context.budget.expired():
                 break
-        if context.budget.exhausted:
-            result.timed_out = True
+        result.timed_out = context.budget.expired()
         if result.attacked_unsolvable is None and base.status in ("solved", "unsolvable"):
             result.attacked_unsolvable = base.unsolvable
         if unknown_total:

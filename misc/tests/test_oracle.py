@@ -1,0 +1,49 @@
+from adversarial_translate.adversary.budget import Budget
+from adversarial_translate.adversary.oracle import BOUND, SOLVED, UNSOLVABLE, Oracle, parse_plan
+from adversarial_translate.adversary.planner import from_text
+
+
+def make_oracle(task, jobs=2):
+    return Oracle(task, from_text("astar(lmcut())"), Budget(None), jobs=jobs)
+
+
+def test_optimal_cost_and_plan_of_the_paper_task(translated):
+    task = translated("p02.pddl")
+    oracle = make_oracle(task)
+    result = oracle.solve()
+    assert result.status == SOLVED and result.cost == 6 and len(result.plan) == 6
+    names = [task.operators[i].name for i in result.plan]
+    assert any(name.startswith("(fly") for name in names)
+
+
+def test_removing_both_loads_of_the_first_planes_costs_two_more(translated):
+    task = translated("p02.pddl")
+    index = {op.name: i for i, op in enumerate(task.operators)}
+    removed = {index["(load c1 p1 sfo)"], index["(load c2 p2 jfk)"]}
+    result = make_oracle(task).solve(removed)
+    assert result.cost == 8
+    assert not removed & set(result.plan)
+
+
+def test_bound_is_exclusive_and_answers_are_cached(translated):
+    oracle = make_oracle(translated("p02.pddl"))
+    assert oracle.solve(bound=6).status == BOUND
+    assert oracle.solve(bound=7).status == SOLVED
+    calls = oracle.stats.calls
+    oracle.solve(bound=6)
+    assert oracle.stats.calls == calls and oracle.stats.cache_hits == 1
+
+
+def test_parallel_answers_match_serial_ones(translated):
+    task = translated("p03-one-plane.pddl")
+    base = make_oracle(task).solve()
+    sets = [frozenset([i]) for i in base.plan]
+    parallel = make_oracle(task, jobs=2).solve_many(sets)
+    serial = make_oracle(task, jobs=1).solve_many(sets)
+    assert [(r.status, r.cost) for r in parallel] == [(r.status, r.cost) for r in serial]
+    assert any(r.status == UNSOLVABLE for r in parallel)
+
+
+def test_parse_plan_prefers_operators_not_removed():
+    plan, cost = parse_plan("(a x)\n(b y)\n; cost = 2 (unit cost)\n", {"(a x)": [0, 3], "(b y)": [1]}, {0})
+    assert plan == (3, 1) and cost == 2
