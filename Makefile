@@ -14,7 +14,7 @@ setup: $(VENV)/.installed
 
 example: setup
 	$(PY) fast-downward.py --adversary k=1,method=bruteforce \
-	    examples/air-cargo/domain.pddl examples/air-cargo/p02.pddl --search "astar(lmcut())"
+	    examples/air-cargo/domain.pddl examples/air-cargo/p06.pddl --search "astar(lmcut())"
 	@echo; echo "Attack report: adversary.json, plan: sas_plan"; cat adversary.json
 
 test: setup
