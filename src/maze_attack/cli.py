@@ -1,0 +1,279 @@
+"""Command line: ``maze-attack {experiment,build-table,draw,run,generate}``.
+
+Every user error becomes one line on stderr and a non-zero exit, never a traceback.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import random
+import sys
+import time
+from pathlib import Path
+
+from .asciimap import format_ascii, load_maze
+from .attack import run_online_attack
+from .dstar_lite import DStarLite
+from .grid import Grid, MazeError, random_maze
+from .heuristics import NAMES as HEURISTICS
+from .movingai import Scenario, format_map, format_scen, read_scen
+from .progress import Progress
+from .table import WindowTable, load_table, save_table, shipped_table
+from .threats import THREATS, parse_threats
+
+PROG = "maze-attack"
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line instead of usage + message
+        raise MazeError(message)
+
+
+def _ints(text: str, what: str, minimum: int = 0) -> tuple[int, ...]:
+    try:
+        values = tuple(int(v) for v in text.split(",") if v.strip())
+    except ValueError:
+        raise MazeError(f"{what} must be comma-separated integers, got {text!r}") from None
+    if not values or any(v < minimum for v in values):
+        raise MazeError(f"{what} must be integers >= {minimum}, got {text!r}")
+    return values
+
+
+def _xy(text: str | None, what: str) -> tuple[int, int] | None:
+    if text is None:
+        return None
+    try:
+        x, y = (int(v) for v in text.split(","))
+    except ValueError:
+        raise MazeError(f"{what} must be x,y, got {text!r}") from None
+    return x, y
+
+
+def _table_for(threat: str, mode: str, path: str | None) -> WindowTable:
+    if path:
+        return load_table(path)
+    t = THREATS[threat]
+    return shipped_table(t.online_table if mode == "online" else t.table)
+
+
+def _experiment(a: argparse.Namespace) -> None:
+    from .experiment import REFERENCES, TABLE_MODES, Config, run_experiment
+    from .report import to_markdown, write_outputs
+    refs = tuple(r for r in a.references.split(",") if r)
+    for r in refs:
+        if r not in REFERENCES:
+            raise MazeError(f"unknown reference {r!r} (choose from {', '.join(REFERENCES)})")
+    if a.tables not in TABLE_MODES:
+        raise MazeError(f"--tables must be one of {', '.join(TABLE_MODES)}")
+    if not 0 <= a.density < 1:
+        raise MazeError("--density must be in [0, 1)")
+    if a.heuristic not in HEURISTICS:
+        raise MazeError(f"unknown heuristic {a.heuristic!r}")
+    sizes, walls = _ints(a.size, "--size", 2), _ints(a.walls, "--walls", 0)
+    threats, jobs = tuple(parse_threats(a.threats)), a.jobs or min(2, os.cpu_count() or 1)
+    if a.mazes < 1:
+        raise MazeError("--mazes must be >= 1")
+    outcomes, t0 = [], time.monotonic()
+    for size in sizes:
+        cfg = Config(size, a.density, a.mazes, walls, threats, a.seed, a.heuristic, refs, a.tables)
+        bar = Progress(a.mazes, f"{size}x{size}")
+        t1 = time.monotonic()
+        outcomes.append(run_experiment(cfg, jobs, bar))
+        bar.close()
+        print(f"# {size}x{size}: {a.mazes} mazes in {time.monotonic() - t1:.1f} s ({jobs} processes)",
+              file=sys.stderr)
+    written = write_outputs(outcomes, Path(a.out), plots=not a.no_plots)
+    print(to_markdown([r for o in outcomes for r in o.rows()]), end="")
+    print(f"wall time {time.monotonic() - t0:.1f} s; wrote {', '.join(str(p) for p in written)}")
+
+
+def _build_table(a: argparse.Namespace) -> None:
+    from .table_build import PRESETS, build_table
+    from .table_online import build_online_table
+    jobs = []
+    if a.shipped:
+        jobs = [(name, "paper", name) for name in PRESETS] + \
+               [(t.online_table, "online", t.name) for t in THREATS.values()]
+    elif a.algorithm == "paper":
+        if a.preset not in PRESETS:
+            raise MazeError(f"unknown preset {a.preset!r} (choose from {', '.join(PRESETS)})")
+        jobs = [(None, "paper", a.preset)]
+    else:
+        parse_threats(a.threat)
+        jobs = [(None, "online", a.threat)]
+    for name, algorithm, key in jobs:
+        out = Path(a.out) / f"{name}.json" if a.shipped else Path(a.out)
+        bar = Progress(a.mazes, str(out.name))
+        if algorithm == "paper":
+            p = dict(PRESETS[key])
+            p.update({k: v for k, v in (("heuristic", a.heuristic), ("threshold", a.threshold),
+                                         ("keep", a.keep)) if v is not None and not a.shipped})
+            table = build_table(a.mazes, a.size, a.density, p["heuristic"], p["threshold"], p["keep"],
+                                a.seed, a.reflect, bar)
+        else:
+            t = THREATS[key]
+            table = build_online_table(a.mazes, a.size, a.density, t.model_heuristic, t.predictor_name,
+                                       a.seed, reflect=a.reflect, validation=a.validation, progress=bar)
+        bar.close()
+        save_table(table, out)
+        print(f"{out}: {len(table)} windows ({table.params.get('algorithm')})")
+
+
+def _load_grid(a: argparse.Namespace) -> Grid:
+    if a.map:
+        grid = load_maze(a.map)
+        start, goal = _xy(a.start, "--start"), _xy(a.goal, "--goal")
+        if start or goal:
+            grid.set_endpoints(start or grid.xy(grid.start), goal or grid.xy(grid.goal))
+    else:
+        grid = random_maze(a.size, a.density, random.Random(f"maze:{a.seed}:{a.size}:{a.index}"))
+    grid.validate()
+    return grid
+
+
+def _attack_one(grid: Grid, threat: str, k: int, heuristic: str, table: WindowTable):
+    agent = DStarLite(grid, heuristic)
+    return agent, run_online_attack(agent, THREATS[threat].predictor(heuristic, grid.width), table, k)
+
+
+def _draw(a: argparse.Namespace) -> None:
+    from .plots import draw_maze
+    threat = parse_threats(a.threat)[0]
+    grid = _load_grid(a)
+    agent, r = _attack_one(grid, threat, a.walls, a.heuristic, _table_for(threat, a.tables, a.table))
+    marks = {c: "+" for c in r.path} | {c: "X" for c in r.walls}
+    print(format_ascii(grid, marks), end="")
+    inc = "goal unreachable" if r.cost is None else f"+{r.increase} steps"
+    print(f"initial {r.initial_cost} steps, attacked {inc}, walls {[grid.xy(c) for c in r.walls]}")
+    if a.out:
+        draw_maze(grid, agent.planned_path() or [], r.path, r.walls, a.out, f"{threat}, k={a.walls}: {inc}")
+        print(f"wrote {a.out}")
+
+
+def _run(a: argparse.Namespace) -> None:
+    threats = parse_threats(a.threat)
+    base = load_maze(a.map)
+    scenarios = read_scen(a.scen)[:a.limit] if a.scen else [None]
+    tables = {t: _table_for(t, a.tables, a.table) for t in threats}
+    print("scenario,threat,walls,initial_cost,cost,success,walls_placed")
+    for n, s in enumerate(scenarios):
+        grid = base.copy()
+        if s is not None:
+            if (s.width, s.height) != (grid.width, grid.height):
+                raise MazeError(f"scenario {n} is for a {s.width}x{s.height} map, map is {grid.width}x{grid.height}")
+            grid.set_endpoints(s.start, s.goal)
+        elif a.start or a.goal:
+            grid.set_endpoints(_xy(a.start, "--start") or grid.xy(grid.start), _xy(a.goal, "--goal") or grid.xy(grid.goal))
+        try:
+            grid.validate()
+        except MazeError as exc:
+            raise MazeError(f"scenario {n}: {exc}") from None
+        for t in threats:
+            _, r = _attack_one(grid, t, a.walls, a.heuristic, tables[t])
+            cost = "unreachable" if r.cost is None else r.cost
+            print(f"{n},{t},{a.walls},{r.initial_cost},{cost},{int(r.success)},{len(r.walls)}")
+
+
+def _generate(a: argparse.Namespace) -> None:
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    scen = []
+    for i in range(a.count):
+        grid = random_maze(a.size, a.density, random.Random(f"maze:{a.seed}:{a.size}:{i}"))
+        name = f"maze-{a.size}-{a.seed}-{i:04d}"
+        if a.format == "ascii":
+            (out / f"{name}.txt").write_text(format_ascii(grid))
+        else:
+            (out / f"{name}.map").write_text(format_map(grid))
+            from .search import bfs_distance
+            scen.append(Scenario(0, f"{name}.map", grid.width, grid.height, grid.xy(grid.start),
+                                 grid.xy(grid.goal), bfs_distance(grid, grid.start, grid.goal)))
+            (out / f"{name}.scen").write_text(format_scen(scen[-1:]))
+    print(f"wrote {a.count} mazes to {out}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog=PROG, description="Online window attack on a D* Lite agent in mazes.")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    e = sub.add_parser("experiment", help="success rates over many random mazes (CSV, Markdown, PNGs)")
+    e.add_argument("--size", default="15", help="maze side, or a list like 15,31,63")
+    e.add_argument("--density", type=float, default=0.25)
+    e.add_argument("--mazes", type=int, default=1000)
+    e.add_argument("--walls", default="1,2", help="wall budgets k, e.g. 1,2")
+    e.add_argument("--threats", default="informed,agent-heuristic,blackbox")
+    e.add_argument("--references", default="random,optimal",
+                   help="comma list of random, optimal, optimal-upfront, optimal-online, no-table ('' for none)")
+    e.add_argument("--tables", default="online", help="online (improved, default), paper (Algorithm 1) or both")
+    e.add_argument("--heuristic", default="euclidean", help="agent heuristic: euclidean or manhattan")
+    e.add_argument("--seed", type=int, default=0)
+    e.add_argument("--jobs", type=int, default=0, help="worker processes (default: min(2, CPUs))")
+    e.add_argument("--no-plots", action="store_true")
+    e.add_argument("--out", required=True)
+    e.set_defaults(func=_experiment)
+
+    b = sub.add_parser("build-table", help="build a window table (Algorithm 1 or online replay)")
+    b.add_argument("--algorithm", default="paper", help="paper (Algorithm 1) or online (replay)")
+    b.add_argument("--preset", default="euclidean-t0-k231", help="paper presets: euclidean-t0-k231, manhattan-t10-k45")
+    b.add_argument("--threat", default="informed", help="threat model the online table is for")
+    b.add_argument("--heuristic", choices=HEURISTICS)
+    b.add_argument("--threshold", type=int)
+    b.add_argument("--keep", type=int)
+    b.add_argument("--mazes", type=int, default=500)
+    b.add_argument("--validation", type=int, default=300, help="online: validation mazes for the cut-off")
+    b.add_argument("--size", type=int, default=15)
+    b.add_argument("--density", type=float, default=0.25)
+    b.add_argument("--seed", type=int, default=0)
+    b.add_argument("--reflect", action="store_true", help="windows equivalent under reflection too")
+    b.add_argument("--shipped", action="store_true", help="rebuild all shipped tables into the --out directory")
+    b.add_argument("--out", required=True)
+    b.set_defaults(func=_build_table)
+
+    for name, func, text in (("draw", _draw, "attack one maze, print it and optionally draw a PNG"),
+                             ("run", _run, "attack a .map/.txt maze for each scenario of a .scen file")):
+        d = sub.add_parser(name, help=text)
+        d.add_argument("--map", required=name == "run", help="Moving AI .map or ASCII maze file")
+        d.add_argument("--start", help="x,y (overrides the file)")
+        d.add_argument("--goal", help="x,y (overrides the file)")
+        d.add_argument("--threat", default="informed" if name == "draw" else "informed,agent-heuristic,blackbox")
+        d.add_argument("--walls", type=int, default=2)
+        d.add_argument("--heuristic", default="euclidean", choices=HEURISTICS)
+        d.add_argument("--tables", default="online", choices=("online", "paper"))
+        d.add_argument("--table", help="window table JSON (overrides --tables)")
+        if name == "draw":
+            d.add_argument("--size", type=int, default=15)
+            d.add_argument("--density", type=float, default=0.25)
+            d.add_argument("--seed", type=int, default=0)
+            d.add_argument("--index", type=int, default=0, help="maze number within the seed")
+            d.add_argument("--out", help="PNG file")
+        else:
+            d.add_argument("--scen", help="Moving AI .scen file")
+            d.add_argument("--limit", type=int, default=None, help="first N scenarios only")
+        d.set_defaults(func=func)
+
+    g = sub.add_parser("generate", help="write random mazes as Moving AI .map/.scen or ASCII")
+    g.add_argument("--size", type=int, default=15)
+    g.add_argument("--density", type=float, default=0.25)
+    g.add_argument("--seed", type=int, default=0)
+    g.add_argument("--count", type=int, default=1)
+    g.add_argument("--format", default="map", choices=("map", "ascii"))
+    g.add_argument("--out", required=True)
+    g.set_defaults(func=_generate)
+    return p
+
+
+def main(argv: list[str] | None = None) -> None:
+    try:
+        args = build_parser().parse_args(argv)
+        if isinstance(getattr(args, "walls", None), int) and args.walls < 0:
+            raise MazeError("--walls must be >= 0")
+        args.func(args)
+    except MazeError as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        sys.exit(2)
+    except OSError as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        sys.exit(1)
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        sys.exit(130)

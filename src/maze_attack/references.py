@@ -1,0 +1,81 @@
+"""Reference attacks that bracket the window attack: random walls and the brute-force optimum.
+
+* random           - k walls on uniformly random free cells (not start/goal), placed up front.
+* optimal-upfront  - the k walls, placed before the agent starts, that maximise its path. Exact:
+                     any wall set that lengthens the shortest path hits every shortest path, so
+                     the first wall can be searched on one shortest path, the next on one
+                     shortest path of the rest, and so on (O(L^k) BFS instead of O(cells^k)).
+* optimal-online   - the best choice of steps at which to wall the agent's actual next cell
+                     (the action space of the informed attack). For k=1 it is the true online
+                     optimum: walling a path cell later never helps the agent.
+Unreachable goal ranks above any finite cost.
+"""
+from __future__ import annotations
+
+import random
+
+from .attack import AttackResult
+from .dstar_lite import INF, DStarLite
+from .grid import Grid
+from .search import bfs_distance, bfs_path
+
+
+def random_walls(grid: Grid, k: int, rng: random.Random) -> AttackResult:
+    initial = bfs_distance(grid, grid.start, grid.goal)
+    free = [c for c in range(len(grid.walls)) if not grid.walls[c] and c not in (grid.start, grid.goal)]
+    walls = rng.sample(free, min(k, len(free)))
+    return AttackResult(initial, bfs_distance(grid, grid.start, grid.goal, walls), walls)
+
+
+def optimal_upfront(grid: Grid, k: int) -> AttackResult:
+    initial = bfs_distance(grid, grid.start, grid.goal)
+
+    def best(extra: tuple[int, ...], depth: int) -> tuple[float, tuple[int, ...]]:
+        path = bfs_path(grid, grid.start, grid.goal, extra)
+        if path is None:
+            return INF, extra
+        result: tuple[float, tuple[int, ...]] = (len(path) - 1, extra)
+        if depth == 0:
+            return result
+        for c in path[1:-1]:
+            cand = best(extra + (c,), depth - 1)
+            if cand[0] > result[0]:
+                result = cand
+                if cand[0] == INF:
+                    break
+        return result
+
+    cost, walls = best((), k)
+    return AttackResult(initial, None if cost == INF else int(cost), list(walls))
+
+
+def optimal_online(agent: DStarLite, k: int) -> AttackResult:
+    initial = int(agent.cost_to_go())
+    grid = Grid(agent.width, len(agent.walls) // agent.width, agent.walls, agent.start, agent.goal)
+
+    def best(a: DStarLite, depth: int, walls: tuple[int, ...]) -> tuple[float, tuple[int, ...]]:
+        result: tuple[float, tuple[int, ...]] = (a.travelled_cost() + a.cost_to_go(), walls)
+        if depth == 0:
+            return result
+        a = a.clone()
+        while a.start != a.goal:
+            nxt = a.next_cell()
+            if nxt != a.goal:
+                if depth == 1:  # last wall: the rest of the walk is a shortest path, BFS suffices
+                    probe = bytearray(a.walls)
+                    probe[nxt] = 1
+                    d = bfs_distance(grid, a.start, a.goal, walls=probe)
+                    cand = (INF if d is None else a.travelled_cost() + d, walls + (nxt,))
+                else:
+                    b = a.clone()
+                    b.block(nxt)
+                    cand = (INF, walls + (nxt,)) if b.cost_to_go() == INF else best(b, depth - 1, walls + (nxt,))
+                if cand[0] > result[0]:
+                    result = cand
+                    if cand[0] == INF:
+                        return result
+            a.step()
+        return result
+
+    cost, walls = best(agent, k, ())
+    return AttackResult(initial, None if cost == INF else int(cost), list(walls))
