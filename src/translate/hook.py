@@ -21,11 +21,13 @@ from fast_downward.translate.main import dump_statistics, pddl_to_sas
 from .adversary import run
 from .adversary.budget import Budget
 from .adversary.report import log_lines, write_atomically, write_report
+from .adversary.methods.exact_support import UnsupportedTask
 from .adversary.spec import SpecError
 
 TRANSLATE_OUT_OF_MEMORY = 20
 TRANSLATE_OUT_OF_TIME = 21
 TRANSLATE_INPUT_ERROR = 31
+SEARCH_UNSUPPORTED = 34
 DRIVER_INPUT_ERROR = 36
 # Share of the translate budget (at most 1 s) kept back for writing output.sas and the report.
 WRITE_RESERVE_SHARE, WRITE_RESERVE_MAX_S = 0.1, 1.0
@@ -104,6 +106,8 @@ def main(argv: list[str] | None = None) -> None:
             write_report(args.adversary_report, report)
     except SpecError as error:
         _exit(f"adversary: {error}", DRIVER_INPUT_ERROR)
+    except UnsupportedTask as error:
+        _exit(f"adversary: {error}", SEARCH_UNSUPPORTED)
     except MemoryError:
         _exit("Translator ran out of memory", TRANSLATE_OUT_OF_MEMORY)
     except OSError as error:

@@ -5,12 +5,16 @@ from __future__ import annotations
 from ..spec import Key
 from .base import Method
 from .bruteforce import BruteforceMethod
+from .exact import ExactMethod
+from .landmark import LandmarkMethod
 from .list_ops import ListMethod
 from .random_ops import RandomMethod
+from .min_unsolvable import MinUnsolvableMethod
 from .random_plan import RandomPlanMethod
 
 METHODS: dict[str, type[Method]] = {
-    cls.name: cls for cls in (ListMethod, RandomMethod, RandomPlanMethod, BruteforceMethod)
+    cls.name: cls for cls in (ListMethod, RandomMethod, RandomPlanMethod, BruteforceMethod,
+                              LandmarkMethod, ExactMethod, MinUnsolvableMethod)
 }
 DEFAULT_METHOD = "bruteforce"
 

@@ -1,0 +1,161 @@
+"""Exact, landmark and min-unsolvable against exhaustive enumeration of every removal set."""
+
+from __future__ import annotations
+
+import copy
+import itertools
+import math
+import subprocess
+import sys
+
+import pytest
+
+from adversarial_translate.adversary.budget import Budget
+from adversarial_translate.adversary.hitting_sets import find_hitting_set, minimum_hitting_set
+from adversarial_translate.adversary.methods.base import AttackContext
+from adversarial_translate.adversary.methods.exact import ExactMethod
+from adversarial_translate.adversary.methods.exact_support import UnsupportedTask
+from adversarial_translate.adversary.methods.landmark import LandmarkMethod
+from adversarial_translate.adversary.methods.min_unsolvable import MinUnsolvableMethod
+from adversarial_translate.adversary.oracle import Oracle
+from adversarial_translate.adversary.planner import from_text
+from adversarial_translate.adversary.run import parse
+from conftest import AIR_CARGO, DOMAIN, REPO, benchmarks_root, translate
+
+
+def exhaustive(task, k: int) -> tuple[float, int | None]:
+    """Best optimal cost (inf = unsolvable) over all sets of <= k operators, and the fewest to unsolvability."""
+    oracle = Oracle(task, from_text("astar(lmcut())"), Budget(None), jobs=2)
+    best, fewest = -math.inf, None
+    for size in range(k + 1):
+        sets = [frozenset(c) for c in itertools.combinations(range(len(task.operators)), size)]
+        for result in oracle.solve_many(sets):
+            cost = math.inf if result.unsolvable else result.cost
+            best = max(best, cost)
+            if result.unsolvable and fewest is None:
+                fewest = size
+    oracle.close()
+    return best, fewest
+
+
+def run_method(method, task, k: int, spec_text: str | None = None):
+    spec = parse(spec_text or f"k={k},method={method.name}")
+    return method.attack(AttackContext(copy.copy(task), spec, Budget(None)))
+
+
+def independent_hmax(task, removed) -> float:
+    """h^max of the initial state by plain Bellman-Ford style iteration (not the code under test)."""
+    value = {(var, val): 0.0 for var, val in enumerate(task.init.values)}
+    changed = True
+    while changed:
+        changed = False
+        for index, op in enumerate(task.operators):
+            if index in removed:
+                continue
+            pre = list(op.prevail) + [(v, p) for v, p, _, _ in op.pre_post if p != -1]
+            if any(f not in value for f in pre):
+                continue
+            cost = max([value[f] for f in pre], default=0.0) + op.cost
+            for v, _, post, _ in op.pre_post:
+                if value.get((v, post), math.inf) > cost:
+                    value[(v, post)] = cost
+                    changed = True
+    return max(value.get(f, math.inf) for f in task.goal.pairs)
+
+
+def small_tasks():
+    tasks = [("air-cargo p02", DOMAIN, AIR_CARGO / "p02.pddl", 2),
+             ("air-cargo one plane", DOMAIN, AIR_CARGO / "p03-one-plane.pddl", 1)]
+    root = benchmarks_root()
+    if root is not None:
+        tasks.append(("miconic s1-0", root / "miconic" / "domain.pddl", root / "miconic" / "s1-0.pddl", 3))
+        tasks.append(("gripper prob01", root / "gripper" / "domain.pddl", root / "gripper" / "prob01.pddl", 1))
+    return tasks
+
+
+@pytest.mark.parametrize("name, domain, problem, k", small_tasks(), ids=[t[0] for t in small_tasks()])
+def test_exact_and_min_unsolvable_match_exhaustive_enumeration(name, domain, problem, k):
+    task = translate(domain, problem)
+    for budget in range(k + 1):
+        best, _ = exhaustive(task, budget)
+        result = run_method(ExactMethod(), task, budget)
+        assert result.extra["proved"]
+        got = math.inf if result.extra["unsolvable"] else result.extra["optimum"]
+        assert got == best, (name, budget)
+        assert len(result.removals) <= budget
+    _, fewest = exhaustive(task, k)
+    result = run_method(MinUnsolvableMethod(), task, k)
+    assert result.extra["proved"]
+    assert result.extra["min_removals"] == fewest
+    if fewest is not None:
+        assert len(result.indices) == fewest
+        oracle = Oracle(task, from_text("astar(lmcut())"), Budget(None))
+        assert oracle.solve(frozenset(result.indices)).unsolvable
+        oracle.close()
+
+
+@pytest.mark.parametrize("name, domain, problem, k", small_tasks(), ids=[t[0] for t in small_tasks()])
+def test_landmark_certificate_is_rechecked_by_independent_hmax(name, domain, problem, k):
+    task = translate(domain, problem)
+    result = run_method(LandmarkMethod(), task, k + 1)
+    if result.removals:
+        assert result.extra["certificate"]["hmax_infinite"]
+        assert independent_hmax(task, set(result.indices)) == math.inf
+        # No operator of it is redundant: without any one of them the relaxed goal is reachable.
+        for index in result.indices:
+            assert independent_hmax(task, set(result.indices) - {index}) < math.inf
+    else:
+        assert result.extra["certificate"] is None
+
+
+def test_landmark_without_a_small_landmark_fills_the_budget(translated):
+    task = translated("p02.pddl")
+    result = run_method(LandmarkMethod(), task, 1, "k=1,method=landmark,fill=random-plan")
+    assert len(result.removals) == 1 and result.removals[0].reason.startswith("fill (random-plan)")
+    assert any("no disjunctive action landmark of size <= 1" in note for note in result.notes)
+
+
+def test_hitting_sets():
+    sets = [{1, 2}, {2, 3}, {3, 4}]
+    assert minimum_hitting_set(sets, 3) in ({2, 3}, {2, 4}, {1, 3})
+    assert find_hitting_set(sets, 1) is None
+    assert find_hitting_set([], 0) == frozenset()
+
+
+def test_exact_through_the_driver_reports_the_contract(fast_downward):
+    run = fast_downward("--adversary", "k=1,method=exact", DOMAIN, AIR_CARGO / "p06.pddl",
+                        "--search", "astar(lmcut())")
+    report = run.report()
+    assert run.returncode == 0 and run.cost() == 18
+    assert report["optimum"] == 18 and report["proved"] is True and report["unsolvable"] is False
+    assert report["evidence"]["planner_calls"] >= 2
+
+
+def test_exact_refuses_a_non_optimal_planner(fast_downward):
+    run = fast_downward("--adversary", "k=1,method=exact,planner=lama-first", DOMAIN, AIR_CARGO / "p02.pddl",
+                        "--search", "astar(lmcut())")
+    assert run.returncode == 36 and "not an optimal search" in run.stderr
+
+
+def test_conditional_effects_are_refused(fast_downward, tmp_path):
+    (tmp_path / "d.pddl").write_text("""(define (domain cond) (:requirements :strips :conditional-effects)
+      (:predicates (a) (b) (c))
+      (:action go :parameters () :precondition (a) :effect (and (b) (when (b) (c)))))""")
+    (tmp_path / "p.pddl").write_text("(define (problem p) (:domain cond) (:init (a)) (:goal (c)))")
+    run = fast_downward("--adversary", "k=1,method=landmark", tmp_path / "d.pddl", tmp_path / "p.pddl",
+                        "--search", "astar(blind())")
+    assert run.returncode == 34 and "conditional effects" in run.stderr
+    assert "Traceback" not in run.stderr
+
+
+def test_robustness_curve_command(tmp_path):
+    done = subprocess.run([sys.executable, str(REPO / "robustness-curve.py"), str(DOMAIN),
+                           str(AIR_CARGO / "p02.pddl"), "--max-k", "2", "--out", str(tmp_path)],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert "| 1 | 6 | +0 |" in done.stdout and "| 2 | unsolvable |" in done.stdout
+    assert "Fewest removals to unsolvability: 2" in done.stdout
+    assert (tmp_path / "curve.png").stat().st_size > 1000
+    bad = subprocess.run([sys.executable, str(REPO / "robustness-curve.py"), str(DOMAIN),
+                          str(AIR_CARGO / "p02.pddl"), "--max-k", "-1"], capture_output=True, text=True)
+    assert bad.returncode == 36 and "Traceback" not in bad.stderr

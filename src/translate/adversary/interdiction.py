@@ -1,0 +1,100 @@
+"""Exact operator interdiction by implicit hitting sets over plans.
+
+A removal set S gives optimal cost >= T exactly when S meets every plan cheaper than T.
+We keep a pool of plans (as operator sets), pick a small set hitting every pooled plan
+cheaper than the target, and ask FD's optimal search about the task without it: either a
+cheaper plan survives (a new pool member) or S reaches a new best cost and the target rises.
+When no set of size <= k hits the pool, the best cost found is optimal. The pool stays valid
+across budgets, so a robustness curve for k = 0..K reuses it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from .hitting_sets import find_hitting_set
+from .oracle import SOLVED, UNSOLVABLE, Oracle, PlanResult
+from .relaxed import RelaxedTask
+
+
+@dataclass
+class Outcome:
+    """The best removal set found for one question, and whether it was proved."""
+
+    removed: frozenset[int]
+    cost: float | None  # optimal cost after removal; None = unsolvable
+    proved: bool
+    lower: float | None = None  # best cost reached (inf = unsolvable)
+    upper: float | None = None  # no removal set reaches more (None = unknown)
+    evidence: list[dict[str, Any]] = field(default_factory=list)
+
+    @property
+    def unsolvable(self) -> bool:
+        return self.cost is None
+
+
+class InterdictionSolver:
+    """Answers 'best k removals' and 'fewest removals to unsolvability' on one task."""
+
+    def __init__(self, oracle: Oracle) -> None:
+        self.oracle = oracle
+        self.relaxed = RelaxedTask(oracle.task)
+        self.pool: dict[frozenset[int], float] = {}
+        self.calls = 0
+        self.base = self._solve(frozenset(), [])
+
+    def _solve(self, removed: frozenset[int], evidence: list[dict[str, Any]]) -> PlanResult:
+        if not self.relaxed.goal_reachable(removed):
+            result = PlanResult(UNSOLVABLE, message="h^max infinite")
+        else:
+            result = self.oracle.solve(removed)
+            self.calls += 1
+        if result.status == SOLVED:
+            key = frozenset(result.plan)
+            self.pool[key] = min(result.cost, self.pool.get(key, math.inf))
+        evidence.append({"removed": sorted(removed), "status": result.status, "cost": result.cost,
+                         "by": "relaxation" if result.message == "h^max infinite" else "fd"})
+        return result
+
+    def best_removal(self, k: int) -> Outcome:
+        """Maximize the optimal plan cost over removal sets of size <= k."""
+        evidence: list[dict[str, Any]] = []
+        if self.base.unsolvable:
+            return Outcome(frozenset(), None, True, math.inf, math.inf, evidence)
+        if not self.base.solved:
+            return Outcome(frozenset(), None, False, evidence=evidence)
+        best, best_cost = frozenset(), float(self.base.cost)
+        while True:
+            cheaper = [plan for plan, cost in self.pool.items() if cost <= best_cost]
+            candidate = find_hitting_set(cheaper, k)
+            if candidate is None:
+                return Outcome(best, best_cost, True, best_cost, best_cost, evidence)
+            result = self._solve(candidate, evidence)
+            if result.unsolvable:
+                return Outcome(candidate, None, True, math.inf, math.inf, evidence)
+            if not result.solved:
+                return Outcome(best, best_cost, False, best_cost, None, evidence)
+            if result.cost > best_cost:
+                best, best_cost = candidate, float(result.cost)
+
+    def fewest_to_unsolvable(self, limit: int) -> Outcome:
+        """A smallest removal set (size <= limit) after which no plan exists."""
+        evidence: list[dict[str, Any]] = []
+        if self.base.unsolvable:
+            return Outcome(frozenset(), None, True, evidence=evidence)
+        if not self.base.solved:
+            return Outcome(frozenset(), self.base.cost, False, evidence=evidence)
+        for size in range(1, limit + 1):
+            while True:
+                candidate = find_hitting_set(list(self.pool), size)
+                if candidate is None:
+                    break
+                result = self._solve(candidate, evidence)
+                if result.unsolvable:
+                    return Outcome(candidate, None, True, evidence=evidence)
+                if not result.solved:
+                    return Outcome(frozenset(), None, False, evidence=evidence)
+        # Proved: no set of size <= limit hits every plan.
+        return Outcome(frozenset(), self.base.cost, True, evidence=evidence)

@@ -1,0 +1,45 @@
+"""`exact`: the optimal attack: maximize the optimal plan cost over removal sets of size <= k."""
+
+from __future__ import annotations
+
+import math
+
+from ..interdiction import InterdictionSolver, Outcome
+from .base import AttackContext, AttackResult, Method, Removal
+from .exact_support import EXACT_KEYS, optimal_oracle, require_supported
+
+
+def outcome_report(outcome: Outcome, solver: InterdictionSolver) -> dict:
+    def number(value):
+        return None if value is None else ("inf" if math.isinf(value) else value)
+    return {"optimum": outcome.cost, "unsolvable": outcome.unsolvable, "proved": outcome.proved,
+            "lower_bound": number(outcome.lower), "upper_bound": number(outcome.upper),
+            "evidence": {"plans_collected": len(solver.pool), "planner_calls": solver.calls,
+                         "checks": outcome.evidence}}
+
+
+class ExactMethod(Method):
+    name = "exact"
+    summary = "optimal k removals (implicit hitting sets over plans, FD's A* as oracle)"
+    keys = EXACT_KEYS
+
+    def attack(self, context: AttackContext) -> AttackResult:
+        require_supported(context.task, self.name)
+        oracle = optimal_oracle(context)
+        try:
+            solver = InterdictionSolver(oracle)
+            outcome = solver.best_removal(context.k)
+        finally:
+            oracle.close()
+        result = AttackResult(base_cost=solver.base.cost, timed_out=not outcome.proved,
+                              attacked_unsolvable=outcome.unsolvable if outcome.proved or outcome.unsolvable else None)
+        for index in sorted(outcome.removed):
+            result.removals.append(Removal(
+                index, context.task.operators[index].name, predicted_cost=outcome.cost,
+                predicted_damage=None if outcome.cost is None or solver.base.cost is None
+                else outcome.cost - solver.base.cost,
+                makes_unsolvable=outcome.unsolvable, reason="optimal removal set"))
+        if not outcome.proved:
+            result.notes.append("time budget ran out before optimality was proved")
+        result.extra.update(outcome_report(outcome, solver))
+        return result

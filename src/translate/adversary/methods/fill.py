@@ -1,0 +1,44 @@
+"""`fill=`: complete a budget that a method left partly unused with another method.
+
+The filling method attacks the task with the first method's removals already applied, with
+the budget that remains; its choices are mapped back to the original operator indices.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+
+from ..spec import Key, SpecError, choice
+from .base import AttackContext, AttackResult
+
+FILL_METHODS = ("none", "bruteforce", "random-plan")
+FILL_KEY = Key("fill", choice(*FILL_METHODS), "none",
+               "complete an unused budget with bruteforce or random-plan")
+
+
+def complete(context: AttackContext, result: AttackResult) -> AttackResult:
+    """Apply `fill=` to `result` when it removed fewer than k operators."""
+    fill = context.spec.options.get("fill", "none")
+    left = context.k - len(result.removals)
+    if fill == "none" or left <= 0 or result.attacked_unsolvable:
+        return result
+    from . import METHODS  # the registry imports every method, this one included
+
+    kept = [i for i in range(len(context.task.operators)) if i not in set(result.indices)]
+    task = copy.copy(context.task)
+    task.operators = [context.task.operators[i] for i in kept]
+    spec = dataclasses.replace(context.spec, k=left, method=fill)
+    try:
+        sub = METHODS[fill]().attack(dataclasses.replace(context, task=task, spec=spec))
+    except SpecError as error:
+        raise SpecError(f"fill={fill}: {error}") from None
+    for removal in sub.removals:
+        removal.index = kept[removal.index]
+        removal.reason = f"fill ({fill}): {removal.reason}"
+    result.removals += sub.removals
+    result.attacked_unsolvable = sub.attacked_unsolvable
+    result.timed_out = result.timed_out or sub.timed_out
+    result.notes += [f"fill ({fill}): {note}" for note in sub.notes]
+    result.extra["fill"] = {"method": fill, "removed": len(sub.removals), **sub.extra}
+    return result
