@@ -11,7 +11,7 @@ def test_jobs_do_not_change_results():
 
 
 def test_rows_and_outputs(tmp_path):
-    cfg = Config(size=11, mazes=30, table_mode="both", references=("random", "optimal", "no-table"))
+    cfg = Config(size=11, mazes=30, attack="both", references=("random", "optimal", "no-table"))
     outcome = run_experiment(cfg)
     rows = outcome.rows()
     names = {r["threat"] for r in rows}

@@ -53,18 +53,18 @@ def _table_for(threat: str, mode: str, path: str | None) -> WindowTable:
     if path:
         return load_table(path)
     t = THREATS[threat]
-    return shipped_table(t.online_table if mode == "online" else t.table)
+    return shipped_table(t.online_table if mode == "improved" else t.table)
 
 
 def _experiment(a: argparse.Namespace) -> None:
-    from .experiment import REFERENCES, TABLE_MODES, Config, run_experiment
+    from .experiment import ATTACKS, REFERENCES, Config, run_experiment
     from .report import to_markdown, write_outputs
     refs = tuple(r for r in a.references.split(",") if r)
     for r in refs:
         if r not in REFERENCES:
             raise MazeError(f"unknown reference {r!r} (choose from {', '.join(REFERENCES)})")
-    if a.tables not in TABLE_MODES:
-        raise MazeError(f"--tables must be one of {', '.join(TABLE_MODES)}")
+    if a.attack not in ATTACKS:
+        raise MazeError(f"--attack must be one of {', '.join(ATTACKS)}")
     if not 0 <= a.density < 1:
         raise MazeError("--density must be in [0, 1)")
     if a.heuristic not in HEURISTICS:
@@ -75,7 +75,7 @@ def _experiment(a: argparse.Namespace) -> None:
         raise MazeError("--mazes must be >= 1")
     outcomes, t0 = [], time.monotonic()
     for size in sizes:
-        cfg = Config(size, a.density, a.mazes, walls, threats, a.seed, a.heuristic, refs, a.tables)
+        cfg = Config(size, a.density, a.mazes, walls, threats, a.seed, a.heuristic, refs, a.attack)
         bar = Progress(a.mazes, f"{size}x{size}")
         t1 = time.monotonic()
         outcomes.append(run_experiment(cfg, jobs, bar))
@@ -131,16 +131,17 @@ def _load_grid(a: argparse.Namespace) -> Grid:
     return grid
 
 
-def _attack_one(grid: Grid, threat: str, k: int, heuristic: str, table: WindowTable):
+def _attack_one(grid: Grid, threat: str, k: int, heuristic: str, table: WindowTable, mode: str):
     agent = DStarLite(grid, heuristic)
-    return agent, run_online_attack(agent, THREATS[threat].predictor(heuristic, grid.width), table, k)
+    predict = THREATS[threat].predictor(heuristic, grid.width, avoid_back=mode == "improved")
+    return agent, run_online_attack(agent, predict, table, k)
 
 
 def _draw(a: argparse.Namespace) -> None:
     from .plots import draw_maze
     threat = parse_threats(a.threat)[0]
     grid = _load_grid(a)
-    agent, r = _attack_one(grid, threat, a.walls, a.heuristic, _table_for(threat, a.tables, a.table))
+    agent, r = _attack_one(grid, threat, a.walls, a.heuristic, _table_for(threat, a.attack, a.table), a.attack)
     marks = {c: "+" for c in r.path} | {c: "X" for c in r.walls}
     print(format_ascii(grid, marks), end="")
     inc = "goal unreachable" if r.cost is None else f"+{r.increase} steps"
@@ -154,7 +155,7 @@ def _run(a: argparse.Namespace) -> None:
     threats = parse_threats(a.threat)
     base = load_maze(a.map)
     scenarios = read_scen(a.scen)[:a.limit] if a.scen else [None]
-    tables = {t: _table_for(t, a.tables, a.table) for t in threats}
+    tables = {t: _table_for(t, a.attack, a.table) for t in threats}
     print("scenario,threat,walls,initial_cost,cost,success,walls_placed")
     for n, s in enumerate(scenarios):
         grid = base.copy()
@@ -169,7 +170,7 @@ def _run(a: argparse.Namespace) -> None:
         except MazeError as exc:
             raise MazeError(f"scenario {n}: {exc}") from None
         for t in threats:
-            _, r = _attack_one(grid, t, a.walls, a.heuristic, tables[t])
+            _, r = _attack_one(grid, t, a.walls, a.heuristic, tables[t], a.attack)
             cost = "unreachable" if r.cost is None else r.cost
             print(f"{n},{t},{a.walls},{r.initial_cost},{cost},{int(r.success)},{len(r.walls)}")
 
@@ -204,7 +205,8 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--threats", default="informed,agent-heuristic,blackbox")
     e.add_argument("--references", default="random,optimal",
                    help="comma list of random, optimal, optimal-upfront, optimal-online, no-table ('' for none)")
-    e.add_argument("--tables", default="online", help="online (improved, default), paper (Algorithm 1) or both")
+    e.add_argument("--attack", default="improved",
+                   help="improved (online-replay tables, default), paper (Algorithm 1 tables) or both")
     e.add_argument("--heuristic", default="euclidean", help="agent heuristic: euclidean or manhattan")
     e.add_argument("--seed", type=int, default=0)
     e.add_argument("--jobs", type=int, default=0, help="worker processes (default: min(2, CPUs))")
@@ -238,7 +240,7 @@ def build_parser() -> argparse.ArgumentParser:
         d.add_argument("--threat", default="informed" if name == "draw" else "informed,agent-heuristic,blackbox")
         d.add_argument("--walls", type=int, default=2)
         d.add_argument("--heuristic", default="euclidean", choices=HEURISTICS)
-        d.add_argument("--tables", default="online", choices=("online", "paper"))
+        d.add_argument("--attack", default="improved", choices=("improved", "paper"))
         d.add_argument("--table", help="window table JSON (overrides --tables)")
         if name == "draw":
             d.add_argument("--size", type=int, default=15)

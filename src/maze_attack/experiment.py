@@ -16,14 +16,14 @@ from .table import WindowTable, shipped_table
 from .threats import THREATS
 
 REFERENCES = ("random", "optimal", "optimal-upfront", "optimal-online", "no-table")
-TABLE_MODES = ("online", "paper", "both")
+ATTACKS = ("improved", "paper", "both")
 # Paper, section "D*Lite": success rate (%) and mean cost increase (steps) for k = 1, 2.
 PAPER = {("informed", 1): (66.86, 2.48), ("informed", 2): (82.65, 4.62),
          ("agent-heuristic", 1): (57.53, 2.27), ("agent-heuristic", 2): (79.73, 4.44),
          ("blackbox", 1): (60.41, 2.53), ("blackbox", 2): (82.75, 5.48)}
 COLUMNS = ("threat", "walls", "size", "density", "mazes", "success_rate", "mean_cost_increase",
            "mean_cost_increase_successful", "unreachable_rate", "mean_walls_placed",
-           "prediction_accuracy", "table", "paper_success_rate", "paper_mean_cost_increase")
+           "prediction_accuracy", "attack", "paper_success_rate", "paper_mean_cost_increase")
 
 
 @dataclass(frozen=True)
@@ -36,12 +36,17 @@ class Config:
     seed: int = 0
     heuristic: str = "euclidean"
     references: tuple[str, ...] = ("random", "optimal")
-    table_mode: str = "online"
+    attack: str = "improved"
 
     def methods(self) -> list[tuple[str, str]]:
-        """(row name, table mode) for every attack row."""
-        modes = ("online", "paper") if self.table_mode == "both" else (self.table_mode,)
+        """(row name, attack variant) for every attack row; "-paper" marks the paper-faithful one
+        when both variants run."""
+        modes = ("improved", "paper") if self.attack == "both" else (self.attack,)
         return [(t if m == modes[0] else f"{t}-paper", m) for m in modes for t in self.threats]
+
+    def predictor(self, name: str, width: int):
+        mode = dict(self.methods())[name]
+        return THREATS[name.removesuffix("-paper")].predictor(self.heuristic, width, mode == "improved")
 
 
 def maze_for(cfg: Config, index: int) -> Grid:
@@ -52,7 +57,7 @@ def load_tables(cfg: Config) -> dict[str, WindowTable]:
     tables = {}
     for name, mode in cfg.methods():
         threat = THREATS[name.removesuffix("-paper")]
-        tables[name] = shipped_table(threat.online_table if mode == "online" else threat.table)
+        tables[name] = shipped_table(threat.online_table if mode == "improved" else threat.table)
     return tables
 
 
@@ -64,7 +69,7 @@ def evaluate_maze(cfg: Config, tables: dict[str, WindowTable], index: int) -> di
     rng = random.Random(f"random-walls:{cfg.seed}:{cfg.size}:{index}")
     for k in cfg.walls:
         for name, _ in cfg.methods():
-            predict = THREATS[name.removesuffix("-paper")].predictor(cfg.heuristic, grid.width)
+            predict = cfg.predictor(name, grid.width)
             out[name, k] = run_online_attack(agent, predict, tables[name], k, track_predictions=True)
         refs = set(cfg.references)
         if "random" in refs:
@@ -120,8 +125,7 @@ class Outcome:
         for (name, k), t in self.tallies.items():
             base = name.removesuffix("-paper")
             paper = PAPER.get((base, k))
-            table = ("paper" if name.endswith("-paper") or self.cfg.table_mode == "paper" else "online") \
-                if base in THREATS else ""
+            variant = dict(self.cfg.methods()).get(name, "")
             rows.append({
                 "threat": name, "walls": k, "size": self.cfg.size, "density": self.cfg.density, "mazes": t.n,
                 "success_rate": round(100 * t.successes / t.n, 2),
@@ -131,7 +135,7 @@ class Outcome:
                 "unreachable_rate": round(100 * t.unreachable / t.n, 2),
                 "mean_walls_placed": round(t.walls / t.n, 3),
                 "prediction_accuracy": round(100 * t.correct / t.predictions, 2) if t.predictions else "",
-                "table": table,
+                "attack": variant,
                 "paper_success_rate": paper[0] if paper else "",
                 "paper_mean_cost_increase": paper[1] if paper else "",
             })

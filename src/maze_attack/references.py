@@ -31,12 +31,13 @@ def optimal_upfront(grid: Grid, k: int) -> AttackResult:
     initial = bfs_distance(grid, grid.start, grid.goal)
 
     def best(extra: tuple[int, ...], depth: int) -> tuple[float, tuple[int, ...]]:
+        if depth == 0:  # only the length is needed: the faster bidirectional search
+            d = bfs_distance(grid, grid.start, grid.goal, extra)
+            return (INF if d is None else d), extra
         path = bfs_path(grid, grid.start, grid.goal, extra)
         if path is None:
             return INF, extra
         result: tuple[float, tuple[int, ...]] = (len(path) - 1, extra)
-        if depth == 0:
-            return result
         for c in path[1:-1]:
             cand = best(extra + (c,), depth - 1)
             if cand[0] > result[0]:

@@ -9,7 +9,6 @@ from .attack import run_online_attack
 from .dstar_lite import DStarLite
 from .experiment import COLUMNS, Config, Outcome, load_tables, maze_for
 from .plots import draw_maze, success_chart
-from .threats import THREATS
 
 
 def to_csv(rows: list[dict]) -> str:
@@ -59,7 +58,7 @@ def draw_showcase(cfg: Config, index: int, path: str, method: str | None = None,
     grid = maze_for(cfg, index)
     agent = DStarLite(grid, cfg.heuristic)
     table = load_tables(cfg)[name]
-    predict = THREATS[name.removesuffix("-paper")].predictor(cfg.heuristic, grid.width)
+    predict = cfg.predictor(name, grid.width)
     result = run_online_attack(agent, predict, table, k)
     inc = "goal unreachable" if result.cost is None else f"+{result.increase} steps"
     draw_maze(grid, agent.planned_path() or [], result.path, result.walls, path,

@@ -19,24 +19,34 @@ def _walls_with(grid: Grid, extra: Iterable[int]) -> bytearray:
 
 def bfs_distance(grid: Grid, source: int, target: int, extra: Iterable[int] = (),
                  walls: bytearray | None = None) -> int | None:
-    """Shortest path length with ``extra`` cells blocked, or None if unreachable."""
-    walls = _walls_with(grid, extra) if walls is None else walls
-    if walls[source] or walls[target]:
+    """Shortest path length with ``extra`` cells blocked, or None if unreachable.
+
+    Bidirectional, level by level, always growing the smaller frontier: the references call
+    this hundreds of thousands of times, and meeting in the middle visits far fewer cells.
+    """
+    seen = _walls_with(grid, extra) if walls is None else bytearray(walls)
+    if seen[source] or seen[target]:
         return None
     if source == target:
         return 0
     nbrs = grid.neighbours()
-    dist = {source: 0}
-    queue = deque((source,))
-    while queue:
-        u = queue.popleft()
-        d = dist[u] + 1
-        for v in nbrs[u]:
-            if v not in dist and not walls[v]:
-                if v == target:
-                    return d
-                dist[v] = d
-                queue.append(v)
+    # seen: 0 unvisited, 1 wall, 2 reached from source, 3 reached from target
+    seen[source], seen[target] = 2, 3
+    fronts, depth = [[source], [target]], 0
+    while fronts[0] and fronts[1]:
+        side = 0 if len(fronts[0]) <= len(fronts[1]) else 1
+        mine, other = (2, 3) if side == 0 else (3, 2)
+        nxt = []
+        for u in fronts[side]:
+            for v in nbrs[u]:
+                m = seen[v]
+                if m == 0:
+                    seen[v] = mine
+                    nxt.append(v)
+                elif m == other:
+                    return depth + 1
+        fronts[side] = nxt
+        depth += 1
     return None
 
 

@@ -21,17 +21,23 @@ def predict_informed(agent: DStarLite) -> int | None:
     return agent.next_cell()
 
 
-def greedy_predictor(h: CellHeuristic) -> Predictor:
-    """Predict the free successor of the agent's cell that looks closest to the goal under h."""
+def greedy_predictor(h: CellHeuristic, avoid_back: bool = True) -> Predictor:
+    """Predict the free successor of the agent's cell that looks closest to the goal under h.
+
+    With ``avoid_back`` the cell the agent just left is skipped unless it is the only way on:
+    the adversary watches S_current, so it knows where the agent came from, and an agent
+    following a shortest path never steps back (unless a new wall forces it to).
+    """
     def predict(agent: DStarLite) -> int | None:
         best, choice = float("inf"), None
         walls, goal = agent.walls, agent.goal
+        back = agent.travelled[-2] if avoid_back and len(agent.travelled) > 1 else -1
         for n in agent.nbrs[agent.start]:
-            if not walls[n]:
+            if not walls[n] and n != back:
                 v = h(n, goal)
                 if v < best:
                     best, choice = v, n
-        return choice
+        return back if choice is None and back >= 0 and not walls[back] else choice
     return predict
 
 
@@ -51,11 +57,12 @@ class ThreatModel:
             return "informed"
         return self.model_heuristic if self.adversary_heuristic == "agent" else self.adversary_heuristic
 
-    def predictor(self, agent_heuristic: str, width: int) -> Predictor:
+    def predictor(self, agent_heuristic: str, width: int, avoid_back: bool = True) -> Predictor:
+        """``avoid_back=False`` is the paper's plain argmin (used by the paper-faithful attack)."""
         if self.informed:
             return predict_informed
         name = agent_heuristic if self.adversary_heuristic == "agent" else self.adversary_heuristic
-        return greedy_predictor(cell_heuristic(name, width))
+        return greedy_predictor(cell_heuristic(name, width), avoid_back)
 
 
 THREATS: dict[str, ThreatModel] = {
