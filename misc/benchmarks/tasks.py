@@ -34,3 +34,30 @@ def problems(domain: str, count: int | None = None) -> list[Path]:
     folder = benchmarks_root() / domain
     found = sorted(p for p in folder.glob("*.pddl") if "domain" not in p.name)
     return found[:count] if count else found
+
+
+def smallest_problems(domain: str, count: int) -> list[Path]:
+    """The `count` problems with the fewest grounded operators (from the shared baseline sweep
+    when it lists them, else by file size)."""
+    sweep = benchmarks_root() / "agent-baseline-20s.tsv"
+    operators: dict[str, int] = {}
+    if sweep.is_file():
+        rows = [line.split("\t") for line in sweep.read_text().splitlines()[1:]]
+        operators = {r[1]: int(r[4]) for r in rows if r[0] == domain and r[4].isdigit()}
+    found = problems(domain)
+    return sorted(found, key=lambda p: (operators.get(p.name, 10**9), p.stat().st_size, p.name))[:count]
+
+
+def translate_task(problem: Path):
+    """The SAS task of a benchmark problem, translated once with FD's translator API."""
+    import contextlib
+    import io
+
+    from fast_downward.translate import options
+
+    from adversarial_translate.hook import translate
+
+    domain = domain_file(problem)
+    options.set_options([str(domain), str(problem)])
+    with contextlib.redirect_stdout(io.StringIO()):
+        return translate(str(domain), str(problem))

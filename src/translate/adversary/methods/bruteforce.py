@@ -1,25 +1,16 @@
 """`bruteforce`: the paper's baseline, applied greedily k times.
 
 Plan; re-plan without each operator of that plan (in parallel); remove the most damaging one
-(unsolvable counts as infinitely damaging); repeat on the attacked task.
+(unsolvable counts as infinitely damaging); repeat on the attacked task. The scan skips
+candidates only where that provably cannot change the choice (see most_damaging).
 """
 
 from __future__ import annotations
 
-import math
-
-from ..oracle import PlanResult
+from ..most_damaging import most_damaging
 from ..planning import PLANNING_KEYS, PlanningSession
+from ..relaxed import RelaxedTask, unsupported_features
 from .base import AttackContext, AttackResult, Method, Removal
-
-
-def damage(base_cost: float, result: PlanResult) -> float | None:
-    """Cost increase of a re-plan; inf when unsolvable, None when unknown."""
-    if result.unsolvable:
-        return math.inf
-    if result.solved and result.cost is not None:
-        return result.cost - base_cost
-    return None
 
 
 class BruteforceMethod(Method):
@@ -41,7 +32,8 @@ class BruteforceMethod(Method):
         removed: frozenset[int] = frozenset()
         base = session.plan()
         result.base_cost = base.cost
-        unknown_total = 0
+        relaxed = None if unsupported_features(context.task) else RelaxedTask(context.task)
+        totals = dict.fromkeys(("planner_calls", "skipped_by_relaxation", "skipped_by_bound", "unknown"), 0)
         for _ in range(context.k):
             if base.unsolvable:
                 result.attacked_unsolvable = True
@@ -51,16 +43,14 @@ class BruteforceMethod(Method):
             if not base.solved:
                 result.notes.append(f"the adversary's planner found no plan ({base.status})")
                 break
-            candidates = list(dict.fromkeys(base.plan))
-            replans = session.plan_many([removed | {c} for c in candidates])
-            scored = [(damage(base.cost, r), position, c, r)
-                      for position, (c, r) in enumerate(zip(candidates, replans))]
-            known = [entry for entry in scored if entry[0] is not None]
-            unknown_total += len(scored) - len(known)
-            if not known:
+            scan = most_damaging(base.plan, removed, base, session.plan_many, session.oracle.jobs,
+                                 relaxed=relaxed, optimal=session.oracle.planner.optimal)
+            for key in totals:
+                totals[key] += getattr(scan, key)
+            if scan.best is None:
                 result.notes.append("no re-planning call finished within the budget")
                 break
-            _, _, best, best_result = max(known, key=lambda e: (e[0], -e[1]))
+            best, best_result = scan.best, scan.result
             removed = removed | {best}
             result.removals.append(Removal(
                 best, context.task.operators[best].name,
@@ -76,8 +66,9 @@ class BruteforceMethod(Method):
         result.timed_out = context.budget.expired()
         if result.attacked_unsolvable is None and base.status in ("solved", "unsolvable"):
             result.attacked_unsolvable = base.unsolvable
-        if unknown_total:
-            result.notes.append(f"{unknown_total} re-planning calls gave no answer (time or memory)")
+        if totals["unknown"]:
+            result.notes.append(f"{totals['unknown']} re-planning calls gave no answer (time or memory)")
+        result.extra["candidates"] = totals
         if len(result.removals) < context.k and result.attacked_unsolvable is not True and base.solved:
             result.notes.append(f"removed {len(result.removals)} of k={context.k}")
         return result
