@@ -40,19 +40,21 @@ def planner_options(planner: str) -> tuple[list[str], list[str]]:
     return ([], ["--search", planner]) if "(" in planner else (["--alias", planner], [])
 
 
-def measure(problem: Path, planner: str, jobs: int, timeout: float) -> dict:
+def measure(problem: Path, planner: str, jobs: int, timeout: float, reach: float) -> dict:
     domain = domain_file(problem)
     driver_opts, search_opts = planner_options(planner)
     work = Path(tempfile.mkdtemp(prefix="bf-bench-"))
+    base_check = subprocess.run([*OURS, *driver_opts, "--search-time-limit", str(int(reach)),
+                                 str(domain), str(problem), *search_opts], cwd=work,
+                                capture_output=True, text=True, timeout=timeout)
+    if base_check.returncode != 0:
+        return {"domain": problem.parent.name, "problem": problem.name, "out_of_reach": True}
     translate_s, _ = timed([sys.executable, "-m", "fast_downward.translate", str(domain), str(problem),
                             "--sas-file", "fd.sas"], work, timeout)
     spec = f"k=1,method=bruteforce,jobs={jobs},fallback=none,planner={planner}"
     ours_s, done = timed([*OURS, "--translate", "--adversary", spec, str(domain), str(problem)], work, timeout)
     report = json.loads((work / "adversary.json").read_text())
-    base = subprocess.run([*OURS, *driver_opts, str(domain), str(problem), *search_opts], cwd=work,
-                          capture_output=True, text=True, timeout=timeout)
-    plan = [l for l in (work / "sas_plan").read_text().splitlines() if l.startswith("(")] \
-        if base.returncode == 0 else []
+    plan = [l for l in (work / "sas_plan").read_text().splitlines() if l.startswith("(")]
     naive_best, naive_cost, naive_s = None, None, 0.0
     for position, operator in enumerate(dict.fromkeys(plan)):
         seconds, run = timed([*OURS, "--adversary", f"k=1,method=list,ops={operator}",
@@ -79,7 +81,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--domains", nargs="*", default=list(PAPER_DOMAINS))
     parser.add_argument("--instances", type=int, default=3)
-    parser.add_argument("--planner", default="lama-first",
+    parser.add_argument("--reach", type=float, default=60,
+                        help="skip tasks whose plan the planner does not find within this many seconds")
+    parser.add_argument("--planner", default="astar(lmcut())",
                         help="adversary's planner for both (FD alias or search string)")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--timeout", type=float, default=600)
@@ -91,8 +95,12 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|---|---|")
     for domain in args.domains:
         for problem in problems(domain, args.instances):
-            row = measure(problem, planner_args, args.jobs, args.timeout)
+            row = measure(problem, planner_args, args.jobs, args.timeout, args.reach)
             rows.append(row)
+            if row.get("out_of_reach"):
+                print(f"| {row['domain']} | {row['problem']} | planner finds no plan within {args.reach:g} s "
+                      f"| | | | | | |", flush=True)
+                continue
             print(f"| {row['domain']} | {row['problem']} | {row['operators']} | {row['plan_length']} | "
                   f"{row['translate_s']} | {row['ours_s']} | {row['naive_s']} | {row['speedup']}x | "
                   f"{row['same_removal']} |", flush=True)
