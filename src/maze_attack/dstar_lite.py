@@ -68,38 +68,50 @@ class DStarLite:
 
     # --- planning ---------------------------------------------------------------------
     def compute_shortest_path(self) -> None:
+        # Hot loop: keys and UpdateVertex are inlined, everything is a local (pure-Python speed).
         g, rhs, heap, queued, walls, nbrs = self.g, self.rhs, self.heap, self.queued, self.walls, self.nbrs
-        goal = self.goal
+        goal, start, km, h = self.goal, self.start, self.km, self.h
+        push, pop = heapq.heappush, heapq.heappop
+        expansions = 0
         while heap:
             k1, k2, u = heap[0]
             if queued.get(u) != (k1, k2):
-                heapq.heappop(heap)
+                pop(heap)
                 continue
-            k_start = self._key(self.start)
-            if not ((k1, k2) < k_start or rhs[self.start] > g[self.start]):
+            ms = g[start] if g[start] < rhs[start] else rhs[start]
+            if not ((k1, k2) < (ms + km, ms) or rhs[start] > g[start]):
                 break
-            heapq.heappop(heap)
+            pop(heap)
             del queued[u]
-            k_new = self._key(u)
+            gu, ru = g[u], rhs[u]
+            m = gu if gu < ru else ru
+            k_new = (m + h(start, u) + km, m)
             if (k1, k2) < k_new:
-                self._push(u, k_new)
-            elif g[u] > rhs[u]:
-                self.expansions += 1
-                g[u] = rhs[u]
+                queued[u] = k_new
+                push(heap, (k_new[0], k_new[1], u))
+            elif gu > ru:
+                expansions += 1
+                g[u] = ru
                 if not walls[u]:
-                    cand = g[u] + 1
+                    cand = ru + 1
                     for s in nbrs[u]:
                         if s != goal and not walls[s] and cand < rhs[s]:
                             rhs[s] = cand
-                            self._update_vertex(s)
+                            if g[s] != cand:  # UpdateVertex(s), inlined
+                                key = ((g[s] if g[s] < cand else cand) + h(start, s) + km, g[s] if g[s] < cand else cand)
+                                if queued.get(s) != key:
+                                    queued[s] = key
+                                    push(heap, (key[0], key[1], s))
+                            elif s in queued:
+                                del queued[s]
             else:
-                self.expansions += 1
-                g_old = g[u]
+                expansions += 1
                 g[u] = INF
                 for s in nbrs[u] + (u,):
-                    if s != goal and (s == u or walls[s] or walls[u] or rhs[s] == g_old + 1):
+                    if s != goal and (s == u or walls[s] or walls[u] or rhs[s] == gu + 1):
                         rhs[s] = self._best_successor_cost(s)
                     self._update_vertex(s)
+        self.expansions += expansions
 
     def update_cells(self, changes: Iterable[tuple[int, bool]]) -> None:
         """Tell the agent that cells became blocked (True) or free (False), then repair."""
