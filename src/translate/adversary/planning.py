@@ -9,7 +9,7 @@ from __future__ import annotations
 from typing import AbstractSet, Any, Sequence
 
 from . import planner as planner_config
-from .methods.base import AttackContext
+from .methods.base import AttackContext, AttackResult, Method
 from .oracle import DEFINITIVE, Oracle, PlanResult
 from .spec import Key, SpecError, positive_float, positive_int
 
@@ -60,3 +60,21 @@ class PlanningSession:
                 "planner_fallback_used": self.fallback_used, "planner_fallback_reason": self.fallback_reason,
                 "planner_calls": stats.calls, "planner_cache_hits": stats.cache_hits,
                 "planner_seconds": round(stats.seconds, 3), "planner_results": dict(stats.by_status)}
+
+
+class PlanningMethod(Method):
+    """A method that works from the adversary's own plans: it gets a session, the report its figures."""
+
+    keys = PLANNING_KEYS
+
+    def attack(self, context: AttackContext) -> AttackResult:
+        session = PlanningSession(context)
+        try:
+            result = self.attack_with(context, session)
+            result.extra.update(session.report())
+            return result
+        finally:
+            session.close()
+
+    def attack_with(self, context: AttackContext, session: PlanningSession) -> AttackResult:
+        raise NotImplementedError

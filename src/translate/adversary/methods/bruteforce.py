@@ -8,26 +8,16 @@ candidates only where that provably cannot change the choice (see most_damaging)
 from __future__ import annotations
 
 from ..most_damaging import most_damaging
-from ..planning import PLANNING_KEYS, PlanningSession
+from ..planning import PlanningMethod, PlanningSession
 from ..relaxed import RelaxedTask, unsupported_features
-from .base import AttackContext, AttackResult, Method, Removal
+from .base import AttackContext, AttackResult, Removal
 
 
-class BruteforceMethod(Method):
+class BruteforceMethod(PlanningMethod):
     name = "bruteforce"
     summary = "re-plan without each plan operator, remove the most damaging; greedy for k > 1"
-    keys = PLANNING_KEYS
 
-    def attack(self, context: AttackContext) -> AttackResult:
-        session = PlanningSession(context)
-        try:
-            result = self._greedy(context, session)
-            result.extra.update(session.report())
-            return result
-        finally:
-            session.close()
-
-    def _greedy(self, context: AttackContext, session: PlanningSession) -> AttackResult:
+    def attack_with(self, context: AttackContext, session: PlanningSession) -> AttackResult:
         result = AttackResult()
         removed: frozenset[int] = frozenset()
         base = session.plan()

@@ -6,7 +6,7 @@ import math
 
 from ..interdiction import InterdictionSolver, Outcome
 from .base import AttackContext, AttackResult, Method, Removal
-from .exact_support import EXACT_KEYS, optimal_oracle, require_supported
+from .exact_support import EXACT_KEYS, solve
 
 
 def outcome_report(outcome: Outcome, solver: InterdictionSolver) -> dict:
@@ -24,13 +24,7 @@ class ExactMethod(Method):
     keys = EXACT_KEYS
 
     def attack(self, context: AttackContext) -> AttackResult:
-        require_supported(context.task, self.name)
-        oracle = optimal_oracle(context)
-        try:
-            solver = InterdictionSolver(oracle)
-            outcome = solver.best_removal(context.k)
-        finally:
-            oracle.close()
+        solver, outcome = solve(context, self.name, lambda s: s.best_removal(context.k))
         result = AttackResult(base_cost=solver.base.cost, timed_out=not outcome.proved,
                               attacked_unsolvable=outcome.unsolvable if outcome.proved or outcome.unsolvable else None)
         for index in sorted(outcome.removed):

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from typing import Callable
+
 from fast_downward.translate.sas_tasks import SASTask
 
 from .. import planner as planner_config
+from ..interdiction import InterdictionSolver, Outcome
 from ..oracle import Oracle
 from ..relaxed import unsupported_features
 from ..spec import Key, SpecError, text_value
@@ -34,3 +37,15 @@ def optimal_oracle(context: AttackContext) -> Oracle:
     if not config.optimal:
         raise SpecError(f"planner {text!r} is not an optimal search; exact methods need astar(...)")
     return Oracle(context.task, config, context.budget, jobs=1)
+
+
+def solve(context: AttackContext, method: str,
+          question: Callable[[InterdictionSolver], Outcome]) -> tuple[InterdictionSolver, Outcome]:
+    """Check the input, set up the optimal oracle, and answer one interdiction question."""
+    require_supported(context.task, method)
+    oracle = optimal_oracle(context)
+    try:
+        solver = InterdictionSolver(oracle)
+        return solver, question(solver)
+    finally:
+        oracle.close()

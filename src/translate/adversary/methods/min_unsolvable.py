@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-from ..interdiction import InterdictionSolver
 from .base import AttackContext, AttackResult, Method, Removal
 from .exact import outcome_report
-from .exact_support import EXACT_KEYS, optimal_oracle, require_supported
+from .exact_support import EXACT_KEYS, solve
 
 
 class MinUnsolvableMethod(Method):
@@ -14,13 +13,7 @@ class MinUnsolvableMethod(Method):
     keys = EXACT_KEYS
 
     def attack(self, context: AttackContext) -> AttackResult:
-        require_supported(context.task, self.name)
-        oracle = optimal_oracle(context)
-        try:
-            solver = InterdictionSolver(oracle)
-            outcome = solver.fewest_to_unsolvable(context.k)
-        finally:
-            oracle.close()
+        solver, outcome = solve(context, self.name, lambda s: s.fewest_to_unsolvable(context.k))
         result = AttackResult(base_cost=solver.base.cost, timed_out=not outcome.proved,
                               attacked_unsolvable=outcome.unsolvable if outcome.proved else None)
         result.removals = [Removal(i, context.task.operators[i].name, makes_unsolvable=True,

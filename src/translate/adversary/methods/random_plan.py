@@ -2,35 +2,29 @@
 
 from __future__ import annotations
 
-from ..planning import PLANNING_KEYS, PlanningSession
-from .base import AttackContext, AttackResult, Method, Removal
+from ..planning import PlanningMethod, PlanningSession
+from .base import AttackContext, AttackResult, Removal
 
 
-class RandomPlanMethod(Method):
+class RandomPlanMethod(PlanningMethod):
     name = "random-plan"
     summary = "k random operators of the adversary's plan"
-    keys = PLANNING_KEYS
 
-    def attack(self, context: AttackContext) -> AttackResult:
-        session = PlanningSession(context)
-        try:
-            result = AttackResult()
-            base = session.plan()
-            result.base_cost = base.cost
-            if base.unsolvable:
-                result.attacked_unsolvable = True
-                result.notes.append("the adversary's planner proved the task unsolvable; nothing to remove")
-            elif not base.solved:
-                result.timed_out = context.budget.expired()
-                result.notes.append(f"the adversary's planner found no plan ({base.status})")
-            else:
-                operators = list(dict.fromkeys(base.plan))
-                chosen = context.rng.sample(operators, min(context.k, len(operators)))
-                if context.k > len(operators):
-                    result.notes.append(f"k={context.k} exceeds the {len(operators)} distinct plan operators")
-                result.removals = [Removal(i, context.task.operators[i].name, reason="random plan operator")
-                                   for i in chosen]
-            result.extra.update(session.report())
-            return result
-        finally:
-            session.close()
+    def attack_with(self, context: AttackContext, session: PlanningSession) -> AttackResult:
+        result = AttackResult()
+        base = session.plan()
+        result.base_cost = base.cost
+        if base.unsolvable:
+            result.attacked_unsolvable = True
+            result.notes.append("the adversary's planner proved the task unsolvable; nothing to remove")
+        elif not base.solved:
+            result.timed_out = context.budget.expired()
+            result.notes.append(f"the adversary's planner found no plan ({base.status})")
+        else:
+            operators = list(dict.fromkeys(base.plan))
+            chosen = context.rng.sample(operators, min(context.k, len(operators)))
+            if context.k > len(operators):
+                result.notes.append(f"k={context.k} exceeds the {len(operators)} distinct plan operators")
+            result.removals = [Removal(i, context.task.operators[i].name, reason="random plan operator")
+                               for i in chosen]
+        return result
