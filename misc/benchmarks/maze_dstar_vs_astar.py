@@ -3,8 +3,9 @@
 
 For each random maze the agent walks its plan; at every step the cell in front of it is walled
 (while the goal stays reachable, up to --walls times). After each wall we measure D* Lite's
-incremental repair and an A* search from the agent's cell on the changed map, and report the
-totals and the ratios (A* / D* Lite, >1 means D* Lite wins).
+incremental repair (on a clone, so it can be repeated; the clone's own time is subtracted) and an A* search from the agent's cell on
+the changed map, each timed as the minimum of --repeat runs, and report the totals and the ratios
+(A* / D* Lite, >1 means D* Lite wins).
 
     .venv/bin/python misc/benchmarks/maze_dstar_vs_astar.py --size 31 --mazes 200
 """
@@ -23,6 +24,13 @@ from maze_attack.grid import Grid, random_maze  # noqa: E402
 from maze_attack.search import astar  # noqa: E402
 
 
+def timed(action) -> float:
+    """Seconds one call takes (the minimum over repeats filters out preemption by other jobs)."""
+    start = time.perf_counter()
+    action()
+    return time.perf_counter() - start
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--size", type=int, default=31)
@@ -31,6 +39,7 @@ def main() -> None:
     p.add_argument("--walls", type=int, default=5, help="walls per maze")
     p.add_argument("--heuristic", default="euclidean")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--repeat", type=int, default=3, help="time each repair/search this often, keep the minimum")
     a = p.parse_args()
     d_exp = a_exp = repairs = 0
     d_time = a_time = 0.0
@@ -45,14 +54,16 @@ def main() -> None:
                 probe.block(cell)
                 if probe.cost_to_go() != float("inf"):
                     before = agent.expansions
-                    t0 = time.perf_counter()
+                    clone_s = min(timed(agent.clone) for _ in range(a.repeat))
+                    d_time += max(0.0, min(timed(lambda: agent.clone().block(cell))
+                                           for _ in range(a.repeat)) - clone_s)
                     agent.block(cell)
-                    d_time += time.perf_counter() - t0
                     d_exp += agent.expansions - before
-                    t0 = time.perf_counter()
-                    cost, expanded = astar(Grid(grid.width, grid.height, agent.walls), agent.start, agent.goal,
-                                           a.heuristic)
-                    a_time += time.perf_counter() - t0
+                    changed = Grid(grid.width, grid.height, agent.walls)
+                    changed.neighbours()
+                    a_time += min(timed(lambda: astar(changed, agent.start, agent.goal, a.heuristic))
+                                  for _ in range(a.repeat))
+                    cost, expanded = astar(changed, agent.start, agent.goal, a.heuristic)
                     a_exp += expanded
                     assert cost == agent.cost_to_go(), (cost, agent.cost_to_go())
                     repairs += 1

@@ -24,6 +24,8 @@ class DStarLite:
         self.width, self.goal, self.start = grid.width, grid.goal, grid.start
         self.heuristic = heuristic
         self.h = cell_heuristic(heuristic, grid.width)
+        # h(start, s) memoized per agent cell; shared by clones (it depends on geometry only).
+        self.h_from: dict[int, dict[int, float]] = {}
         self.nbrs = grid.neighbours()
         self.walls = bytearray(grid.walls)
         n = len(self.walls)
@@ -44,9 +46,16 @@ class DStarLite:
         self.queued[s] = key
         heapq.heappush(self.heap, (key[0], key[1], s))
 
+    def _h_start(self, s: int) -> float:
+        row = self.h_from.setdefault(self.start, {})
+        value = row.get(s)
+        if value is None:
+            value = row[s] = self.h(self.start, s)
+        return value
+
     def _key(self, s: int) -> tuple[float, float]:
         m = min(self.g[s], self.rhs[s])
-        return (m + self.h(self.start, s) + self.km, m)
+        return (m + self._h_start(s) + self.km, m)
 
     def _update_vertex(self, u: int) -> None:
         if self.g[u] != self.rhs[u]:
@@ -72,6 +81,7 @@ class DStarLite:
         g, rhs, heap, queued, walls, nbrs = self.g, self.rhs, self.heap, self.queued, self.walls, self.nbrs
         goal, start, km, h = self.goal, self.start, self.km, self.h
         push, pop = heapq.heappush, heapq.heappop
+        h_row = self.h_from.setdefault(start, {})
         expansions = 0
         while heap:
             k1, k2, u = heap[0]
@@ -85,7 +95,10 @@ class DStarLite:
             del queued[u]
             gu, ru = g[u], rhs[u]
             m = gu if gu < ru else ru
-            k_new = (m + h(start, u) + km, m)
+            hu = h_row.get(u)
+            if hu is None:
+                hu = h_row[u] = h(start, u)
+            k_new = (m + hu + km, m)
             if (k1, k2) < k_new:
                 queued[u] = k_new
                 push(heap, (k_new[0], k_new[1], u))
@@ -98,7 +111,11 @@ class DStarLite:
                         if s != goal and not walls[s] and cand < rhs[s]:
                             rhs[s] = cand
                             if g[s] != cand:  # UpdateVertex(s), inlined
-                                key = ((g[s] if g[s] < cand else cand) + h(start, s) + km, g[s] if g[s] < cand else cand)
+                                hs = h_row.get(s)
+                                if hs is None:
+                                    hs = h_row[s] = h(start, s)
+                                m = g[s] if g[s] < cand else cand
+                                key = (m + hs + km, m)
                                 if queued.get(s) != key:
                                     queued[s] = key
                                     push(heap, (key[0], key[1], s))
