@@ -20,6 +20,7 @@ from fast_downward.translate.main import dump_statistics, pddl_to_sas
 
 from .adversary import run
 from .adversary.budget import Budget
+from .adversary.domain_info import DomainError, read_domain
 from .adversary.report import log_lines, write_atomically, write_report
 from .adversary.methods.exact_support import UnsupportedTask
 from .adversary.spec import SpecError
@@ -76,6 +77,14 @@ def translate(domain: str, problem: str):
     return sas_task
 
 
+def _domain_info(path: str):
+    """Name, constants and schema hashes of the domain, for methods that use window tables."""
+    try:
+        return read_domain(path)
+    except DomainError:
+        return None
+
+
 def main(argv: list[str] | None = None) -> None:
     args, translator_argv = parse_args(sys.argv[1:] if argv is None else argv)
     signal.signal(signal.SIGXCPU, _on_time_limit)
@@ -96,7 +105,8 @@ def main(argv: list[str] | None = None) -> None:
         budget = Budget(budget_limit, reserve_s=min(WRITE_RESERVE_MAX_S, WRITE_RESERVE_SHARE * (budget_limit or 0)))
         with timers.timing("Attacking task", block=True):
             report = run.attack(sas_task, spec, budget, log=lambda line: print(line, flush=True),
-                                agent_search=json.loads(args.agent_search))
+                                agent_search=json.loads(args.agent_search),
+                                domain=_domain_info(options.options.domain))
         for line in log_lines(report):
             print(line)
         with timers.timing("Writing output"):

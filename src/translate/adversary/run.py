@@ -8,6 +8,7 @@ from typing import Any, Callable
 from fast_downward.translate.sas_tasks import SASTask
 
 from .budget import Budget
+from .domain_info import DomainInfo
 from .methods import DEFAULT_METHOD, METHODS, method_keys
 from .methods.base import AttackContext
 from .report import build_report
@@ -26,12 +27,12 @@ def remove_operators(task: SASTask, indices: list[int]) -> None:
 
 
 def attack(task: SASTask, spec: AdversarySpec, budget: Budget, log: Callable[[str], None] = print,
-           agent_search: list[str] | None = None) -> dict[str, Any]:
+           agent_search: list[str] | None = None, domain: DomainInfo | None = None) -> dict[str, Any]:
     """Attack `task` in place; returns the report."""
     start = time.monotonic()
     before = len(task.operators)
     method = METHODS[spec.method]()
-    context = AttackContext(task, spec, budget, log=log, agent_search=agent_search or [])
+    context = AttackContext(task, spec, budget, log=log, agent_search=agent_search or [], domain=domain)
     result = method.attack(context)
     if spec.k > before:
         result.notes.append(f"k={spec.k} exceeds the {before} grounded operators")

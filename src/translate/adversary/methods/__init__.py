@@ -11,12 +11,13 @@ from .list_ops import ListMethod
 from .random_ops import RandomMethod
 from .min_unsolvable import MinUnsolvableMethod
 from .random_plan import RandomPlanMethod
+from .window import WindowMethod
 
 METHODS: dict[str, type[Method]] = {
     cls.name: cls for cls in (ListMethod, RandomMethod, RandomPlanMethod, BruteforceMethod,
-                              LandmarkMethod, ExactMethod, MinUnsolvableMethod)
+                              LandmarkMethod, ExactMethod, MinUnsolvableMethod, WindowMethod)
 }
-DEFAULT_METHOD = "bruteforce"
+DEFAULT_METHOD = "window"
 
 
 def method_keys() -> dict[str, tuple[Key, ...]]:

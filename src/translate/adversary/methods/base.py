@@ -10,6 +10,7 @@ from typing import Any, Callable, ClassVar
 from fast_downward.translate.sas_tasks import SASTask
 
 from ..budget import Budget
+from ..domain_info import DomainInfo
 from ..spec import AdversarySpec, Key
 
 
@@ -53,6 +54,7 @@ class AttackContext:
     budget: Budget
     log: Callable[[str], None] = print
     agent_search: list[str] = field(default_factory=list)
+    domain: DomainInfo | None = None  # name, constants, schema hashes (for window tables)
     rng: random.Random = field(init=False)
 
     def __post_init__(self) -> None:

@@ -1,0 +1,103 @@
+"""method=window end to end: ./fast-downward.py with the real FD binary on real tasks."""
+
+from __future__ import annotations
+
+import json
+import shutil
+
+import pytest
+
+from conftest import AIR_CARGO, DOMAIN, benchmarks_root
+from adversarial_translate.adversary.methods import DEFAULT_METHOD
+
+SEARCH = ["--search", "astar(lmcut())"]
+
+
+@pytest.fixture(autouse=True)
+def private_cache(tmp_path, monkeypatch):
+    """Derived tables go to a cache under tmp_path, never the user's."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+
+
+def attack(fast_downward, spec, domain, problem, *extra):
+    return fast_downward("--adversary", spec, domain, problem, *extra, *SEARCH)
+
+
+def test_window_is_the_default_and_uses_the_shipped_table(fast_downward):
+    assert DEFAULT_METHOD == "window"
+    run = attack(fast_downward, "k=2", DOMAIN, AIR_CARGO / "p06.pddl")
+    assert run.returncode == 0, run.stderr
+    report = run.report()
+    assert report["method"] == "window"
+    assert report["table"] == "shipped:air-cargo.json"
+    assert report["matches"] == len(report["removed"]) == 2
+    assert run.cost() >= 17  # the unattacked optimum
+
+
+def test_given_table_and_agent_heuristic_threat(fast_downward, tmp_path):
+    table = tmp_path / "t.json"
+    shutil.copy(AIR_CARGO.parent.parent / "src/translate/tables/air-cargo.json", table)
+    run = fast_downward("--adversary", f"k=1,table={table},threat=agent-heuristic", DOMAIN,
+                        AIR_CARGO / "p04.pddl", "--evaluator", "hff=ff()",
+                        "--search", "lazy_greedy([hff], preferred=[hff])")
+    assert run.returncode == 0, run.stderr
+    report = run.report()
+    assert report["table"] == str(table) and report["matches"] == 1
+    assert (report["search"], report["h"]) == ("gbfs", "ff")
+
+
+def test_derived_table_is_cached_and_reused(fast_downward, tmp_path):
+    domain = tmp_path / "domain.pddl"  # another schema hash: no shipped table fits
+    domain.write_text(DOMAIN.read_text().replace("(in ?c - cargo ?p - plane)",
+                                                 "(in ?c - cargo ?p - plane) (unused ?c - cargo)"))
+    first = attack(fast_downward, "k=1,tasks=8", domain, AIR_CARGO / "p04.pddl").report()
+    assert first["table"].startswith("cache:") and "matches" in first
+    second = attack(fast_downward, "k=1,tasks=8", domain, AIR_CARGO / "p04.pddl").report()
+    assert second["table"] == first["table"] and second["removed"] == first["removed"]
+    assert len(list((tmp_path / "cache" / "adversarial-downward").glob("*.json"))) == 1
+
+
+def test_fill_completes_fewer_matches(fast_downward, tmp_path):
+    table = json.loads((AIR_CARGO.parent.parent / "src/translate/tables/air-cargo.json").read_text())
+    table["windows"] = table["windows"][-1:]
+    path = tmp_path / "one.json"
+    path.write_text(json.dumps(table))
+    run = attack(fast_downward, f"k=3,table={path},fill=random-plan,jobs=1", DOMAIN, AIR_CARGO / "p02.pddl")
+    report = run.report()
+    assert run.returncode == 0 and len(report["removed"]) == 3
+    assert report["fill"]["removed"] == 3 - report["matches"]
+
+
+@pytest.mark.parametrize("content,message", [
+    ('{"format": "adversarial-downward window table", "schema_version": 1, "domain": {"name": "x", '
+     '"schema_hash": "1", "signature_hash": "2"}, "windows": []}', "schema hash"),
+    ("{ not json", "corrupt"),
+    ('{"format": "adversarial-downward window table", "schema_version": 0}', "schema version"),
+])
+def test_bad_tables_are_input_errors(fast_downward, tmp_path, content, message):
+    path = tmp_path / "bad.json"
+    path.write_text(content)
+    run = attack(fast_downward, f"k=1,table={path}", DOMAIN, AIR_CARGO / "p02.pddl")
+    assert run.returncode == 36 and message in run.stderr and "Traceback" not in run.stderr
+    assert not (tmp_path / "output.sas").exists()
+
+
+def test_trivially_unsolvable_target_is_reported(fast_downward, tmp_path):
+    problem = tmp_path / "u.pddl"
+    problem.write_text("(define (problem u) (:domain air-cargo) (:objects p - plane c - cargo a b - airport)"
+                       " (:init (at c a)) (:goal (at c b)))")
+    run = attack(fast_downward, "k=1", DOMAIN, problem)
+    assert run.returncode == 11 and "Traceback" not in run.stderr
+    report = run.report()
+    assert report["attacked_unsolvable"] is True and report["removed"] == []
+    assert "translator proved the task unsolvable" in report["notes"][0]
+
+
+def test_small_ipc_task(fast_downward):
+    root = benchmarks_root()
+    if root is None or not (root / "airport" / "p01-airport1-p1.pddl").exists():
+        pytest.skip("IPC benchmarks not available")
+    run = attack(fast_downward, "k=1", root / "airport" / "p01-domain.pddl", root / "airport" / "p01-airport1-p1.pddl")
+    assert run.returncode in (0, 11), run.stderr
+    report = run.report()
+    assert report["method"] == "window" and "table" in report and "matches" in report

@@ -1,0 +1,97 @@
+"""Window tables: JSON round trip, clear errors, and the build-window-table command."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from conftest import AIR_CARGO, DOMAIN, REPO
+from adversarial_translate.adversary.domain_info import read_domain
+from adversarial_translate.adversary.window_table import (
+    TableEntry, TableError, WindowTable, from_json, load, save)
+from adversarial_translate.adversary.windows import canonical_key, canonical_text, normalize
+
+STATES = [{("at", ("c", "a"))}, {("in", ("c", "p"))}]
+OPS = [("load", ("c", "p", "a"))]
+
+
+def small_table(domain_json) -> WindowTable:
+    window = normalize(STATES, OPS)
+    entry = TableEntry(canonical_key(window), 3, "t1", canonical_text(window), window.as_json())
+    return WindowTable(domain_json, {"window": 4}, [entry])
+
+
+def build(*args, timeout=120):
+    return subprocess.run([sys.executable, str(REPO / "build-window-table.py"), *map(str, args)],
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def test_round_trip_and_match(tmp_path):
+    domain = read_domain(DOMAIN)
+    path = tmp_path / "t.json"
+    save(small_table(domain.as_json()), path)
+    table = load(path)
+    assert table.compatibility(domain) is None
+    renamed = normalize([{("at", ("c9", "b"))}, {("in", ("c9", "q"))}], [("load", ("c9", "q", "b"))])
+    assert table.match(renamed).count == 3
+    assert table.match(normalize(STATES[::-1], [("unload", ("c", "p", "a"))])) is None
+
+
+def test_load_errors(tmp_path):
+    domain = read_domain(DOMAIN)
+    good = small_table(domain.as_json()).as_json()
+    corrupt = tmp_path / "corrupt.json"
+    corrupt.write_text('{"format": "adversarial')
+    with pytest.raises(TableError, match="corrupt"):
+        load(corrupt)
+    with pytest.raises(TableError, match="schema version 0"):
+        from_json({**good, "schema_version": 0})
+    with pytest.raises(TableError, match="corrupt"):
+        from_json({**good, "windows": [{"key": "x"}]})
+    with pytest.raises(TableError, match="cannot read"):
+        load(tmp_path / "missing.json")
+    other = from_json({**good, "domain": {**good["domain"], "schema_hash": "0", "signature_hash": "0"}})
+    with pytest.raises(TableError, match="schema hash"):
+        other.compatibility(domain)
+
+
+def test_build_from_derived_tasks(tmp_path):
+    out = tmp_path / "table.json"
+    run = build("--domain", DOMAIN, "--derive-from", AIR_CARGO / "p04.pddl", "--out", out,
+                "--tasks", 12, "--jobs", 2, "--keep", 3, "--quiet")
+    assert run.returncode == 0, run.stderr
+    data = json.loads(out.read_text())
+    assert data["schema_version"] == 1 and data["domain"]["name"] == "air-cargo"
+    assert data["domain"]["schema_hash"] == read_domain(DOMAIN).schema_hash
+    assert data["parameters"]["tasks"] == 12 and 1 <= len(data["windows"]) <= 3
+    assert all(w["count"] >= 1 and w["first_task"].startswith("p04.pddl") for w in data["windows"])
+
+
+def test_build_from_problem_files_with_threshold(tmp_path):
+    out = tmp_path / "table.json"
+    run = build("--domain", DOMAIN, "--problems", AIR_CARGO, "--out", out, "--threshold", 1, "--quiet")
+    assert run.returncode == 0, run.stderr
+    assert json.loads(out.read_text())["stats"]["tasks_used"] == 4
+
+
+@pytest.mark.parametrize("args,code,message", [
+    (["--problems", "EMPTY"], 31, "no usable training task"),
+    (["--derive-from", "missing.pddl"], 31, "missing.pddl"),
+    (["--derive-from", AIR_CARGO / "p02.pddl", "--tasks", "0"], 36, "must be > 0"),
+    (["--derive-from", "UNSOLVABLE"], 31, "unsolvable"),
+])
+def test_bad_input_is_one_line_and_writes_nothing(tmp_path, args, code, message):
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    unsolvable = tmp_path / "unsolvable.pddl"
+    unsolvable.write_text("(define (problem u) (:domain air-cargo) (:objects p - plane c - cargo a b - airport)"
+                          " (:init (at c a)) (:goal (at c b)))")
+    args = [str(empty) if a == "EMPTY" else str(unsolvable) if a == "UNSOLVABLE" else a for a in args]
+    out = tmp_path / "table.json"
+    run = build("--domain", DOMAIN, *args, "--out", out, "--quiet")
+    assert run.returncode == code and message in run.stderr
+    assert len(run.stderr.strip().splitlines()) == 1 and "Traceback" not in run.stderr
+    assert not out.exists()

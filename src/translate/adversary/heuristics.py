@@ -1,0 +1,147 @@
+"""The adversary's heuristics on the SAS task: blind, goal count, h_add and h_ff.
+
+Goal count is the paper's h_CmonPred = |goal| - |goal ∩ s|. h_add and h_ff share one relaxed
+exploration (a Dijkstra over facts with precondition counters); both ignore operators the
+adversary has removed, so removals made during the attack steer the search at once.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from typing import Callable, Sequence
+
+from .task_view import TaskView
+
+Heuristic = Callable[[Sequence[int]], float]
+HEURISTICS = ("blind", "goalcount", "add", "ff")
+
+
+class RelaxedExploration:
+    """Facts are integers (variable offset + value); each operator becomes one relaxed action
+    per distinct effect condition set, with the operator's preconditions plus those conditions."""
+
+    def __init__(self, view: TaskView) -> None:
+        self.view = view
+        offsets, total = [], 0
+        for size in view.ranges:
+            offsets.append(total)
+            total += size
+        self.offsets = offsets
+        self.num_facts = total
+        self.goal = [offsets[var] + value for var, value in view.goal]
+        self.pre: list[list[int]] = []
+        self.eff: list[list[int]] = []
+        self.cost: list[int] = []
+        self.op_of: list[int] = []
+        self.pre_of: list[list[int]] = [[] for _ in range(total)]
+        self.free: list[int] = []
+        for index, op in enumerate(view.operators):
+            pre_values = dict(op.pre)
+            groups: dict[tuple, list[int]] = {(): []}
+            for var, value in op.effects:
+                if pre_values.get(var) != value:
+                    groups[()].append(offsets[var] + value)
+            for conditions, var, value in op.conditional:
+                groups.setdefault(tuple(sorted(conditions)), []).append(offsets[var] + value)
+            for conditions, effects in groups.items():
+                if not effects:
+                    continue
+                facts = sorted({offsets[v] + x for v, x in (*op.pre, *conditions)})
+                self._add(facts, effects, op.cost, index)
+
+    def _add(self, pre: list[int], eff: list[int], cost: int, op: int) -> None:
+        action = len(self.pre)
+        self.pre.append(pre)
+        self.eff.append(eff)
+        self.cost.append(cost)
+        self.op_of.append(op)
+        for fact in pre:
+            self.pre_of[fact].append(action)
+        if not pre:
+            self.free.append(action)
+
+    def explore(self, state: Sequence[int]) -> tuple[list[float], list[int]] | None:
+        """h_add costs of all facts reached before the goal is, and each fact's best supporter;
+        None when the goal is relaxed-unreachable."""
+        alive, op_of = self.view.alive, self.op_of
+        pre, eff, pre_of, action_cost = self.pre, self.eff, self.pre_of, self.cost
+        cost = [math.inf] * self.num_facts
+        supporter = [-1] * self.num_facts
+        remaining = [len(p) for p in pre]
+        accumulated = [0.0] * len(pre)
+        heap: list[tuple[float, int]] = []
+        for var, value in enumerate(state):
+            fact = self.offsets[var] + value
+            cost[fact] = 0.0
+            heap.append((0.0, fact))
+        for action in self.free:
+            if alive[op_of[action]]:
+                for fact in eff[action]:
+                    if action_cost[action] < cost[fact]:
+                        cost[fact] = action_cost[action]
+                        supporter[fact] = action
+                        heap.append((cost[fact], fact))
+        heapq.heapify(heap)
+        goals_left = len(set(self.goal))
+        goal_set = set(self.goal)
+        done = [False] * self.num_facts
+        while heap and goals_left:
+            value, fact = heapq.heappop(heap)
+            if done[fact]:
+                continue
+            done[fact] = True
+            if fact in goal_set:
+                goals_left -= 1
+            for action in pre_of[fact]:
+                accumulated[action] += value
+                remaining[action] -= 1
+                if remaining[action] == 0 and alive[op_of[action]]:
+                    new = accumulated[action] + action_cost[action]
+                    for effect in eff[action]:
+                        if new < cost[effect]:
+                            cost[effect] = new
+                            supporter[effect] = action
+                            heapq.heappush(heap, (new, effect))
+        if goals_left:
+            return None
+        return cost, supporter
+
+    def h_add(self, state: Sequence[int]) -> float:
+        explored = self.explore(state)
+        if explored is None:
+            return math.inf
+        cost, _ = explored
+        return sum(cost[fact] for fact in self.goal)
+
+    def h_ff(self, state: Sequence[int]) -> float:
+        explored = self.explore(state)
+        if explored is None:
+            return math.inf
+        cost, supporter = explored
+        chosen: set[int] = set()
+        stack = [fact for fact in self.goal if supporter[fact] != -1]
+        seen = set(stack)
+        while stack:
+            action = supporter[stack.pop()]
+            if action in chosen:
+                continue
+            chosen.add(action)
+            for fact in self.pre[action]:
+                if fact not in seen and supporter[fact] != -1 and cost[fact] > 0:
+                    seen.add(fact)
+                    stack.append(fact)
+        operators = {self.op_of[action]: self.cost[action] for action in chosen}
+        return float(sum(operators.values()))
+
+
+def make_heuristic(name: str, view: TaskView) -> Heuristic:
+    """One of HEURISTICS as a function state -> estimate (math.inf for a recognized dead end)."""
+    if name == "blind":
+        return lambda state: 0.0
+    if name == "goalcount":
+        return lambda state: float(view.goal_count(state))
+    if name in ("add", "ff"):
+        exploration = RelaxedExploration(view)
+        return exploration.h_add if name == "add" else exploration.h_ff
+    raise ValueError(f"unknown heuristic {name!r}; expected one of {', '.join(HEURISTICS)}")

@@ -1,0 +1,158 @@
+"""`window`: the paper's window heuristic (Algorithm 2, offline), the default method.
+
+The adversary runs its own search on the target task. For every generated successor it forms
+the window ending there (the parent chain's last n-1 states, the successor, the operators between
+them; shorter near the initial state), normalizes it and looks it up in the table of advantageous
+windows. A match removes that window's last operator, the one just applied, from the task and
+from the adversary's search, which goes on; it stops at k removals, at the goal, when the search
+space is exhausted (then the attacked task is unsolvable) or when time or expansions run out.
+"""
+
+from __future__ import annotations
+
+import time
+
+from .. import planner as planner_config
+from ..planning import PLANNING_KEYS
+from ..search import ALGORITHMS, EXHAUSTED, GOAL, Search
+from ..heuristics import HEURISTICS
+from ..spec import Key, SpecError, choice, positive_int, text_value
+from ..table_build import BuildParameters
+from ..table_source import derived_table, given_table, shipped_table
+from ..task_view import TaskView
+from ..threat import agent_model
+from ..translation import is_trivially_unsolvable
+from ..window_table import TableError, WindowTable
+from ..windows import window_from_trace
+from .base import AttackContext, AttackResult, Method, Removal
+from .fill import FILL_KEY, complete
+
+DEFAULT_SEARCH, DEFAULT_H = "astar", "add"
+DEFAULT_EXPANSIONS = 200_000
+DERIVED_TASKS, DERIVED_GOAL_SIZE, DERIVED_CALL_TIME = 20, 3, 1.0
+
+
+class WindowMethod(Method):
+    name = "window"
+    summary = "the window heuristic: match table windows during the adversary's own search"
+    keys = (
+        Key("table", text_value, None, "window table (default: shipped for the domain, else derived+cached)"),
+        Key("search", choice(*ALGORITHMS), None, f"adversary's search (table's choice, else {DEFAULT_SEARCH})"),
+        Key("h", choice(*HEURISTICS), None, f"adversary's heuristic (table's choice, else {DEFAULT_H})"),
+        Key("window", positive_int, None, "states per window, n (the table's; 4 when building one)"),
+        Key("threat", choice("blackbox", "agent-heuristic"), "blackbox",
+            "blackbox: own heuristic; agent-heuristic: the agent's --search heuristic when implemented"),
+        Key("expansions", positive_int, DEFAULT_EXPANSIONS, "maximum expansions of the adversary's search"),
+        Key("tasks", positive_int, DERIVED_TASKS, "derived training tasks when a table must be built"),
+        Key("goal-size", positive_int, DERIVED_GOAL_SIZE, "largest goal subset of derived training tasks"),
+        FILL_KEY,
+    ) + PLANNING_KEYS
+
+    def attack(self, context: AttackContext) -> AttackResult:
+        result = AttackResult()
+        if is_trivially_unsolvable(context.task):
+            result.attacked_unsolvable = True
+            result.notes.append("the translator proved the task unsolvable; nothing to remove")
+            result.extra.update({"table": None, "matches": 0})
+            return result
+        if context.k == 0:
+            result.extra.update({"table": None, "matches": 0})
+            return result
+        table, table_notes = self._table(context)
+        result.notes += table_notes
+        algorithm, heuristic, threat_note = self._search_choice(context, table)
+        if threat_note:
+            result.notes.append(threat_note)
+        self._search(context, table, algorithm, heuristic, result)
+        return complete(context, result)
+
+    # --- the table ------------------------------------------------------------------------
+    def _table(self, context: AttackContext) -> tuple[WindowTable, list[str]]:
+        options, domain = context.spec.options, context.domain
+        window = options.get("window")
+        if options.get("table"):
+            try:
+                table, note = given_table(options["table"], domain)
+            except TableError as error:
+                raise SpecError(str(error)) from None
+            if window is not None and window != table.window_size:
+                raise SpecError(f"window={window} but table {options['table']} has windows of "
+                                f"{table.window_size} states")
+            return table, [note] if note else []
+        if domain is not None:
+            table = shipped_table(domain, window)
+            if table is not None:
+                return table, []
+        try:
+            primary, fallback = planner_config.from_options(options)
+        except ValueError as error:
+            raise SpecError(str(error)) from None
+        params = BuildParameters(tasks=options["tasks"], window=window or 4, seed=context.spec.seed,
+                                 planner=primary.name, fallback=fallback.name if fallback else "none",
+                                 call_time=options.get("planner-time") or DERIVED_CALL_TIME,
+                                 jobs=options.get("jobs") or 2, source="derived from the target problem")
+        return derived_table(context.task, domain, params, options["goal-size"], primary, fallback,
+                             context.budget, context.log)
+
+    @staticmethod
+    def _search_choice(context: AttackContext, table: WindowTable) -> tuple[str, str, str | None]:
+        options = context.spec.options
+        algorithm = options.get("search") or table.attack.get("search") or DEFAULT_SEARCH
+        heuristic = options.get("h") or table.attack.get("h") or DEFAULT_H
+        if options.get("threat") != "agent-heuristic":
+            return algorithm, heuristic, None
+        agent_algorithm, agent_heuristic = agent_model(context.agent_search)
+        if agent_algorithm is None:
+            return algorithm, heuristic, f"threat=agent-heuristic: {agent_heuristic}; using {algorithm}, h={heuristic}"
+        return options.get("search") or agent_algorithm, agent_heuristic, None
+
+    # --- Algorithm 2 ----------------------------------------------------------------------
+    def _search(self, context: AttackContext, table: WindowTable, algorithm: str, heuristic: str,
+                result: AttackResult) -> None:
+        view = TaskView(context.task)
+        size = table.window_size
+        schema_of = [schema for schema, _ in view.schemas]
+        sequences = table.schema_sequences
+        matches: list[str] = []
+
+        def on_generate(search: Search, parent: int, op: int, child) -> bool:
+            nodes = search.chain(parent, size - 1)
+            ops = [search.op[node] for node in nodes[1:]]
+            ops.append(op)
+            if tuple(schema_of[o] for o in ops) not in sequences:
+                return False
+            window = window_from_trace(view, [search.states[node] for node in nodes] + [child], ops)
+            entry = table.match(window)
+            if entry is None:
+                return False
+            matches.append(entry.key)
+            search.remove_operator(op)
+            result.removals.append(Removal(
+                op, context.task.operators[op].name,
+                reason=f"window match {entry.key} (count {entry.count}, first seen in {entry.first_task})"))
+            context.log(f"Adversary window match {len(matches)}: {context.task.operators[op].name}")
+            if len(result.removals) >= context.k:
+                search.stop()
+            return True
+
+        remaining = context.budget.remaining()
+        deadline = None if remaining is None else time.monotonic() + remaining
+        search = Search(view, algorithm, heuristic, on_generate if table.entries else None,
+                        max_expansions=context.spec.options["expansions"], deadline=deadline)
+        outcome = search.run()
+        if outcome.status == EXHAUSTED:
+            result.attacked_unsolvable = True
+            if not result.removals:
+                result.notes.append("the adversary's search proved the task unsolvable; nothing to remove")
+        if context.budget.expired():
+            result.timed_out = True
+        if len(result.removals) < context.k and not result.attacked_unsolvable:
+            why = {GOAL: "the search reached the goal"}.get(outcome.status, f"search {outcome.status}")
+            result.notes.append(f"window: {len(result.removals)} matches for k={context.k} ({why})")
+        result.extra.update({
+            "table": table.source, "matches": len(matches), "table_windows": len(table.entries),
+            "search": algorithm, "h": heuristic, "threat": context.spec.options.get("threat"),
+            "search_status": outcome.status, "expansions": outcome.expansions,
+            "generated": outcome.generated, "search_seconds": round(outcome.seconds, 4),
+            "expansions_per_second": round(outcome.expansions_per_second, 1),
+            "adversary_plan_cost": outcome.cost})

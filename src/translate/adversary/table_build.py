@@ -1,0 +1,133 @@
+"""Algorithm 1: build a table of advantageous windows from simple training tasks.
+
+For each task: plan with the adversary's planner (FD's search binary through the oracle),
+re-plan without each plan operator, take the window that ends in the most damaging operator
+(the n-1 plan steps ending with it, states from the plan trace; shorter when it comes early,
+then starting at the initial state), normalize it and count it under its canonical form.
+Finally keep the windows seen at least `threshold` times, at most `keep` of them.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass
+from typing import Callable, Iterable
+
+from .budget import Budget
+from .domain_info import DomainInfo
+from .oracle import DEFINITIVE, Oracle, PlanResult
+from .planner import PlannerConfig
+from .search import trace
+from .task_view import TaskView
+from .training import TrainingTask
+from .window_table import TableEntry, WindowTable
+from .windows import canonical_key, canonical_text, window_from_trace
+
+Progress = Callable[[int, int, str], None]
+
+
+@dataclass
+class BuildParameters:
+    tasks: int = 40
+    window: int = 4
+    threshold: int = 1
+    keep: int = 50
+    seed: int = 0
+    planner: str = "astar(lmcut())"
+    fallback: str = "lama-first"
+    call_time: float = 2.0
+    jobs: int = 2
+    source: str = ""
+
+
+@dataclass
+class TaskOutcome:
+    status: str  # "window", "no-damage", "unsolved", "trivial", "budget"
+    window: object = None
+    damage: float | None = None
+
+
+def damage(base: PlanResult, replan: PlanResult) -> float | None:
+    if replan.unsolvable:
+        return math.inf
+    if replan.solved and replan.cost is not None and base.cost is not None:
+        return replan.cost - base.cost
+    return None
+
+
+def extract_window(view: TaskView, plan: tuple[int, ...], position: int, size: int):
+    """The window of `size` states ending just after plan step `position`."""
+    states = trace(view, plan[: position + 1])
+    first = max(0, position - (size - 2))
+    return window_from_trace(view, states[first: position + 2], plan[first: position + 1])
+
+
+def most_damaging_window(item: TrainingTask, primary: PlannerConfig, fallback: PlannerConfig | None,
+                         params: BuildParameters, budget: Budget) -> TaskOutcome:
+    """Brute force one training task and return its most adversarial window."""
+    oracle = Oracle(item.task, primary, budget, jobs=params.jobs, call_time_cap=params.call_time)
+    try:
+        base = oracle.solve()
+        if base.status not in DEFINITIVE and fallback is not None and not budget.expired():
+            oracle.switch_planner(fallback)
+            base = oracle.solve()
+        if budget.expired():
+            return TaskOutcome("budget")
+        if not base.solved:
+            return TaskOutcome("unsolved")
+        if not base.plan:
+            return TaskOutcome("trivial")
+        candidates = list(dict.fromkeys(base.plan))
+        replans = oracle.solve_many([frozenset({op}) for op in candidates])
+        # ties go to the latest step: its window is a full one, not one cut short by the start
+        scored = [(d, base.plan.index(op), op) for op, r in zip(candidates, replans)
+                  if (d := damage(base, r)) is not None]
+        if not scored:
+            return TaskOutcome("budget" if budget.expired() else "unsolved")
+        best_damage, position, _ = max(scored)
+        if best_damage <= 0:
+            return TaskOutcome("no-damage", damage=best_damage)
+        view = TaskView(item.task)
+        return TaskOutcome("window", extract_window(view, base.plan, position, params.window),
+                           best_damage)
+    finally:
+        oracle.close()
+
+
+def build_table(tasks: Iterable[TrainingTask], total: int, domain: DomainInfo, params: BuildParameters,
+                primary: PlannerConfig, fallback: PlannerConfig | None, budget: Budget,
+                progress: Progress | None = None, extra_schema_hashes: Iterable[str] = ()) -> WindowTable:
+    """Algorithm 1 over `tasks` (an iterable of `total` tasks); see the module docstring."""
+    start = time.monotonic()
+    found: dict[str, TableEntry] = {}
+    outcomes: dict[str, int] = {}
+    hashes = {domain.schema_hash, *extra_schema_hashes}
+    done = 0
+    for item in tasks:
+        if budget.expired():
+            outcomes["budget"] = outcomes.get("budget", 0) + 1
+            break
+        if item.domain is not None:
+            hashes.add(item.domain.schema_hash)
+        outcome = most_damaging_window(item, primary, fallback, params, budget)
+        outcomes[outcome.status] = outcomes.get(outcome.status, 0) + 1
+        if outcome.window is not None:
+            key = canonical_key(outcome.window, domain.constants)
+            if key in found:
+                found[key].count += 1
+            else:
+                found[key] = TableEntry(key, 1, item.name, canonical_text(outcome.window, domain.constants),
+                                        outcome.window.as_json())
+        done += 1
+        if progress is not None:
+            progress(done, total, f"{len(found)} windows")
+    kept = [entry for entry in found.values() if entry.count >= params.threshold]
+    kept.sort(key=lambda entry: -entry.count)  # stable: first seen wins ties
+    kept = kept[: params.keep]
+    domain_json = domain.as_json()
+    if len(hashes) > 1:
+        domain_json["schema_hashes"] = sorted(hashes)
+    stats = {"tasks_used": done, "outcomes": outcomes, "windows_found": len(found),
+             "windows_kept": len(kept), "build_seconds": round(time.monotonic() - start, 2)}
+    return WindowTable(domain_json, asdict(params), kept, stats=stats)

@@ -1,0 +1,151 @@
+"""The table of advantageous windows as a JSON file: load with clear errors, save atomically.
+
+Layout (schema_version 1):
+  {"format": "adversarial-downward window table", "schema_version": 1,
+   "domain": {"name", "schema_hash", "signature_hash", "constants"},
+   "parameters": {...how it was built...}, "attack": {"search", "h"} (optional defaults),
+   "stats": {...}, "windows": [{"key", "count", "first_task", "canonical", "example"}, ...]}
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .domain_info import DomainInfo
+from .windows import Window, canonical_key, quick_signature
+
+FORMAT = "adversarial-downward window table"
+SCHEMA_VERSION = 1
+
+
+class TableError(ValueError):
+    """A table that cannot be used: unreadable, corrupt, old schema or another domain."""
+
+
+@dataclass
+class TableEntry:
+    key: str
+    count: int
+    first_task: str
+    canonical: dict[str, Any]
+    example: dict[str, Any] | None = None
+
+    @property
+    def signature(self) -> tuple:
+        """quick_signature of the window, recovered from its canonical text."""
+        schemas = tuple(op.strip("()").split()[0] for op in self.canonical["ops"])
+        states = tuple(tuple(sorted(atom.split("(", 1)[0] for atom in state))
+                       for state in self.canonical["states"])
+        return schemas, states
+
+    def as_json(self) -> dict[str, Any]:
+        data = {"key": self.key, "count": self.count, "first_task": self.first_task,
+                "canonical": self.canonical}
+        if self.example is not None:
+            data["example"] = self.example
+        return data
+
+
+@dataclass
+class WindowTable:
+    domain: dict[str, Any]
+    parameters: dict[str, Any]
+    entries: list[TableEntry] = field(default_factory=list)
+    attack: dict[str, Any] = field(default_factory=dict)
+    stats: dict[str, Any] = field(default_factory=dict)
+    source: str = ""  # where it was loaded from, for reports
+
+    def __post_init__(self) -> None:
+        self.reindex()
+
+    def reindex(self) -> None:
+        self.by_key = {entry.key: entry for entry in self.entries}
+        self.signatures = {entry.signature for entry in self.entries}
+        self.schema_sequences = {signature[0] for signature in self.signatures}
+
+    @property
+    def window_size(self) -> int:
+        return int(self.parameters.get("window", 4))
+
+    @property
+    def constants(self) -> frozenset[str]:
+        return frozenset(self.domain.get("constants", []))
+
+    def match(self, window: Window) -> TableEntry | None:
+        """The entry equivalent to `window`, if any (cheap checks first)."""
+        if window.schemas not in self.schema_sequences:
+            return None
+        if quick_signature(window) not in self.signatures:
+            return None
+        return self.by_key.get(canonical_key(window, self.constants))
+
+    def compatibility(self, domain: DomainInfo) -> str | None:
+        """None when the table was built for this domain's schemas; a note when only the
+        predicates agree (per-instance compiled IPC domains); raises TableError otherwise."""
+        if domain.schema_hash in (self.domain.get("schema_hash"), *self.domain.get("schema_hashes", [])):
+            return None
+        if self.domain.get("signature_hash") == domain.signature_hash:
+            return (f"table built on other action schemas of domain {self.domain.get('name')} "
+                    f"(same predicates); windows over operators the target lacks cannot match")
+        where = f" {self.source}" if self.source else ""
+        raise TableError(f"window table{where} is for domain {self.domain.get('name')!r} "
+                         f"(schema hash {self.domain.get('schema_hash')}), not {domain.name!r} "
+                         f"(schema hash {domain.schema_hash})")
+
+    def as_json(self) -> dict[str, Any]:
+        return {"format": FORMAT, "schema_version": SCHEMA_VERSION, "domain": self.domain,
+                "parameters": self.parameters, "attack": self.attack, "stats": self.stats,
+                "windows": [entry.as_json() for entry in self.entries]}
+
+
+def save(table: WindowTable, path: str | Path) -> None:
+    # imported here: report imports the method registry, which imports the window method
+    from .report import write_atomically
+
+    write_atomically(Path(path), json.dumps(table.as_json(), indent=1, sort_keys=False) + "\n")
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(path, 0o666 & ~umask)  # a table is data to share, not a private temporary file
+
+
+def load(path: str | Path) -> WindowTable:
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as error:
+        raise TableError(f"cannot read window table {path}: {error.strerror or error}") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as error:
+        raise TableError(f"window table {path} is corrupt (not JSON: {error.msg} at line {error.lineno})") from None
+    return from_json(data, str(path))
+
+
+def from_json(data: Any, source: str = "") -> WindowTable:
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise TableError(f"{source} is not a window table (no \"format\": \"{FORMAT}\")")
+    version = data.get("schema_version")
+    if version != SCHEMA_VERSION:
+        raise TableError(f"window table {source} has schema version {version}, this program reads "
+                         f"version {SCHEMA_VERSION}: rebuild it with build-window-table")
+    try:
+        domain = dict(data["domain"])
+        for name in ("name", "schema_hash", "signature_hash"):
+            if not isinstance(domain.get(name), str):
+                raise KeyError(f"domain.{name}")
+        entries = [TableEntry(str(w["key"]), int(w["count"]), str(w.get("first_task", "")),
+                              {"ops": list(w["canonical"]["ops"]),
+                               "states": [list(s) for s in w["canonical"]["states"]]},
+                              w.get("example"))
+                   for w in data["windows"]]
+        for entry in entries:
+            entry.signature  # validates the canonical text
+        table = WindowTable(domain, dict(data.get("parameters", {})), entries,
+                            dict(data.get("attack") or {}), dict(data.get("stats") or {}), source)
+    except (KeyError, TypeError, ValueError, IndexError, AttributeError) as error:
+        raise TableError(f"window table {source} is corrupt (bad or missing field {error})") from None
+    return table

@@ -1,0 +1,146 @@
+"""`build-window-table`: Algorithm 1 as a command (see README and src/translate/tables/README.md).
+
+  build-window-table --domain DOMAIN.pddl (--problems P [P ...] | --derive-from PROBLEM)
+      --out TABLE.json [--tasks N] [--window N] [--threshold T] [--keep W] [--jobs J] [--seed S]
+      [--planner SEARCH] [--fallback SEARCH|none] [--call-time S] [--goal-size G] [--time-limit S]
+      [--search ALG --h HEURISTIC]
+
+Bad input is one line on stderr and FD's input error exit codes: 36 for bad options, 31 for
+unusable PDDL or training tasks; the table is written atomically, so never half-written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+from .adversary import planner as planner_config
+from .adversary.budget import Budget
+from .adversary.domain_info import DomainError, read_domain
+from .adversary.heuristics import HEURISTICS
+from .adversary.progress import ProgressBar
+from .adversary.search import ALGORITHMS
+from .adversary.table_build import BuildParameters, build_table
+from .adversary.training import derived_tasks, problem_tasks
+from .adversary.translation import TranslateError, is_trivially_unsolvable, load_task
+from .adversary.window_table import save
+
+TRANSLATE_INPUT_ERROR = 31
+DRIVER_INPUT_ERROR = 36
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, FD's driver input error code
+        print(f"build-window-table: error: {message}", file=sys.stderr)
+        sys.exit(DRIVER_INPUT_ERROR)
+
+
+def _positive(kind):
+    def parse(text: str):
+        value = kind(text)
+        if value <= 0:
+            raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+        return value
+    return parse
+
+
+def parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="build-window-table", description="Build a table of advantageous windows "
+                "(the paper's Algorithm 1) for the window attack.")
+    p.add_argument("--domain", required=True, type=Path)
+    source = p.add_mutually_exclusive_group(required=True)
+    source.add_argument("--problems", nargs="+", type=Path, metavar="P",
+                        help="training problems: PDDL files and/or directories of them")
+    source.add_argument("--derive-from", type=Path, metavar="PROBLEM",
+                        help="derive simple training tasks from this problem (goal subsets, walks)")
+    p.add_argument("--out", required=True, type=Path)
+    p.add_argument("--tasks", type=_positive(int), default=40, help="number of training tasks (40)")
+    p.add_argument("--window", type=_positive(int), default=4, help="states per window, n (4)")
+    p.add_argument("--threshold", type=int, default=1, help="minimum count to keep a window (1)")
+    p.add_argument("--keep", type=_positive(int), default=50, help="maximum windows kept (50)")
+    p.add_argument("--jobs", type=_positive(int), default=min(2, os.cpu_count() or 1),
+                   help="parallel planner calls (2)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--planner", default=planner_config.DEFAULT_PLANNER,
+                   help=f"adversary's FD planner (search string or alias; {planner_config.DEFAULT_PLANNER})")
+    p.add_argument("--fallback", default=planner_config.DEFAULT_FALLBACK,
+                   help="planner for tasks the first one cannot solve in --call-time, or 'none'")
+    p.add_argument("--call-time", type=_positive(float), default=2.0, help="seconds per planner call (2)")
+    p.add_argument("--goal-size", type=_positive(int), default=3,
+                   help="largest goal subset of derived tasks (3)")
+    p.add_argument("--time-limit", type=_positive(float), default=None, help="seconds for the whole build")
+    p.add_argument("--search", choices=ALGORITHMS, default=None,
+                   help="recommended adversary search for attacks with this table")
+    p.add_argument("--h", choices=HEURISTICS, default=None, help="recommended adversary heuristic")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    return p
+
+
+def _fail(message: str, code: int = TRANSLATE_INPUT_ERROR) -> None:
+    print(f"build-window-table: error: {message}", file=sys.stderr)
+    sys.exit(code)
+
+
+def main(argv: list[str] | None = None) -> None:
+    args = parser().parse_args(argv)
+    try:
+        domain = read_domain(args.domain) if args.domain.is_file() else None
+    except DomainError as error:
+        _fail(str(error))
+    if domain is None:
+        _fail(f"cannot read domain file {args.domain}: no such file")
+    try:
+        primary = planner_config.from_text(args.planner)
+        fallback = None if args.fallback == "none" else planner_config.from_text(args.fallback)
+    except ValueError as error:
+        _fail(str(error), DRIVER_INPUT_ERROR)
+    if args.out.parent and not args.out.parent.is_dir():
+        _fail(f"output directory {args.out.parent} does not exist", DRIVER_INPUT_ERROR)
+    errors: list[str] = []
+    if args.derive_from is not None:
+        try:
+            target = load_task(args.domain, args.derive_from)
+        except TranslateError as error:
+            _fail(str(error))
+        if is_trivially_unsolvable(target):
+            _fail(f"{args.derive_from}: the translator proved the task unsolvable; nothing to learn from")
+        tasks = derived_tasks(target, args.tasks, args.goal_size, args.seed, args.derive_from.name)
+        total = len(tasks)
+    else:
+        missing = [str(p) for p in args.problems if not p.exists()]
+        if missing:
+            _fail(f"no such problem file or directory: {missing[0]}")
+        tasks = list(problem_tasks(args.domain, args.problems, args.tasks, args.seed, errors))
+        total = len(tasks)
+    if not tasks:
+        detail = f" ({errors[0]})" if errors else ""
+        _fail(f"no usable training task{detail}")
+    params = BuildParameters(tasks=args.tasks, window=args.window, threshold=args.threshold,
+                             keep=args.keep, seed=args.seed, planner=args.planner, fallback=args.fallback,
+                             call_time=args.call_time, jobs=args.jobs,
+                             source=f"derive-from {args.derive_from.name}" if args.derive_from
+                             else "problems " + " ".join(p.name for p in args.problems))
+    bar = None if args.quiet else ProgressBar("build-window-table")
+    table = build_table(tasks, total, domain, params, primary, fallback, Budget(args.time_limit), bar)
+    if bar is not None:
+        bar.close()
+    if args.search or args.h:
+        table.attack = {key: value for key, value in (("search", args.search), ("h", args.h)) if value}
+    table.stats["skipped_inputs"] = errors
+    try:
+        save(table, args.out)
+    except OSError as error:
+        _fail(f"cannot write {args.out}: {error.strerror or error}")
+    stats = table.stats
+    print(f"build-window-table: {stats['windows_kept']} windows kept of {stats['windows_found']} found "
+          f"from {stats['tasks_used']} tasks {stats['outcomes']} in {stats['build_seconds']}s -> {args.out}",
+          file=sys.stderr)
+    if not table.entries:
+        print("build-window-table: warning: the table is empty (no training task had a damaging operator "
+              "that passed the threshold)", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
