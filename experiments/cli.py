@@ -1,0 +1,49 @@
+"""Command-line options of the experiment scripts, added to lab's ARGPARSER beside ``--all`` and step names.
+
+Each option sets its ``ADV_EXP_*`` environment variable, so Slurm step jobs (which re-run the script with a
+step name only, with those variables exported) build the same experiment.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from lab.experiment import ARGPARSER
+
+import project
+
+OPTIONS = {  # option -> (variable, help)
+    "--suite": ("SUITE", "comma-separated domains or domain:problem"),
+    "--budgets": ("BUDGETS", "comma-separated budgets k (0 = the unattacked agent)"),
+    "--methods": ("METHODS", "comma-separated attack methods"),
+    "--agents": ("AGENTS", f"comma-separated agents of {sorted(project.AGENTS)}"),
+    "--time-limit": ("TIME_LIMIT", "seconds per run (FD's --overall-time-limit)"),
+    "--memory-limit": ("MEMORY_LIMIT", "MiB per run (FD's --overall-memory-limit)"),
+    "--attack-share": ("ATTACK_SHARE", "share of the time limit the attack may use"),
+    "--adversary-planner": ("ADVERSARY_PLANNER", "planner keys of the adversary, ';'-separated"),
+    "--tasks-per-domain": ("TASKS_PER_DOMAIN", "keep the N tasks the agent solves fastest (0: all)"),
+    "--baseline-time": ("BASELINE_TIME", "keep tasks the agent solves within S seconds (shared TSV; 0: all)"),
+    "--processes": ("PROCESSES", "local parallel runs"),
+    "--environment": ("ENVIRONMENT", "local or slurm"),
+    "--jobs": ("JOBS", "parallel planner calls inside one attack"),
+    "--name": ("NAME", "experiment name (directory under the data dir)"),
+}
+
+
+def parse_options(default_name: str) -> None:
+    """Add our options to lab's parser, export the given ones as ADV_EXP_* variables."""
+    for option, (var, help_text) in OPTIONS.items():
+        ARGPARSER.add_argument(option, dest=var.lower(), default=None, help=f"{help_text} [ADV_EXP_{var}]")
+    args, _ = ARGPARSER.parse_known_args()
+    for option, (var, _) in OPTIONS.items():
+        value = getattr(args, var.lower())
+        if value is not None:
+            os.environ[f"ADV_EXP_{var}"] = str(value)
+    os.environ.setdefault("ADV_EXP_NAME", default_name)
+
+
+def experiment_path() -> str:
+    """ADV_EXP_DATA_DIR (default experiments/data) / ADV_EXP_NAME."""
+    data = Path(os.environ.get("ADV_EXP_DATA_DIR", project.DATA_DIR))
+    return str(data / os.environ["ADV_EXP_NAME"])

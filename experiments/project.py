@@ -1,0 +1,177 @@
+"""Shared settings of the lab experiments: benchmarks, suites, agents, attack methods, limits, environments.
+
+Every setting has a default here and can be overridden by an environment variable (``ADV_EXP_*``), so that
+Slurm step jobs, which re-run the experiment script with only a step name, see the same configuration as the
+command that submitted them (the variables are exported to the jobs, see ``slurm_env.py``).
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+EXPERIMENTS_DIR = Path(__file__).resolve().parent
+REPO = EXPERIMENTS_DIR.parent
+DRIVER = REPO / "fast-downward.py"
+DATA_DIR = EXPERIMENTS_DIR / "data"  # gitignored; lab's default data dir for scripts in this folder
+EXAMPLES = REPO / "examples"
+
+#: The 7 domains of the paper's Fast Downward evaluation, opt-track instances (Table 2, Figure 7, Table 4).
+PAPER_SUITE = [
+    "barman-opt14-strips",
+    "floortile-opt14-strips",
+    "hiking-opt14-strips",
+    "tetris-opt14-strips",
+    "airport",
+    "openstacks-opt14-strips",
+    "data-network-opt18-strips",
+]
+
+#: Table 2 of the paper: success rate (%) of the window heuristic with up to 4 removed operators.
+PAPER_TABLE2 = {
+    "barman-opt14-strips": 85.71,
+    "floortile-opt14-strips": 95.00,
+    "hiking-opt14-strips": 75.00,
+    "tetris-opt14-strips": 70.59,
+    "airport": 100.0,
+    "openstacks-opt14-strips": 100.0,
+    "data-network-opt18-strips": 41.67,
+}
+
+#: Agent configurations: name -> (FD driver options, FD component options).
+AGENTS: dict[str, tuple[list[str], list[str]]] = {
+    # The paper's agent: lazy greedy best-first search with FF and CEA and preferred operators.
+    "ffcea": ([], ["--evaluator", "hff=ff()", "--evaluator", "hcea=cea()",
+                   "--search", "lazy_greedy([hff, hcea], preferred=[hff, hcea])"]),
+    "lama-first": (["--alias", "lama-first"], []),
+    "optimal": ([], ["--search", "astar(lmcut())"]),
+}
+
+#: Attack methods known to the experiments. Methods that the installed adversary does not offer are skipped
+#: with a warning (see ``available_methods``), so the exact methods of issue 5 plug in by name once they land.
+KNOWN_METHODS = ["window", "random-plan", "bruteforce", "random", "exact", "landmark", "min-unsolvable"]
+DEFAULT_METHODS = ["window", "random-plan", "bruteforce"]
+
+#: Planner keys for the adversary's own planner (black box: not the agent's configuration).
+DEFAULT_ADVERSARY_PLANNER = "planner-alias=lama-first"
+
+#: FD exit codes lab 8.10 does not know, mapped to an outcome name (explained, i.e. not an error).
+EXTRA_EXIT_CODES = {13: "search-unsolvable-within-bound"}
+
+#: Outcome classes for the reports. Exit code -> class; anything else is "error".
+OUTCOME_CLASSES = {
+    0: "solved", 1: "solved", 2: "solved", 3: "solved",
+    10: "unsolvable", 11: "unsolvable",
+    12: "gave-up", 13: "gave-up", 20: "gave-up", 21: "gave-up", 22: "gave-up", 23: "gave-up", 24: "gave-up",
+    -9: "gave-up", 247: "gave-up",  # killed by lab's limits (SIGKILL)
+}
+
+BASELINE_TSV = "agent-baseline-20s.tsv"
+
+
+def _env(name: str, default: str) -> str:
+    return os.environ.get(f"ADV_EXP_{name}", default)
+
+
+def _env_list(name: str, default: list[str]) -> list[str]:
+    value = os.environ.get(f"ADV_EXP_{name}")
+    return [item.strip() for item in value.split(",") if item.strip()] if value else list(default)
+
+
+@dataclass
+class Settings:
+    """The knobs of an experiment grid, read from ``ADV_EXP_*`` environment variables."""
+
+    suite: list[str]
+    budgets: list[int]
+    methods: list[str]
+    agents: list[str]
+    time_limit: int
+    memory_limit: int  # MiB
+    attack_share: float  # share of the time limit the attack may use
+    adversary_planner: str
+    tasks_per_domain: int  # 0: all tasks
+    baseline_time: float  # keep only tasks the unattacked agent solves within this time (0: no filter)
+    processes: int
+    environment: str  # "local" or "slurm"
+    jobs: int  # parallel planner calls inside one attack
+
+    @classmethod
+    def from_env(cls, **defaults: object) -> "Settings":
+        """Settings from the environment, with per-script defaults (e.g. the smoke experiment's)."""
+        d = {
+            "suite": PAPER_SUITE, "budgets": list(range(0, 11)), "methods": DEFAULT_METHODS, "agents": ["ffcea"],
+            "time_limit": 300, "memory_limit": 3584, "attack_share": 0.5,
+            "adversary_planner": DEFAULT_ADVERSARY_PLANNER, "tasks_per_domain": 0, "baseline_time": 0.0,
+            "processes": os.cpu_count() or 1, "environment": "local", "jobs": 1,
+        }
+        d.update(defaults)
+        return cls(
+            suite=_env_list("SUITE", d["suite"]),
+            budgets=sorted({int(k) for k in _env_list("BUDGETS", [str(k) for k in d["budgets"]])}),
+            methods=_env_list("METHODS", d["methods"]),
+            agents=_env_list("AGENTS", d["agents"]),
+            time_limit=int(_env("TIME_LIMIT", str(d["time_limit"]))),
+            memory_limit=int(_env("MEMORY_LIMIT", str(d["memory_limit"]))),
+            attack_share=float(_env("ATTACK_SHARE", str(d["attack_share"]))),
+            adversary_planner=_env("ADVERSARY_PLANNER", str(d["adversary_planner"])),
+            tasks_per_domain=int(_env("TASKS_PER_DOMAIN", str(d["tasks_per_domain"]))),
+            baseline_time=float(_env("BASELINE_TIME", str(d["baseline_time"]))),
+            processes=int(_env("PROCESSES", str(d["processes"]))),
+            environment=_env("ENVIRONMENT", str(d["environment"])),
+            jobs=int(_env("JOBS", str(d["jobs"]))),
+        )
+
+
+def benchmarks_root() -> Path:
+    """DOWNWARD_BENCHMARKS (lab's convention), else ../shared/benchmarks beside the repository."""
+    env = os.environ.get("DOWNWARD_BENCHMARKS")
+    for candidate in ([Path(env)] if env else []) + [REPO.parent / "shared" / "benchmarks"]:
+        if candidate.is_dir():
+            return candidate.resolve()
+    sys.exit("No benchmarks: set DOWNWARD_BENCHMARKS to a Fast Downward benchmark collection")
+
+
+def available_methods(wanted: list[str]) -> list[str]:
+    """The wanted methods that the installed adversary offers (others are skipped, with a message)."""
+    from adversarial_translate.adversary import methods as registry
+
+    offered = set(_offered_methods(registry))
+    kept = [m for m in wanted if m in offered]
+    for missing in sorted(set(wanted) - offered):
+        print(f"experiments: method {missing!r} is not available in this checkout; skipped", file=sys.stderr)
+    return kept
+
+
+def _offered_methods(registry: object) -> list[str]:
+    for attr in ("METHODS", "REGISTRY", "methods"):
+        table = getattr(registry, attr, None)
+        if isinstance(table, dict):
+            return list(table)
+    names = getattr(registry, "names", None)
+    return list(names()) if callable(names) else []
+
+
+def read_baseline(root: Path, agent: str = "ffcea") -> dict[tuple[str, str], float]:
+    """(domain, problem) -> time in seconds for the tasks the unattacked agent solved (shared TSV)."""
+    path = root / BASELINE_TSV
+    if not path.is_file():
+        return {}
+    with path.open(newline="") as f:
+        return {(row["domain"], row["problem"]): float(row["time_s"])
+                for row in csv.DictReader(f, delimiter="\t")
+                if row["config"] == agent and row["solved"] == "1"}
+
+
+def select_problems(root: Path, domain: str, settings: Settings, agent: str = "ffcea") -> list[str] | None:
+    """Problem names of *domain* for the grid: the fastest ones the agent solves, or None for all of them."""
+    if settings.baseline_time <= 0 and settings.tasks_per_domain <= 0:
+        return None
+    times = {p: t for (d, p), t in read_baseline(root, agent).items() if d == domain}
+    if settings.baseline_time > 0:
+        times = {p: t for p, t in times.items() if t <= settings.baseline_time}
+    ranked = sorted(times, key=lambda p: (times[p], p))
+    return ranked[: settings.tasks_per_domain] if settings.tasks_per_domain > 0 else ranked
