@@ -1,0 +1,128 @@
+"""lab parsers: FD's own (exit code, translator, search, planner), exit code 13, our adversary report and log,
+the run's outcome class and the plan validation.
+
+Attributes added here: ``adv_method``, ``adv_k``, ``adv_seed``, ``adv_removed`` (count), ``adv_removed_ops``,
+``adv_time``, ``adv_unsolvable`` (the adversary's own planner found the attacked task unsolvable: 0/1),
+``adv_timed_out``, ``adv_base_cost``, ``adv_fallback``, ``adv_outcome`` (solved, unsolvable, gave-up, error),
+``solved``, ``proved_unsolvable``, ``gave_up``, ``val_status``, ``val_cost``, ``val_reason``,
+``val_uses_removed``, ``invalid_plan``. ``cost_increase`` needs the k=0 run and is added by ``derive.py``.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+
+from downward.parsers.exitcode_parser import ExitcodeParser
+from downward.parsers.planner_parser import PlannerParser
+from downward.parsers.single_search_parser import SingleSearchParser
+from downward.parsers.translator_parser import TranslatorParser
+from lab.parser import Parser
+
+import project
+
+
+def map_extra_exit_codes(content: str, props: dict) -> None:
+    """Name the exit codes lab 8.10 does not know (13) and drop the "unexplained" flag it gave them."""
+    code = props.get("planner_exit_code")
+    name = project.EXTRA_EXIT_CODES.get(code)
+    if name is None:
+        return
+    unknown = f"exitcode-{code}"
+    props["error"] = name
+    errors = [e for e in props.get("unexplained_errors", []) if e != unknown]
+    if errors:
+        props["unexplained_errors"] = errors
+    else:
+        props.pop("unexplained_errors", None)
+
+
+def add_outcome(content: str, props: dict) -> None:
+    """Outcome class of the agent's run: solved, unsolvable (proved: exit 10/11), gave-up, error."""
+    code = props.get("planner_exit_code")
+    outcome = project.OUTCOME_CLASSES.get(code, "error") if code is not None else "error"
+    if outcome == "solved" and props.get("cost") is None:
+        outcome = "gave-up" if code else "error"
+    props["adv_outcome"] = outcome
+    props["solved"] = int(outcome == "solved")
+    props["proved_unsolvable"] = int(outcome == "unsolvable")
+    props["gave_up"] = int(outcome == "gave-up")
+
+
+def parse_adversary_report(content: str, props: dict) -> None:
+    """The JSON report ``adversary.json`` (absent for k=0 runs, which run FD's driver unattacked)."""
+    if not content.strip():
+        return
+    try:
+        report = json.loads(content)
+    except ValueError:
+        props.add_unexplained_error("adversary.json is not valid JSON")
+        return
+    props["adv_method"] = report.get("method")
+    props["adv_k"] = report.get("k")
+    props["adv_seed"] = report.get("seed")
+    props["adv_removed_ops"] = list(report.get("removed", []))
+    props["adv_removed"] = len(props["adv_removed_ops"])
+    props["adv_time"] = report.get("adversary_time_s")
+    unsolvable = report.get("attacked_unsolvable")
+    if unsolvable is not None:
+        props["adv_unsolvable"] = int(bool(unsolvable))
+    props["adv_timed_out"] = int(bool(report.get("timed_out")))
+    if report.get("base_cost") is not None:
+        props["adv_base_cost"] = report["base_cost"]
+    props["adv_fallback"] = int(bool(report.get("planner_fallback_used")))
+
+
+def check_adversary_log(content: str, props: dict) -> None:
+    """Cross-check the log lines ``Adversary removed operator N: (...)`` against the report."""
+    logged = re.findall(r"^Adversary removed operator \d+: (.+)$", content, re.M)
+    if "adv_removed_ops" not in props:
+        if logged:
+            props["adv_removed_ops"] = logged
+            props["adv_removed"] = len(logged)
+        return
+    if logged != props["adv_removed_ops"]:
+        props.add_unexplained_error("adversary log and report disagree on the removed operators")
+
+
+def parse_validation(content: str, props: dict) -> None:
+    """``validation.json`` written by the run's ``validate`` command."""
+    if not content.strip():
+        if props.get("cost") is not None:
+            props["val_status"] = "missing"
+        return
+    record = json.loads(content)
+    props["val_status"] = record["status"]
+    if record.get("cost") is not None:
+        props["val_cost"] = record["cost"]
+    if record.get("reason"):
+        props["val_reason"] = record["reason"]
+    props["val_uses_removed"] = len(record.get("uses_removed", []))
+    props["invalid_plan"] = int(record["status"] == "invalid")
+
+
+def adversary_parser() -> Parser:
+    parser = Parser()
+    parser.add_pattern("adv_time_log", r"^Adversary time: ([\d.]+)s$", type=float, flags="M")
+    parser.add_function(parse_adversary_report, file="adversary.json")
+    parser.add_function(check_adversary_log)
+    return parser
+
+
+def outcome_parser() -> Parser:
+    parser = Parser()
+    parser.add_function(map_extra_exit_codes)
+    parser.add_function(add_outcome)
+    return parser
+
+
+def validation_parser() -> Parser:
+    parser = Parser()
+    parser.add_function(parse_validation, file="validation.json")
+    return parser
+
+
+def all_parsers() -> list[Parser]:
+    """In order: FD's parsers, then ours (the outcome needs FD's exit code and cost)."""
+    return [ExitcodeParser(), TranslatorParser(), SingleSearchParser(), PlannerParser(),
+            adversary_parser(), outcome_parser(), validation_parser()]
