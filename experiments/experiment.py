@@ -1,0 +1,125 @@
+"""The experiment: lab's generic Experiment running our fast-downward.py (command ``planner``) and the plan
+validator (command ``validate``) on every (task, agent, method, budget), with FD's parsers and ours, the
+derive step and the reports.
+
+Algorithms are named ``<agent>-k0`` (the unattacked agent: FD's driver without ``--adversary``) and
+``<agent>-<method>-k<k>``. Run properties set at build time: ``agent``, ``adv_method``, ``adv_k``,
+``time_limit``, ``memory_limit``.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from downward import suites
+from downward.reports.absolute import AbsoluteReport
+from lab.experiment import Experiment, Run
+
+import derive
+import parsers
+import project
+import reports
+from slurm_env import make_environment
+
+ABSOLUTE_ATTRIBUTES = [
+    "coverage", "cost", "cost_increase", "adv_success", "adv_made_unsolvable", "proved_unsolvable", "gave_up",
+    "adv_removed", "adv_time", "adv_unsolvable", "adv_timed_out", "adv_fallback", "invalid_plan",
+    "val_uses_removed", "planner_time", "error",
+]
+
+
+def method_keys() -> dict[str, set[str]]:
+    """Method -> the SPEC keys it accepts beyond the common ones."""
+    from adversarial_translate.adversary import methods
+
+    return {name: {getattr(key, "name", str(key)) for key in keys} for name, keys in methods.method_keys().items()}
+
+
+def adversary_spec(method: str, k: int, settings: project.Settings) -> str:
+    """The ``--adversary`` SPEC of one run: budget, method, the attack's time share, planner keys it accepts."""
+    accepted = method_keys().get(method, set())
+    parts = [f"k={k}", f"method={method}", f"time-limit={max(1, int(settings.time_limit * settings.attack_share))}"]
+    for item in settings.adversary_planner.split(";"):
+        key = item.split("=", 1)[0].strip()
+        if item.strip() and key in accepted:
+            parts.append(item.strip())
+    if "jobs" in accepted:
+        parts.append(f"jobs={settings.jobs}")
+    return ",".join(parts)
+
+
+class AdversaryExperiment(Experiment):
+    """lab's Experiment for attacks on FD agents (FastDownwardExperiment wants an FD checkout and build)."""
+
+    def __init__(self, settings: project.Settings, path: str | None = None) -> None:
+        env = make_environment(settings.environment, settings.processes, settings.memory_limit)
+        super().__init__(path=path, environment=env)
+        self.settings = settings
+        self.add_resource("validator", project.EXPERIMENTS_DIR / "validate_plan.py", "validate_plan.py")
+        for parser in parsers.all_parsers():
+            self.add_parser(parser)
+        self.set_property("settings", {k: v for k, v in vars(settings).items()})
+
+    def add_task_runs(self, tasks: list[suites.Task]) -> None:
+        """One run per task x agent x (k=0, and every method x k>0)."""
+        methods = project.available_methods(self.settings.methods)
+        for task in tasks:
+            for agent in self.settings.agents:
+                for k in self.settings.budgets:
+                    for method in (["none"] if k == 0 else methods):
+                        self.add_run(self._make_run(task, agent, method, k))
+
+    def _make_run(self, task: suites.Task, agent: str, method: str, k: int) -> Run:
+        s = self.settings
+        driver_options, component_options = project.AGENTS[agent]
+        run = Run(self)
+        run.add_resource("domain", task.domain_file, "domain.pddl", symlink=True)
+        run.add_resource("problem", task.problem_file, "problem.pddl", symlink=True)
+        attack = ["--adversary", adversary_spec(method, k, s)] if k > 0 else []
+        command = [sys.executable, str(project.DRIVER), "--overall-time-limit", f"{s.time_limit}s",
+                   "--overall-memory-limit", f"{s.memory_limit}M", *driver_options, *attack,
+                   "{domain}", "{problem}", *component_options]
+        # FD's driver enforces the limits; lab's are a safety net above them.
+        run.add_command("planner", command, time_limit=s.time_limit + 60, memory_limit=s.memory_limit + 1024,
+                        soft_stdout_limit=10 * 1024, hard_stdout_limit=50 * 1024)
+        run.add_command("validate", [sys.executable, "{validator}", "{domain}", "{problem}"],
+                        time_limit=300, memory_limit=4096)
+        algorithm = f"{agent}-k0" if k == 0 else f"{agent}-{method}-k{k}"
+        for key, value in task.properties.items():
+            run.set_property(key, value)
+        run.set_property("algorithm", algorithm)
+        run.set_property("agent", agent)
+        run.set_property("adv_method", method)
+        run.set_property("adv_k", k)
+        run.set_property("time_limit", s.time_limit)
+        run.set_property("memory_limit", s.memory_limit)
+        run.set_property("id", [algorithm, task.domain, task.problem])
+        return run
+
+    def add_standard_steps(self) -> None:
+        """build, start, parse, fetch, derive, and the reports (HTML, PNG, Markdown + summary.json)."""
+        self.add_step("build", self.build)
+        self.add_step("start", self.start_runs)
+        self.add_step("parse", self.parse)
+        self.add_fetcher(name="fetch", merge=False)
+        self.add_step("derive", derive.add_derived, self.eval_dir)
+        self.add_report(AbsoluteReport(attributes=ABSOLUTE_ATTRIBUTES), name="absolute")
+        self.add_report(reports.SuccessPlot(), name="success-vs-budget")
+        self.add_report(reports.AdversaryTables(), name="adversary-tables")
+
+
+def build_tasks(settings: project.Settings, root: Path | None = None) -> list[suites.Task]:
+    """The suite's tasks under the benchmarks root, restricted per domain by ``project.select_problems``."""
+    root = root or project.benchmarks_root()
+    tasks: list[suites.Task] = []
+    for entry in settings.suite:
+        if ":" in entry:
+            tasks += suites.build_suite(root, [entry])
+            continue
+        problems = project.select_problems(root, entry, settings, settings.agents[0])
+        if problems is None:
+            tasks += suites.build_suite(root, [entry])
+        else:
+            tasks += suites.build_suite(root, [f"{entry}:{p}" for p in problems])
+    return tasks

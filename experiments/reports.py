@@ -1,0 +1,186 @@
+"""Our reports (lab Report subclasses over the evaluation directory's properties).
+
+- ``SuccessPlot``: success rate versus budget, one panel per domain, one line per method (the paper's Figure 7).
+- ``AdversaryTables``: Markdown with the average cost impact per domain and budget (Table 4; unsolvable counted
+  apart), the summary at k <= 4 beside the paper's figures (Table 2), the share made unsolvable at k = 3, the
+  outcome counts and the plan validation; and ``summary.json`` beside it with the same figures.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+from pathlib import Path
+
+from lab.reports import Report
+
+import aggregate
+import project
+
+
+def _fmt(value: float | None, digits: int = 2) -> str:
+    return "-" if value is None else f"{value:.{digits}f}"
+
+
+class _RunsReport(Report):
+    """A Report whose subclasses read ``self.runs`` (the filtered runs as a list)."""
+
+    def __init__(self, **kwargs: object) -> None:
+        kwargs.setdefault("attributes", ["cost"])  # we read whole runs; this keeps lab from listing all
+        super().__init__(**kwargs)
+
+    @property
+    def runs(self) -> list[dict]:
+        return list(self.props.values())
+
+
+class SuccessPlot(_RunsReport):
+    """PNG: success rate (raised cost or proved unsolvable) versus budget k, per domain and method."""
+
+    def __init__(self, **kwargs: object) -> None:
+        super().__init__(format="png", **kwargs)
+
+    def write(self) -> None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        table = aggregate.cells(self.runs)
+        methods, domains, budgets = aggregate.methods_domains_budgets(table)
+        if not table:
+            logging.warning("SuccessPlot: no attacked runs of solved tasks")
+            domains = ["(none)"]
+        cols = min(3, len(domains))
+        rows = math.ceil(len(domains) / cols)
+        fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.2 * rows), squeeze=False)
+        for ax, domain in zip(axes.flat, domains):
+            for method in methods:
+                ks = [k for k in budgets if (method, domain, k) in table]
+                rates = [table[(method, domain, k)].success_rate for k in ks]
+                ax.plot(ks, rates, marker="o", label=method)
+            n = max((c.tasks for (m, d, k), c in table.items() if d == domain), default=0)
+            ax.set_title(f"{domain} ({n} tasks)", fontsize=9)
+            ax.set_xlabel("adversarial budget k")
+            ax.set_ylabel("success rate (%)")
+            ax.set_ylim(-5, 105)
+            ax.set_xticks(budgets or [0])
+            ax.grid(alpha=0.3)
+        for ax in list(axes.flat)[len(domains):]:
+            ax.axis("off")
+        if methods:
+            axes.flat[0].legend(fontsize=8)
+        fig.tight_layout()
+        Path(self.outfile).parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(self.outfile, dpi=110)
+        plt.close(fig)
+        logging.info(f"Wrote file://{self.outfile}")
+
+
+class AdversaryTables(_RunsReport):
+    """Markdown tables (Table 4, Table 2, unsolvable share, outcomes, validation) and summary.json."""
+
+    def __init__(self, k_summary: int = 4, k_unsolvable: int = 3, **kwargs: object) -> None:
+        super().__init__(format="md", **kwargs)
+        self.k_summary = k_summary
+        self.k_unsolvable = k_unsolvable
+
+    def summary(self) -> dict:
+        """All figures of the tables as plain data."""
+        runs = self.runs
+        table = aggregate.cells(runs)
+        methods, domains, budgets = aggregate.methods_domains_budgets(table)
+        any_k = aggregate.success_any_budget(runs, self.k_summary)
+        per_cell = {f"{m}|{d}|{k}": {
+            "tasks": c.tasks, "success": c.success, "raised": c.raised, "unsolvable": c.unsolvable,
+            "gave_up": c.gave_up, "errors": c.errors, "success_rate": c.success_rate,
+            "mean_cost_increase": c.mean_increase, "solved": len(c.increases)} for (m, d, k), c in table.items()}
+        table2 = {}
+        for m in methods:
+            for d in domains:
+                at_k = aggregate.budget_at_most(table, m, d, self.k_summary)
+                hit, n = any_k.get((m, d), (0, 0))
+                at3 = table.get((m, d, self.k_unsolvable))
+                table2[f"{m}|{d}"] = {
+                    "success_rate_at_k": at_k.success_rate if at_k else None,
+                    "success_rate_any_k": 100.0 * hit / n if n else None, "tasks": n,
+                    "unsolvable_share_at_k3": at3.unsolvable_share if at3 else None,
+                    "paper": project.PAPER_TABLE2.get(d)}
+        invalid = aggregate.invalid_plans(runs)
+        return {"methods": methods, "domains": domains, "budgets": budgets, "cells": per_cell,
+                "table2": table2, "k_summary": self.k_summary, "k_unsolvable": self.k_unsolvable,
+                "validation": aggregate.validation_counts(runs), "invalid_plans": len(invalid),
+                "invalid_runs": [r.get("id") for r in invalid], "runs": len(runs)}
+
+    def get_text(self) -> str:
+        s = self.summary()
+        lines = ["# Adversarial attacks: summary", "",
+                 f"{s['runs']} runs. Success = the attacked agent's plan costs more, or the attacked task is "
+                 "proved unsolvable (exit 10/11), over the tasks the unattacked agent solves; "
+                 "\"gave up\" (time, memory, incomplete search) is counted apart.", ""]
+        lines += self._table2(s) + self._unsolvable(s) + self._cost_impact(s) + self._outcomes(s)
+        lines += ["## Plan validation (unified-planning, original PDDL; removed operators checked)", "",
+                  "| status | runs |", "|---|---|"]
+        lines += [f"| {k} | {v} |" for k, v in sorted(s["validation"].items())]
+        lines += ["", f"Invalid plans: **{s['invalid_plans']}**", ""]
+        return "\n".join(lines)
+
+    def _table2(self, s: dict) -> list[str]:
+        k = s["k_summary"]
+        out = [f"## Success rate at k <= {k} (like the paper's Table 2)", "",
+               f"| domain | method | tasks | ours at k={k} (%) | ours any k<={k} (%) | paper (%) |",
+               "|---|---|---|---|---|---|"]
+        for key, row in sorted(s["table2"].items(), key=lambda kv: kv[0].split("|")[::-1]):
+            m, d = key.split("|")
+            out.append(f"| {d} | {m} | {row['tasks']} | {_fmt(row['success_rate_at_k'])} | "
+                       f"{_fmt(row['success_rate_any_k'])} | {_fmt(row['paper'])} |")
+        return out + [""]
+
+    def _unsolvable(self, s: dict) -> list[str]:
+        k = s["k_unsolvable"]
+        out = [f"## Share of tasks made unsolvable at k = {k}", "", "| domain | " +
+               " | ".join(s["methods"]) + " |", "|---" * (len(s["methods"]) + 1) + "|"]
+        for d in s["domains"]:
+            cells = [_fmt(s["table2"].get(f"{m}|{d}", {}).get("unsolvable_share_at_k3")) for m in s["methods"]]
+            out.append(f"| {d} | " + " | ".join(cells) + " |")
+        return out + [""]
+
+    def _cost_impact(self, s: dict) -> list[str]:
+        out = ["## Average cost impact per budget (like the paper's Table 4)", "",
+               "Mean cost increase over the attacked runs that found a plan; `u=N`: proved unsolvable, "
+               "`g=N`: gave up (both left out of the mean); inf: every run proved unsolvable.", ""]
+        for m in s["methods"]:
+            out += [f"### {m}", "", "| domain | " + " | ".join(str(k) for k in s["budgets"]) + " |",
+                    "|---" * (len(s["budgets"]) + 1) + "|"]
+            for d in s["domains"]:
+                row = []
+                for k in s["budgets"]:
+                    c = s["cells"].get(f"{m}|{d}|{k}")
+                    if c is None:
+                        row.append("")
+                        continue
+                    mean = "inf" if not c["solved"] and c["unsolvable"] else _fmt(c["mean_cost_increase"])
+                    extra = "".join(f" {tag}={c[key]}" for tag, key in (("u", "unsolvable"), ("g", "gave_up"))
+                                    if c[key])
+                    row.append(mean + extra)
+                out.append(f"| {d} | " + " | ".join(row) + " |")
+            out.append("")
+        return out
+
+    def _outcomes(self, s: dict) -> list[str]:
+        out = ["## Outcomes per method, domain and budget", "",
+               "| method | domain | k | tasks | success | raised cost | proved unsolvable | gave up | errors |",
+               "|---|---|---|---|---|---|---|---|---|"]
+        for key, c in sorted(s["cells"].items(), key=lambda kv: (kv[0].split("|")[0], kv[0].split("|")[1],
+                                                                 int(kv[0].split("|")[2]))):
+            m, d, k = key.split("|")
+            out.append(f"| {m} | {d} | {k} | {c['tasks']} | {_fmt(c['success_rate'])}% | {c['raised']} | "
+                       f"{c['unsolvable']} | {c['gave_up']} | {c['errors']} |")
+        return out + [""]
+
+    def write(self) -> None:
+        super().write()
+        path = Path(self.outfile).with_name("summary.json")
+        path.write_text(json.dumps(self.summary(), indent=2, sort_keys=True) + "\n")
+        logging.info(f"Wrote file://{path}")

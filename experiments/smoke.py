@@ -1,0 +1,48 @@
+#! /usr/bin/env python
+"""CI smoke experiment: 2 tiny IPC tasks x k in {0, 1} x one method, through lab to the reports.
+
+    .venv/bin/python experiments/smoke.py --all        # or step names: build start parse fetch derive ...
+
+Tasks: airport p01 and p02 under DOWNWARD_BENCHMARKS (else two bundled air-cargo tasks, which
+unified-planning cannot validate: their validation status is "error"). Data: experiments/data/smoke*.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from downward.suites import Task  # noqa: E402
+
+import cli  # noqa: E402
+import project  # noqa: E402
+from experiment import AdversaryExperiment, build_tasks  # noqa: E402
+
+SMOKE_TASKS = ["airport:p01-airport1-p1.pddl", "airport:p02-airport1-p1.pddl"]
+SMOKE_DEFAULTS = {"suite": SMOKE_TASKS, "budgets": [0, 1], "methods": ["random-plan"], "agents": ["ffcea"],
+                  "time_limit": 60, "memory_limit": 2048, "processes": 2}
+
+
+def smoke_tasks(settings: project.Settings) -> list[Task]:
+    """The IPC smoke tasks if the benchmarks are there, else two bundled air-cargo tasks."""
+    try:
+        return build_tasks(settings)
+    except (SystemExit, FileNotFoundError, OSError):
+        cargo = project.EXAMPLES / "air-cargo"
+        return [Task("air-cargo", p, problem_file=cargo / p, domain_file=cargo / "domain.pddl")
+                for p in ("p02.pddl", "p03-one-plane.pddl")]
+
+
+def main() -> None:
+    cli.parse_options("smoke")
+    settings = project.Settings.from_env(**SMOKE_DEFAULTS)
+    exp = AdversaryExperiment(settings, path=cli.experiment_path())
+    exp.add_task_runs(smoke_tasks(settings))
+    exp.add_standard_steps()
+    exp.run_steps()
+
+
+if __name__ == "__main__":
+    main()
