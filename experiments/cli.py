@@ -28,6 +28,7 @@ OPTIONS = {  # option -> (variable, help)
     "--environment": ("ENVIRONMENT", "local or slurm"),
     "--jobs": ("JOBS", "parallel planner calls inside one attack"),
     "--name": ("NAME", "experiment name (directory under the data dir)"),
+    "--merge": ("MERGE", "comma-separated evaluation dirs of other grids to merge before the reports"),
 }
 
 

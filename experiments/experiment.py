@@ -97,12 +97,15 @@ class AdversaryExperiment(Experiment):
         run.set_property("id", [algorithm, task.domain, task.problem])
         return run
 
-    def add_standard_steps(self) -> None:
-        """build, start, parse, fetch, derive, and the reports (HTML, PNG, Markdown + summary.json)."""
+    def add_standard_steps(self, merge_from: list[str] | None = None) -> None:
+        """build, start, parse, fetch (then merge the evaluation dirs *merge_from*, e.g. another method's grid),
+        derive, and the reports (HTML, PNG, Markdown + summary.json)."""
         self.add_step("build", self.build)
         self.add_step("start", self.start_runs)
         self.add_step("parse", self.parse)
         self.add_fetcher(name="fetch", merge=False)
+        for index, src in enumerate(merge_from or [], start=1):
+            self.add_fetcher(src=src, dest=self.eval_dir, merge=True, name=f"merge-{index}")
         self.add_step("derive", derive.add_derived, self.eval_dir)
         self.add_report(AbsoluteReport(attributes=ABSOLUTE_ATTRIBUTES), name="absolute")
         self.add_report(reports.SuccessPlot(), name="success-vs-budget")

@@ -8,10 +8,13 @@
 Defaults: the paper's 7 domains (opt-track instances, airport), k = 0..10, methods window, random-plan and
 bruteforce (those the installed adversary offers), the paper's agent (ffcea), 300 s, 3584 MiB.
 Data and reports: experiments/data/<name> and experiments/data/<name>-eval/ (name: --name, default ipc).
+ADV_EXP_MERGE=DIR[,DIR]: merge other grids' evaluation dirs (say, a later run of another method) before the
+reports; runs with the same id (the k=0 runs) are taken from the merged dir.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -27,7 +30,8 @@ def main() -> None:
     settings = project.Settings.from_env()
     exp = AdversaryExperiment(settings, path=cli.experiment_path())
     exp.add_task_runs(build_tasks(settings))
-    exp.add_standard_steps()
+    merge = [d for d in os.environ.get("ADV_EXP_MERGE", "").split(",") if d]  # other grids' eval dirs
+    exp.add_standard_steps(merge_from=merge)
     exp.run_steps()
 
 
