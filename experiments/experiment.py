@@ -109,7 +109,7 @@ class AdversaryExperiment(Experiment):
         self.add_step("derive", derive.add_derived, self.eval_dir)
         self.add_report(AbsoluteReport(attributes=ABSOLUTE_ATTRIBUTES), name="absolute")
         self.add_report(reports.SuccessPlot(), name="success-vs-budget")
-        self.add_report(reports.AdversaryTables(), name="adversary-tables")
+        self.add_report(reports.AdversaryTables(suite=self.settings.suite), name="adversary-tables")
 
 
 def build_tasks(settings: project.Settings, root: Path | None = None) -> list[suites.Task]:

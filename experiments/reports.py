@@ -81,16 +81,20 @@ class SuccessPlot(_RunsReport):
 class AdversaryTables(_RunsReport):
     """Markdown tables (Table 4, Table 2, unsolvable share, outcomes, validation) and summary.json."""
 
-    def __init__(self, k_summary: int = 4, k_unsolvable: int = 3, **kwargs: object) -> None:
+    def __init__(self, k_summary: int = 4, k_unsolvable: int = 3, suite: list[str] | None = None,
+                 **kwargs: object) -> None:
         super().__init__(format="md", **kwargs)
         self.k_summary = k_summary
         self.k_unsolvable = k_unsolvable
+        self.suite_domains = sorted({entry.split(":")[0] for entry in suite or []})
 
     def summary(self) -> dict:
         """All figures of the tables as plain data."""
         runs = self.runs
         table = aggregate.cells(runs)
         methods, domains, budgets = aggregate.methods_domains_budgets(table)
+        domains = sorted(set(domains) | set(self.suite_domains))  # a domain without solved tasks shows too
+        base = {d: [r for r in runs if r["domain"] == d and r.get("adv_k") == 0] for d in domains}
         any_k = aggregate.success_any_budget(runs, self.k_summary)
         per_cell = {f"{m}|{d}|{k}": {
             "tasks": c.tasks, "success": c.success, "raised": c.raised, "unsolvable": c.unsolvable,
@@ -108,7 +112,9 @@ class AdversaryTables(_RunsReport):
                     "unsolvable_share_at_k3": at3.unsolvable_share if at3 else None,
                     "paper": project.PAPER_TABLE2.get(d)}
         invalid = aggregate.invalid_plans(runs)
-        return {"methods": methods, "domains": domains, "budgets": budgets, "cells": per_cell,
+        base_counts = {d: {"tasks": len(rs), "solved": sum(r.get("adv_outcome") == "solved" for r in rs)}
+                       for d, rs in base.items()}
+        return {"methods": methods, "domains": domains, "budgets": budgets, "cells": per_cell, "base": base_counts,
                 "table2": table2, "k_summary": self.k_summary, "k_unsolvable": self.k_unsolvable,
                 "validation": aggregate.validation_counts(runs), "invalid_plans": len(invalid),
                 "invalid_runs": [r.get("id") for r in invalid], "runs": len(runs)}
@@ -119,6 +125,8 @@ class AdversaryTables(_RunsReport):
                  f"{s['runs']} runs. Success = the attacked agent's plan costs more, or the attacked task is "
                  "proved unsolvable (exit 10/11), over the tasks the unattacked agent solves; "
                  "\"gave up\" (time, memory, incomplete search) is counted apart.", ""]
+        lines += ["## Tasks and the unattacked agent (k = 0)", "", "| domain | tasks | solved |", "|---|---|---|"]
+        lines += [f"| {d} | {c['tasks']} | {c['solved']} |" for d, c in sorted(s["base"].items())] + [""]
         lines += self._table2(s) + self._unsolvable(s) + self._cost_impact(s) + self._outcomes(s)
         lines += ["## Plan validation (unified-planning, original PDDL; removed operators checked)", "",
                   "| status | runs |", "|---|---|"]
@@ -128,13 +136,17 @@ class AdversaryTables(_RunsReport):
 
     def _table2(self, s: dict) -> list[str]:
         k = s["k_summary"]
-        out = [f"## Success rate at k <= {k} (like the paper's Table 2)", "",
-               f"| domain | method | tasks | ours at k={k} (%) | ours any k<={k} (%) | paper (%) |",
-               "|---|---|---|---|---|---|"]
-        for key, row in sorted(s["table2"].items(), key=lambda kv: kv[0].split("|")[::-1]):
-            m, d = key.split("|")
-            out.append(f"| {d} | {m} | {row['tasks']} | {_fmt(row['success_rate_at_k'])} | "
-                       f"{_fmt(row['success_rate_any_k'])} | {_fmt(row['paper'])} |")
+        head = "".join(f" {m} at k={k} | {m} any k<={k} |" for m in s["methods"])
+        out = [f"## Success rate (%) at k <= {k} beside the paper's Table 2", "",
+               f"`at k={k}`: runs with budget {k} (or the largest budget run below it); `any k<={k}`: tasks some "
+               f"budget up to {k} attacked successfully.", "",
+               "| domain | tasks | paper |" + head, "|---" * (3 + 2 * len(s["methods"])) + "|"]
+        for d in s["domains"]:
+            rows = [s["table2"].get(f"{m}|{d}", {}) for m in s["methods"]]
+            tasks = max((r.get("tasks", 0) for r in rows), default=0)
+            cells = "".join(f" {_fmt(r.get('success_rate_at_k'))} | {_fmt(r.get('success_rate_any_k'))} |"
+                            for r in rows)
+            out.append(f"| {d} | {tasks} | {_fmt(project.PAPER_TABLE2.get(d))} |" + cells)
         return out + [""]
 
     def _unsolvable(self, s: dict) -> list[str]:
