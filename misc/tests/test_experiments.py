@@ -171,4 +171,4 @@ def test_smoke_experiment_end_to_end(tmp_path):
         assert (eval_dir / name).stat().st_size > 0
     summary = json.loads((eval_dir / "summary.json").read_text())
     assert summary["invalid_plans"] == 0 and summary["methods"] == ["random-plan"]
-    assert "| paper (%) |" in (eval_dir / "adversary-tables.md").read_text()
+    assert "| airport | 2 | 100.00 |" in (eval_dir / "adversary-tables.md").read_text()
