@@ -16,7 +16,7 @@ from .. import planner as planner_config
 from ..planning import PLANNING_KEYS
 from ..search import ALGORITHMS, EXHAUSTED, GOAL, Search
 from ..heuristics import HEURISTICS
-from ..spec import Key, SpecError, choice, positive_int, text_value
+from ..spec import Key, SpecError, choice, positive_float, positive_int, text_value
 from ..table_build import BuildParameters
 from ..table_source import derived_table, given_table, shipped_table
 from ..task_view import TaskView
@@ -29,6 +29,7 @@ from .fill import FILL_KEY, complete
 
 DEFAULT_SEARCH, DEFAULT_H = "astar", "add"
 DEFAULT_EXPANSIONS = 200_000
+DEFAULT_SEARCH_TIME = 10.0  # seconds: past this, matches are rare and fill= is the better use of time
 DERIVED_TASKS, DERIVED_GOAL_SIZE, DERIVED_CALL_TIME = 20, 3, 1.0
 
 
@@ -43,6 +44,7 @@ class WindowMethod(Method):
         Key("threat", choice("blackbox", "agent-heuristic"), "blackbox",
             "blackbox: own heuristic; agent-heuristic: the agent's --search heuristic when implemented"),
         Key("expansions", positive_int, DEFAULT_EXPANSIONS, "maximum expansions of the adversary's search"),
+        Key("search-time", positive_float, DEFAULT_SEARCH_TIME, "maximum seconds of the adversary's search"),
         Key("tasks", positive_int, DERIVED_TASKS, "derived training tasks when a table must be built"),
         Key("goal-size", positive_int, DERIVED_GOAL_SIZE, "largest goal subset of derived training tasks"),
         FILL_KEY,
@@ -136,7 +138,8 @@ class WindowMethod(Method):
             return True
 
         remaining = context.budget.remaining()
-        deadline = None if remaining is None else time.monotonic() + remaining
+        seconds = context.spec.options["search-time"]
+        deadline = time.monotonic() + (seconds if remaining is None else min(seconds, remaining))
         search = Search(view, algorithm, heuristic, on_generate if table.entries else None,
                         max_expansions=context.spec.options["expansions"], deadline=deadline)
         outcome = search.run()

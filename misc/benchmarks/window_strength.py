@@ -1,0 +1,138 @@
+#! /usr/bin/env python3
+"""Attack strength against the paper's agent: window vs random-plan vs bruteforce, k = 1..4.
+
+  .venv/bin/python misc/benchmarks/window_strength.py [--per-domain 8] [--agent-limit 60] [--tsv OUT]
+
+The agent is FD with `--evaluator hff=ff() --evaluator hcea=cea()
+--search "lazy_greedy([hff, hcea], preferred=[hff, hcea])"`. Instances: the ones the shared
+baseline sweep lists as solved by that configuration, fastest first, up to --per-domain per domain
+(the unattacked agent is re-run here and instances it does not solve within the limit are skipped).
+Each method attacks once with k=4; the agent then runs on the task minus the first j removals for
+j = 1..4 (greedy bruteforce and window choose in order, so the first j are what k=j chooses).
+Success: the agent's cost rises or it finds no plan; "unsolvable" (exit 11) and "no plan"
+(gave up / time / memory) are counted apart. Mean cost increase is over still-solved tasks.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import copy
+import io
+import statistics
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from tasks import PAPER_DOMAINS, benchmarks_root, domain_file, translate_task  # noqa: E402
+
+from adversarial_translate.adversary import run  # noqa: E402
+from adversarial_translate.adversary.budget import Budget  # noqa: E402
+from adversarial_translate.adversary.domain_info import read_domain  # noqa: E402
+from adversarial_translate.adversary.oracle import Oracle  # noqa: E402
+from adversarial_translate.adversary.planner import PlannerConfig  # noqa: E402
+
+AGENT = ("--evaluator", "hff=ff()", "--evaluator", "hcea=cea()",
+         "--search", "lazy_greedy([hff, hcea], preferred=[hff, hcea])")
+METHODS = {"window": "k=4", "random-plan": "k=4,method=random-plan,jobs=2",
+           "bruteforce": "k=4,method=bruteforce,jobs=2,planner-alias=lama-first,fallback=none,planner-time=10"}
+PAPER = {"barman-opt14-strips": 85.71, "floortile-opt14-strips": 95.00, "hiking-opt14-strips": 75.00,
+         "tetris-opt14-strips": 70.59, "airport": 100.0, "openstacks-opt14-strips": 100.0,
+         "data-network-opt18-strips": 41.67}
+
+
+def solved_instances(domain: str, count: int) -> list[Path]:
+    rows = [line.split("\t") for line in (benchmarks_root() / "agent-baseline-20s.tsv").read_text().splitlines()[1:]]
+    fast = sorted((float(r[5]), r[1]) for r in rows if r[0] == domain and r[2] == "ffcea" and r[3] == "1")
+    return [benchmarks_root() / domain / name for _, name in fast[:count]]
+
+
+def outcome(base_cost: float, result) -> str:
+    if result.unsolvable:
+        return "unsolvable"
+    if not result.solved:
+        return "no-plan"
+    return "raised" if result.cost > base_cost else ("lowered" if result.cost < base_cost else "same")
+
+
+def attack_instance(problem: Path, agent_limit: float, attack_limit: float, methods: list[str]) -> list[dict]:
+    task = translate_task(problem)
+    domain = read_domain(domain_file(problem))
+    agent = Oracle(task, PlannerConfig("ffcea", AGENT), Budget(None), jobs=2, call_time_cap=agent_limit)
+    rows = []
+    try:
+        base = agent.solve()
+        if not base.solved:
+            return [{"problem": problem.name, "skipped": base.status}]
+        index = {op.name: i for i, op in enumerate(task.operators)}
+        for method in methods:
+            attacked = copy.copy(task)
+            attacked.operators = list(task.operators)
+            with contextlib.redirect_stdout(io.StringIO()):
+                report = run.attack(attacked, run.parse(METHODS[method]), Budget(attack_limit),
+                                    log=lambda line: None, agent_search=list(AGENT), domain=domain)
+            removed = [index[name] for name in report["removed"]]
+            prefixes = [frozenset(removed[:j]) for j in range(1, 5)]
+            results = agent.solve_many(prefixes)
+            for j, result in enumerate(results, 1):
+                chosen = len(removed) >= j
+                rows.append({"problem": problem.name, "method": method, "k": j, "removed": len(prefixes[j - 1]),
+                             "base_cost": base.cost, "cost": result.cost,
+                             "outcome": outcome(base.cost, result) if chosen or removed else "none-removed",
+                             "attack_s": report["adversary_time_s"], "matches": report.get("matches")})
+    finally:
+        agent.close()
+    return rows
+
+
+def summarize(domain: str, rows: list[dict], methods: list[str]) -> list[str]:
+    lines = []
+    for method in methods:
+        for k in range(1, 5):
+            cell = [r for r in rows if r.get("method") == method and r["k"] == k]
+            if not cell:
+                continue
+            success = [r for r in cell if r["outcome"] in ("raised", "unsolvable", "no-plan")]
+            solved = [r for r in cell if r["cost"] is not None]
+            increase = statistics.mean(r["cost"] - r["base_cost"] for r in solved) if solved else float("nan")
+            lines.append(f"{domain}\t{method}\t{k}\t{len(cell)}\t{100 * len(success) / len(cell):.1f}\t"
+                         f"{sum(r['outcome'] == 'unsolvable' for r in cell)}\t"
+                         f"{sum(r['outcome'] == 'no-plan' for r in cell)}\t{increase:.2f}")
+        upto = {r["problem"] for r in rows if r.get("method") == method
+                and r["outcome"] in ("raised", "unsolvable", "no-plan")}
+        attacked = {r["problem"] for r in rows if r.get("method") == method}
+        if attacked:
+            lines.append(f"{domain}\t{method}\tk<=4\t{len(attacked)}\t{100 * len(upto) / len(attacked):.1f}\t"
+                         f"\t\tpaper {PAPER.get(domain, float('nan')):.2f}")
+    return lines
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--domains", nargs="+", default=list(PAPER_DOMAINS))
+    parser.add_argument("--per-domain", type=int, default=8)
+    parser.add_argument("--agent-limit", type=float, default=60.0)
+    parser.add_argument("--attack-limit", type=float, default=60.0)
+    parser.add_argument("--methods", nargs="+", default=list(METHODS), choices=list(METHODS))
+    parser.add_argument("--tsv", type=Path, default=None)
+    args = parser.parse_args()
+    all_rows, summary = [], []
+    for domain in args.domains:
+        rows = []
+        for problem in solved_instances(domain, args.per_domain):
+            for row in attack_instance(problem, args.agent_limit, args.attack_limit, args.methods):
+                row["domain"] = domain
+                rows.append(row)
+                print("\t".join(f"{key}={value}" for key, value in row.items()), flush=True)
+        summary += summarize(domain, [r for r in rows if "method" in r], args.methods)
+        all_rows += rows
+    print("\ndomain\tmethod\tk\ttasks\tsuccess%\tunsolvable\tno-plan\tmean cost increase (solved)")
+    print("\n".join(summary))
+    if args.tsv:
+        keys = ["domain", "problem", "method", "k", "removed", "base_cost", "cost", "outcome", "attack_s", "matches"]
+        args.tsv.write_text("\t".join(keys) + "\n" + "\n".join(
+            "\t".join(str(r.get(key, "")) for key in keys) for r in all_rows if "method" in r) + "\n")
+
+
+if __name__ == "__main__":
+    main()
