@@ -13,7 +13,7 @@ $(VENV)/.installed: pyproject.toml
 setup: $(VENV)/.installed
 
 example: setup
-	$(PY) fast-downward.py --adversary k=1,method=bruteforce \
+	$(PY) fast-downward.py --adversary k=3 \
 	    examples/air-cargo/domain.pddl examples/air-cargo/p06.pddl --search "astar(lmcut())"
 	@echo; echo "Attack report: adversary.json, plan: sas_plan"; cat adversary.json
 
