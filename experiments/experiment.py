@@ -108,7 +108,7 @@ class AdversaryExperiment(Experiment):
             self.add_fetcher(src=src, dest=self.eval_dir, merge=True, name=f"merge-{index}")
         self.add_step("derive", derive.add_derived, self.eval_dir)
         self.add_report(AbsoluteReport(attributes=ABSOLUTE_ATTRIBUTES), name="absolute")
-        self.add_report(reports.SuccessPlot(), name="success-vs-budget")
+        self.add_report(reports.SuccessPlot(suite=self.settings.suite), name="success-vs-budget")
         self.add_report(reports.AdversaryTables(suite=self.settings.suite), name="adversary-tables")
 
 

@@ -38,8 +38,9 @@ class _RunsReport(Report):
 class SuccessPlot(_RunsReport):
     """PNG: success rate (raised cost or proved unsolvable) versus budget k, per domain and method."""
 
-    def __init__(self, **kwargs: object) -> None:
+    def __init__(self, suite: list[str] | None = None, **kwargs: object) -> None:
         super().__init__(format="png", **kwargs)
+        self.suite_domains = sorted({entry.split(":")[0] for entry in suite or []})
 
     def write(self) -> None:
         import matplotlib
@@ -49,7 +50,8 @@ class SuccessPlot(_RunsReport):
 
         table = aggregate.cells(self.runs)
         methods, domains, budgets = aggregate.methods_domains_budgets(table)
-        if not table:
+        domains = sorted(set(domains) | set(self.suite_domains))  # a domain without solved tasks: empty panel
+        if not domains:
             logging.warning("SuccessPlot: no attacked runs of solved tasks")
             domains = ["(none)"]
         cols = min(3, len(domains))
