@@ -3,7 +3,8 @@ PYTHON ?= python3
 VENV ?= .venv
 PY := $(VENV)/bin/python
 
-$(VENV)/.installed: pyproject.toml
+# setup.py builds the C++ heuristics (src/search/) with CMake: a change there reinstalls
+$(VENV)/.installed: pyproject.toml setup.py $(wildcard src/search/*.cc src/search/*.h src/search/CMakeLists.txt)
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e '.[test]'

@@ -3,6 +3,11 @@
 Goal count is the paper's h_CmonPred = |goal| - |goal ∩ s|. h_add and h_ff share one relaxed
 exploration (a Dijkstra over facts with precondition counters); both ignore operators the
 adversary has removed, so removals made during the attack steer the search at once.
+
+The exploration runs in C++ (src/search/, via native_heuristics) when the library is built, else
+in Python here; both give the same values. Ties are broken alike: facts are settled in increasing
+(cost, fact index) order, a triggered action updates its effects in list order, and a fact's best
+supporter is the first action that strictly lowers its cost.
 """
 
 from __future__ import annotations
@@ -11,6 +16,7 @@ import heapq
 import math
 from typing import Callable, Sequence
 
+from . import native_heuristics
 from .task_view import TaskView
 
 Heuristic = Callable[[Sequence[int]], float]
@@ -19,9 +25,12 @@ HEURISTICS = ("blind", "goalcount", "add", "ff")
 
 class RelaxedExploration:
     """Facts are integers (variable offset + value); each operator becomes one relaxed action
-    per distinct effect condition set, with the operator's preconditions plus those conditions."""
+    per distinct effect condition set, with the operator's preconditions plus those conditions.
 
-    def __init__(self, view: TaskView) -> None:
+    native: None uses the C++ exploration when its library loads, False never, True requires it
+    (RuntimeError if missing). The `native` attribute says which one h_add and h_ff use."""
+
+    def __init__(self, view: TaskView, native: bool | None = None) -> None:
         self.view = view
         offsets, total = [], 0
         for size in view.ranges:
@@ -49,6 +58,18 @@ class RelaxedExploration:
                     continue
                 facts = sorted({offsets[v] + x for v, x in (*op.pre, *conditions)})
                 self._add(facts, effects, op.cost, index)
+        self._native = self._native_twin(native)
+        self.native = self._native is not None
+
+    def _native_twin(self, native: bool | None) -> native_heuristics.NativeExploration | None:
+        if native is False:
+            return None
+        lib = native_heuristics.load()
+        if lib is None:
+            if native:
+                raise RuntimeError(f"C++ relaxed exploration unavailable: {native_heuristics.load_error()}")
+            return None
+        return native_heuristics.NativeExploration(lib, self)
 
     def _add(self, pre: list[int], eff: list[int], cost: int, op: int) -> None:
         action = len(self.pre)
@@ -108,13 +129,23 @@ class RelaxedExploration:
         return cost, supporter
 
     def h_add(self, state: Sequence[int]) -> float:
+        if self._native is not None:
+            return self._native.h_add(state)
+        return self.python_h_add(state)
+
+    def h_ff(self, state: Sequence[int]) -> float:
+        if self._native is not None:
+            return self._native.h_ff(state)
+        return self.python_h_ff(state)
+
+    def python_h_add(self, state: Sequence[int]) -> float:
         explored = self.explore(state)
         if explored is None:
             return math.inf
         cost, _ = explored
         return sum(cost[fact] for fact in self.goal)
 
-    def h_ff(self, state: Sequence[int]) -> float:
+    def python_h_ff(self, state: Sequence[int]) -> float:
         explored = self.explore(state)
         if explored is None:
             return math.inf
@@ -145,3 +176,9 @@ def make_heuristic(name: str, view: TaskView) -> Heuristic:
         exploration = RelaxedExploration(view)
         return exploration.h_add if name == "add" else exploration.h_ff
     raise ValueError(f"unknown heuristic {name!r}; expected one of {', '.join(HEURISTICS)}")
+
+
+def is_native(heuristic: Heuristic) -> bool | None:
+    """Whether a make_heuristic("add"/"ff") function runs in C++; None for the other heuristics."""
+    owner = getattr(heuristic, "__self__", None)
+    return owner.native if isinstance(owner, RelaxedExploration) else None

@@ -15,7 +15,7 @@ import time
 from .. import planner as planner_config
 from ..planning import PLANNING_KEYS
 from ..search import ALGORITHMS, EXHAUSTED, GOAL, Search
-from ..heuristics import HEURISTICS
+from ..heuristics import HEURISTICS, is_native
 from ..spec import Key, SpecError, choice, positive_float, positive_int, text_value
 from ..table_build import BuildParameters
 from ..table_source import derived_table, given_table, shipped_table
@@ -155,6 +155,7 @@ class WindowMethod(Method):
         result.extra.update({
             "table": table.source, "matches": len(matches), "table_windows": len(table.entries),
             "search": algorithm, "h": heuristic, "threat": context.spec.options.get("threat"),
+            "native_heuristic": is_native(search.h),
             "search_status": outcome.status, "expansions": outcome.expansions,
             "generated": outcome.generated, "search_seconds": round(outcome.seconds, 4),
             "expansions_per_second": round(outcome.expansions_per_second, 1),

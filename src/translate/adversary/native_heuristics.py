@@ -1,0 +1,149 @@
+"""ctypes binding of the C++ relaxed exploration (src/search/) behind heuristics.py's h_add and h_ff.
+
+The library `libadversary_search.so` is built by the package's install step (setup.py runs CMake)
+into `adversary/_native/`; a developer's own `cmake --build builds/release` at the repository root
+is found too. When it is missing or does not load, `load()` says so once on stderr and returns
+None, and the heuristics stay in Python. ADVERSARY_NATIVE=0 forces Python; ADVERSARY_NATIVE=PATH
+names the library file.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import sys
+import weakref
+from array import array
+from pathlib import Path
+from typing import TYPE_CHECKING, Sequence
+
+if TYPE_CHECKING:
+    from .heuristics import RelaxedExploration
+
+ABI_VERSION = 1
+LIBRARY_NAMES = ("libadversary_search.so", "libadversary_search.dylib")
+_HERE = Path(__file__).resolve().parent
+
+_library: ctypes.CDLL | None = None
+_load_error: str | None = None
+_loaded = False
+
+
+def candidates() -> list[Path]:
+    """Where the library is looked for, in order."""
+    setting = os.environ.get("ADVERSARY_NATIVE", "")
+    if setting and setting not in ("0", "1", "off", "on"):
+        return [Path(setting)]
+    folders = [_HERE / "_native", _HERE.parents[2] / "builds" / "release"]
+    return [folder / name for folder in folders for name in LIBRARY_NAMES]
+
+
+def _declare(lib: ctypes.CDLL) -> None:
+    p, i, d = ctypes.c_void_p, ctypes.c_int, ctypes.c_double
+    lib.adv_abi_version.restype = i
+    lib.adv_abi_version.argtypes = []
+    lib.adv_relaxed_create.restype = p
+    lib.adv_relaxed_create.argtypes = [i, p, i, i, p, p, p, p, p, p, i, i, p]
+    lib.adv_relaxed_destroy.restype = None
+    lib.adv_relaxed_destroy.argtypes = [p]
+    lib.adv_relaxed_set_alive.restype = None
+    lib.adv_relaxed_set_alive.argtypes = [p, ctypes.c_char_p]
+    for name in ("adv_relaxed_h_add", "adv_relaxed_h_ff"):
+        getattr(lib, name).restype = d
+        getattr(lib, name).argtypes = [p, p]
+
+
+def load() -> ctypes.CDLL | None:
+    """The loaded library, or None (with a one-time note on stderr saying why)."""
+    global _library, _load_error, _loaded
+    if _loaded:
+        return _library
+    _loaded = True
+    if os.environ.get("ADVERSARY_NATIVE", "").lower() in ("0", "off"):
+        _load_error = "disabled by ADVERSARY_NATIVE"
+        return None
+    errors = []
+    for path in candidates():
+        if not path.is_file():
+            continue
+        try:
+            lib = ctypes.CDLL(str(path))
+            _declare(lib)
+            version = lib.adv_abi_version()
+        except (OSError, AttributeError) as error:
+            errors.append(f"{path}: {error}")
+            continue
+        if version != ABI_VERSION:
+            errors.append(f"{path}: ABI version {version}, expected {ABI_VERSION}")
+            continue
+        _library = lib
+        return lib
+    _load_error = "; ".join(errors) or "libadversary_search not built (pip install the package, see builds/README.md)"
+    print(f"adversary: C++ relaxed exploration unavailable ({_load_error}); h_add/h_ff run in Python",
+          file=sys.stderr)
+    return None
+
+
+def load_error() -> str | None:
+    """Why the library is not in use (None when it is, or when load() has not run)."""
+    return _load_error
+
+
+def _ints(values: Sequence[int]) -> array:
+    return array("i", values)
+
+
+def _rows(rows: Sequence[Sequence[int]]) -> tuple[array, array]:
+    """Compressed rows: starts (len(rows) + 1 of them) and the concatenated items."""
+    starts, items = array("i", [0]), array("i")
+    for row in rows:
+        items.extend(row)
+        starts.append(len(items))
+    return starts, items
+
+
+class NativeExploration:
+    """The C++ twin of a RelaxedExploration: the same relaxed actions, the same tie-breaking."""
+
+    def __init__(self, lib: ctypes.CDLL, exploration: RelaxedExploration) -> None:
+        self._lib = lib
+        self._view = exploration.view
+        pre_start, pre_facts = _rows(exploration.pre)
+        eff_start, eff_facts = _rows(exploration.eff)
+        arrays = [_ints(exploration.offsets), pre_start, pre_facts, eff_start, eff_facts,
+                  _ints(exploration.cost), _ints(exploration.op_of), _ints(exploration.goal)]
+        offsets, pre_start, pre_facts, eff_start, eff_facts, cost, op_of, goal = (
+            a.buffer_info()[0] for a in arrays)
+        self._num_vars = len(exploration.offsets)
+        handle = lib.adv_relaxed_create(
+            self._num_vars, offsets, exploration.num_facts, len(exploration.pre), pre_start, pre_facts,
+            eff_start, eff_facts, cost, op_of, len(exploration.view.operators), len(exploration.goal), goal)
+        if not handle:
+            raise MemoryError("adv_relaxed_create failed")
+        self._handle = handle
+        self._finalizer = weakref.finalize(self, lib.adv_relaxed_destroy, handle)
+        self._alive_seen: list[bool] = []
+        self._sync_alive()
+        self._h_add = lib.adv_relaxed_h_add
+        self._h_ff = lib.adv_relaxed_h_ff
+
+    def _sync_alive(self) -> None:
+        alive = self._view.alive
+        self._alive_seen = list(alive)
+        self._lib.adv_relaxed_set_alive(self._handle, bytes(alive))
+
+    def h_add(self, state: Sequence[int]) -> float:
+        if self._view.alive != self._alive_seen:
+            self._sync_alive()
+        values = array("i", state)
+        if len(values) != self._num_vars:
+            raise ValueError(f"state of {len(values)} values for {self._num_vars} variables")
+        return self._h_add(self._handle, values.buffer_info()[0])
+
+    def h_ff(self, state: Sequence[int]) -> float:
+        if self._view.alive != self._alive_seen:
+            self._sync_alive()
+        values = array("i", state)
+        if len(values) != self._num_vars:
+            raise ValueError(f"state of {len(values)} values for {self._num_vars} variables")
+        return self._h_ff(self._handle, values.buffer_info()[0])
