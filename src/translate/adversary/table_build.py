@@ -16,8 +16,10 @@ from typing import Callable, Iterable
 
 from .budget import Budget
 from .domain_info import DomainInfo
-from .oracle import DEFINITIVE, Oracle, PlanResult
+from .most_damaging import most_damaging
+from .oracle import DEFINITIVE, Oracle
 from .planner import PlannerConfig
+from .relaxed import RelaxedTask, unsupported_features
 from .search import trace
 from .task_view import TaskView
 from .training import TrainingTask
@@ -48,14 +50,6 @@ class TaskOutcome:
     damage: float | None = None
 
 
-def damage(base: PlanResult, replan: PlanResult) -> float | None:
-    if replan.unsolvable:
-        return math.inf
-    if replan.solved and replan.cost is not None and base.cost is not None:
-        return replan.cost - base.cost
-    return None
-
-
 def extract_window(view: TaskView, plan: tuple[int, ...], position: int, size: int):
     """The window of `size` states ending just after plan step `position`."""
     states = trace(view, plan[: position + 1])
@@ -78,14 +72,16 @@ def most_damaging_window(item: TrainingTask, primary: PlannerConfig, fallback: P
             return TaskOutcome("unsolved")
         if not base.plan:
             return TaskOutcome("trivial")
-        candidates = list(dict.fromkeys(base.plan))
-        replans = oracle.solve_many([frozenset({op}) for op in candidates])
-        # ties go to the latest step: its window is a full one, not one cut short by the start
-        scored = [(d, base.plan.index(op), op) for op, r in zip(candidates, replans)
-                  if (d := damage(base, r)) is not None]
-        if not scored:
+        # Scanned from the end of the plan, so ties go to the latest step: its window is a
+        # full one, not one cut short by the initial state.
+        latest_first = list(reversed(list(dict.fromkeys(base.plan))))
+        relaxed = None if unsupported_features(item.task) else RelaxedTask(item.task)
+        scan = most_damaging(latest_first, frozenset(), base, oracle.solve_many, oracle.jobs,
+                             relaxed=relaxed, optimal=oracle.planner.optimal)
+        if scan.best is None:
             return TaskOutcome("budget" if budget.expired() else "unsolved")
-        best_damage, position, _ = max(scored)
+        best_damage = math.inf if scan.result.unsolvable else scan.result.cost - base.cost
+        position = base.plan.index(scan.best)
         if best_damage <= 0:
             return TaskOutcome("no-damage", damage=best_damage)
         view = TaskView(item.task)
