@@ -158,7 +158,8 @@ def test_adversary_needs_the_translate_component(fast_downward):
 
 
 def test_attack_out_of_time_keeps_the_best_so_far(fast_downward):
-    run = attack(fast_downward, "k=2,method=bruteforce,time-limit=1.5,jobs=1", "p06.pddl")
+    # Five greedy steps of re-planning on p06 take well over 1.5 s on any machine.
+    run = attack(fast_downward, "k=5,method=bruteforce,time-limit=1.5,jobs=1", "p06.pddl")
     report = run.report()
     assert report["timed_out"] is True
     assert report["adversary_time_s"] < 4
