@@ -58,6 +58,10 @@ def measure(problem: Path, k: int, limit: float) -> dict:
                exact_proved=outcome.proved,
                exact_optimum="inf" if outcome.unsolvable and outcome.proved else outcome.cost)
     oracle.close()
+    if not solver.base.solved and not solver.base.unsolvable:
+        row.update(branching_optimum=None, branching_done=False, branching_s=None, branching_calls=0,
+                   speedup=None, out_of_reach=True)
+        return row
     budget = Budget(limit)
     oracle = Oracle(task, planner, budget, jobs=1)
     start = time.monotonic()
@@ -89,6 +93,10 @@ def main() -> None:
         for problem in smallest_problems(domain, args.instances):
             row = measure(problem, args.k, args.time_limit)
             rows.append(row)
+            if row.get("out_of_reach"):
+                print(f"| {row['domain']} | {row['problem']} | {row['operators']} | optimal planner finds no "
+                      f"plan within {args.time_limit:g} s | | | | |", flush=True)
+                continue
             exact = f"{row['exact_s']} ({row['exact_calls']})" + ("" if row["exact_proved"] else " timeout")
             branch = f"{row['branching_s']} ({row['branching_calls']})" + ("" if row["branching_done"] else " timeout")
             print(f"| {row['domain']} | {row['problem']} | {row['operators']} | {exact} | {branch} | "
