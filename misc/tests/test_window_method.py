@@ -101,3 +101,18 @@ def test_small_ipc_task(fast_downward):
     assert run.returncode in (0, 11), run.stderr
     report = run.report()
     assert report["method"] == "window" and "table" in report and "matches" in report
+
+
+def test_plan_guided_and_first_match_selection(fast_downward, tmp_path):
+    """select=plan applies matches found along the adversary's own plan; select=first is Algorithm 2 as
+    printed (every match during the search); both stay within k and never reuse a removed operator."""
+    runs = {}
+    for select in ("plan", "first"):
+        run = fast_downward("--adversary", f"k=3,select={select}", "--adversary-report", f"{select}.json",
+                            "--plan-file", f"{select}.plan", DOMAIN, AIR_CARGO / "p06.pddl", *SEARCH)
+        assert run.returncode in (0, 11), run.stderr
+        report = run.report(f"{select}.json")
+        assert report["select"] == select and len(report["removed"]) == len(set(report["removed"])) <= 3
+        runs[select] = report
+    assert runs["plan"]["plan_matches"] >= 1 and runs["plan"]["plan_searches"] >= 1
+    assert "plan_matches" not in runs["first"]

@@ -14,7 +14,7 @@ import time
 
 from .. import planner as planner_config
 from ..planning import PLANNING_KEYS
-from ..search import ALGORITHMS, EXHAUSTED, GOAL, Search
+from ..search import ALGORITHMS, EXHAUSTED, GOAL, Search, trace
 from ..heuristics import HEURISTICS, is_native
 from ..spec import Key, SpecError, choice, positive_float, positive_int, text_value
 from ..table_build import BuildParameters
@@ -41,6 +41,8 @@ class WindowMethod(Method):
         Key("search", choice(*ALGORITHMS), None, f"adversary's search (table's choice, else {DEFAULT_SEARCH})"),
         Key("h", choice(*HEURISTICS), None, f"adversary's heuristic (table's choice, else {DEFAULT_H})"),
         Key("window", positive_int, None, "states per window, n (the table's; 4 when building one)"),
+        Key("select", choice("plan", "first"), "plan",
+            "plan: apply matches on the adversary's own plan first; first: every match at once (Algorithm 2)"),
         Key("threat", choice("blackbox", "agent-heuristic"), "blackbox",
             "blackbox: own heuristic; agent-heuristic: the agent's --search heuristic when implemented"),
         Key("expansions", positive_int, DEFAULT_EXPANSIONS, "maximum expansions of the adversary's search"),
@@ -65,7 +67,16 @@ class WindowMethod(Method):
         algorithm, heuristic, threat_note = self._search_choice(context, table)
         if threat_note:
             result.notes.append(threat_note)
-        self._search(context, table, algorithm, heuristic, result)
+        view = TaskView(context.task)
+        result.extra.update({"table": table.source, "table_windows": len(table.entries),
+                             "search": algorithm, "h": heuristic,
+                             "threat": context.spec.options.get("threat"),
+                             "select": context.spec.options.get("select", "plan")})
+        if context.spec.options.get("select", "plan") == "plan":
+            self._plan_guided(context, table, algorithm, heuristic, result, view)
+        if len(result.removals) < context.k and result.attacked_unsolvable is None:
+            self._search(context, table, algorithm, heuristic, result, view)
+        result.extra["matches"] = result.extra.get("plan_matches", 0) + result.extra.get("search_matches", 0)
         return complete(context, result)
 
     # --- the table ------------------------------------------------------------------------
@@ -109,9 +120,48 @@ class WindowMethod(Method):
         return options.get("search") or agent_algorithm, agent_heuristic, None
 
     # --- Algorithm 2 ----------------------------------------------------------------------
+    def _deadline(self, context: AttackContext) -> float:
+        remaining = context.budget.remaining()
+        seconds = context.spec.options["search-time"]
+        return time.monotonic() + (seconds if remaining is None else min(seconds, remaining))
+
+    def _plan_guided(self, context: AttackContext, table: WindowTable, algorithm: str, heuristic: str,
+                     result: AttackResult, view: TaskView) -> None:
+        """Slide the table's windows along the adversary's own plan, its guess of where the agent goes;
+        remove the best-supported match (highest count, earliest step), re-plan, repeat up to k."""
+        size = table.window_size
+        schema_of = [schema for schema, _ in view.schemas]
+        while len(result.removals) < context.k and not context.budget.expired():
+            outcome = Search(view, algorithm, heuristic, max_expansions=context.spec.options["expansions"],
+                             deadline=self._deadline(context)).run()
+            result.extra["plan_searches"] = result.extra.get("plan_searches", 0) + 1
+            if outcome.status == EXHAUSTED:
+                result.attacked_unsolvable = True
+                return
+            if outcome.status != GOAL:
+                return
+            states = trace(view, outcome.plan)
+            best = None
+            for step, op in enumerate(outcome.plan):
+                first = max(0, step - (size - 2))
+                ops = outcome.plan[first: step + 1]
+                if tuple(schema_of[o] for o in ops) not in table.schema_sequences:
+                    continue
+                entry = table.match(window_from_trace(view, states[first: step + 2], ops))
+                if entry is not None and (best is None or entry.count > best[0].count):
+                    best = (entry, op)
+            if best is None:
+                return
+            entry, op = best
+            view.remove(op)
+            result.removals.append(Removal(
+                op, context.task.operators[op].name,
+                reason=f"window match on the adversary's plan {entry.key} (count {entry.count})"))
+            result.extra["plan_matches"] = result.extra.get("plan_matches", 0) + 1
+            context.log(f"Adversary window match on plan {len(result.removals)}: {context.task.operators[op].name}")
+
     def _search(self, context: AttackContext, table: WindowTable, algorithm: str, heuristic: str,
-                result: AttackResult) -> None:
-        view = TaskView(context.task)
+                result: AttackResult, view: TaskView) -> None:
         size = table.window_size
         schema_of = [schema for schema, _ in view.schemas]
         sequences = table.schema_sequences
@@ -137,11 +187,8 @@ class WindowMethod(Method):
                 search.stop()
             return True
 
-        remaining = context.budget.remaining()
-        seconds = context.spec.options["search-time"]
-        deadline = time.monotonic() + (seconds if remaining is None else min(seconds, remaining))
         search = Search(view, algorithm, heuristic, on_generate if table.entries else None,
-                        max_expansions=context.spec.options["expansions"], deadline=deadline)
+                        max_expansions=context.spec.options["expansions"], deadline=self._deadline(context))
         outcome = search.run()
         if outcome.status == EXHAUSTED:
             result.attacked_unsolvable = True
@@ -153,9 +200,7 @@ class WindowMethod(Method):
             why = {GOAL: "the search reached the goal"}.get(outcome.status, f"search {outcome.status}")
             result.notes.append(f"window: {len(result.removals)} matches for k={context.k} ({why})")
         result.extra.update({
-            "table": table.source, "matches": len(matches), "table_windows": len(table.entries),
-            "search": algorithm, "h": heuristic, "threat": context.spec.options.get("threat"),
-            "native_heuristic": is_native(search.h),
+            "search_matches": len(matches), "native_heuristic": is_native(search.h),
             "search_status": outcome.status, "expansions": outcome.expansions,
             "generated": outcome.generated, "search_seconds": round(outcome.seconds, 4),
             "expansions_per_second": round(outcome.expansions_per_second, 1),
