@@ -14,7 +14,7 @@ $(VENV)/.installed: pyproject.toml setup.py $(wildcard src/search/*.cc src/searc
 setup: $(VENV)/.installed
 
 example: setup
-	$(PY) fast-downward.py --adversary k=3 \
+	$(PY) fast-downward.py --adversary k=2 \
 	    examples/air-cargo/domain.pddl examples/air-cargo/p06.pddl --search "astar(lmcut())"
 	@echo; echo "Attack report: adversary.json, plan: sas_plan"; cat adversary.json
 
