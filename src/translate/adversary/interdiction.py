@@ -11,6 +11,7 @@ across budgets, so a robustness curve for k = 0..K reuses it.
 from __future__ import annotations
 
 import math
+from collections import Counter
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -71,6 +72,7 @@ class InterdictionSolver:
             candidate = find_hitting_set(cheaper, k)
             if candidate is None:
                 return Outcome(best, best_cost, True, best_cost, best_cost, evidence)
+            candidate = self._padded(candidate, k, cheaper)
             result = self._solve(candidate, evidence)
             if result.unsolvable:
                 return Outcome(candidate, None, True, math.inf, math.inf, evidence)
@@ -78,6 +80,19 @@ class InterdictionSolver:
                 return Outcome(best, best_cost, False, best_cost, None, evidence)
             if result.cost > best_cost:
                 best, best_cost = candidate, float(result.cost)
+
+    @staticmethod
+    def _padded(candidate: frozenset[int], k: int, plans: list[frozenset[int]]) -> frozenset[int]:
+        """Fill a hitting set up to k operators with those most frequent in the pooled plans.
+
+        Removing more operators never lowers the optimal cost, so the padded set is at least as good
+        a test as the minimal one, and it often answers in one planner call what would take several.
+        """
+        if len(candidate) >= k:
+            return candidate
+        frequency = Counter(op for plan in plans for op in plan if op not in candidate)
+        extra = [op for op, _ in sorted(frequency.items(), key=lambda item: (-item[1], item[0]))]
+        return candidate | frozenset(extra[: k - len(candidate)])
 
     def fewest_to_unsolvable(self, limit: int) -> Outcome:
         """A smallest removal set (size <= limit) after which no plan exists."""
