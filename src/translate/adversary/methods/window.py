@@ -41,8 +41,9 @@ class WindowMethod(Method):
         Key("search", choice(*ALGORITHMS), None, f"adversary's search (table's choice, else {DEFAULT_SEARCH})"),
         Key("h", choice(*HEURISTICS), None, f"adversary's heuristic (table's choice, else {DEFAULT_H})"),
         Key("window", positive_int, None, "states per window, n (the table's; 4 when building one)"),
-        Key("select", choice("plan", "first"), "plan",
-            "plan: apply matches on the adversary's own plan first; first: every match at once (Algorithm 2)"),
+        Key("select", choice("first", "plan"), "first",
+            "first: every match during the search (Algorithm 2); plan: matches on the adversary's own plan "
+            "first (stronger on some domains, slower: it searches to the goal)"),
         Key("threat", choice("blackbox", "agent-heuristic"), "blackbox",
             "blackbox: own heuristic; agent-heuristic: the agent's --search heuristic when implemented"),
         Key("expansions", positive_int, DEFAULT_EXPANSIONS, "maximum expansions of the adversary's search"),
@@ -71,8 +72,8 @@ class WindowMethod(Method):
         result.extra.update({"table": table.source, "table_windows": len(table.entries),
                              "search": algorithm, "h": heuristic,
                              "threat": context.spec.options.get("threat"),
-                             "select": context.spec.options.get("select", "plan")})
-        if context.spec.options.get("select", "plan") == "plan":
+                             "select": context.spec.options.get("select", "first")})
+        if context.spec.options.get("select", "first") == "plan":
             self._plan_guided(context, table, algorithm, heuristic, result, view)
         if len(result.removals) < context.k and result.attacked_unsolvable is None:
             self._search(context, table, algorithm, heuristic, result, view)
@@ -131,9 +132,10 @@ class WindowMethod(Method):
         remove the best-supported match (highest count, earliest step), re-plan, repeat up to k."""
         size = table.window_size
         schema_of = [schema for schema, _ in view.schemas]
-        while len(result.removals) < context.k and not context.budget.expired():
+        deadline = self._deadline(context)  # one search-time for all the re-planning
+        while len(result.removals) < context.k and time.monotonic() < deadline:
             outcome = Search(view, algorithm, heuristic, max_expansions=context.spec.options["expansions"],
-                             deadline=self._deadline(context)).run()
+                             deadline=deadline).run()
             result.extra["plan_searches"] = result.extra.get("plan_searches", 0) + 1
             if outcome.status == EXHAUSTED:
                 result.attacked_unsolvable = True
