@@ -95,7 +95,10 @@ def main(argv: list[str] | None = None) -> None:
     try:
         options.set_options(translator_argv)
     except SystemExit as error:
-        _exit("Error: bad translator options", TRANSLATE_INPUT_ERROR if error.code else 0)
+        if not error.code:  # --help: argparse printed it
+            sys.stdout.flush()
+            os._exit(0)
+        _exit("Error: bad translator options (argparse's message is above)", TRANSLATE_INPUT_ERROR)
     timer = timers.Timer()
     budget_limit = spec.time_limit
     if args.adversary_time_limit is not None:
