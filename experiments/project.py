@@ -13,6 +13,8 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+from adversarial_translate.benchmarks import benchmarks_root as find_benchmarks
+
 EXPERIMENTS_DIR = Path(__file__).resolve().parent
 REPO = EXPERIMENTS_DIR.parent
 DRIVER = REPO / "fast-downward.py"
@@ -128,10 +130,9 @@ class Settings:
 
 def benchmarks_root() -> Path:
     """DOWNWARD_BENCHMARKS (lab's convention), else ../shared/benchmarks beside the repository."""
-    env = os.environ.get("DOWNWARD_BENCHMARKS")
-    for candidate in ([Path(env)] if env else []) + [REPO.parent / "shared" / "benchmarks"]:
-        if candidate.is_dir():
-            return candidate.resolve()
+    root = find_benchmarks()
+    if root is not None:
+        return root
     sys.exit("No benchmarks: set DOWNWARD_BENCHMARKS to a Fast Downward benchmark collection")
 
 

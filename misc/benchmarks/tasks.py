@@ -2,31 +2,21 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[2]
+from adversarial_translate.benchmarks import REPO, domain_file  # noqa: F401 (scripts import them from here)
+from adversarial_translate.benchmarks import benchmarks_root as find_benchmarks
+
 PAPER_DOMAINS = ("barman-opt14-strips", "floortile-opt14-strips", "hiking-opt14-strips",
                  "tetris-opt14-strips", "airport", "openstacks-opt14-strips",
                  "data-network-opt18-strips")
 
 
 def benchmarks_root() -> Path:
-    """DOWNWARD_BENCHMARKS (lab's convention), else ../shared/benchmarks beside the repository."""
-    env = os.environ.get("DOWNWARD_BENCHMARKS")
-    for candidate in ([Path(env)] if env else []) + [REPO.parent / "shared" / "benchmarks"]:
-        if candidate.is_dir():
-            return candidate
-    raise SystemExit("IPC benchmarks not found: set DOWNWARD_BENCHMARKS")
-
-
-def domain_file(problem: Path) -> Path:
-    """The domain file of a problem, by the naming rules of the downward-benchmarks collection."""
-    for name in ("domain.pddl", f"{problem.stem}-domain.pddl", f"{problem.name[:3]}-domain.pddl",
-                 f"domain_{problem.name}", f"domain-{problem.name}"):
-        if (problem.parent / name).is_file():
-            return problem.parent / name
-    raise FileNotFoundError(f"no domain file for {problem}")
+    root = find_benchmarks()
+    if root is None:
+        raise SystemExit("IPC benchmarks not found: set DOWNWARD_BENCHMARKS")
+    return root
 
 
 def problems(domain: str, count: int | None = None) -> list[Path]:

@@ -3,25 +3,17 @@
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
+from adversarial_translate.benchmarks import benchmarks_root  # noqa: F401 (tests import it from here)
+
 REPO = Path(__file__).resolve().parents[2]
 AIR_CARGO = REPO / "examples" / "air-cargo"
 DOMAIN = AIR_CARGO / "domain.pddl"
-
-
-def benchmarks_root() -> Path | None:
-    """DOWNWARD_BENCHMARKS (lab's convention), else ../shared/benchmarks beside the repository."""
-    env = os.environ.get("DOWNWARD_BENCHMARKS")
-    for candidate in ([Path(env)] if env else []) + [REPO.parent / "shared" / "benchmarks"]:
-        if candidate.is_dir():
-            return candidate
-    return None
 
 
 class Run:
