@@ -4,6 +4,7 @@
 Branching is the paper's brute force generalized and exact: any removal set that raises the
 optimal cost must hit the current optimal plan, so branch on each of its operators, k deep.
 Both use FD's astar(lmcut()) through the same oracle code; both must find the same optimum.
+Times under 1 ms count as 1 ms in the ratio; a branching timeout makes the ratio a lower bound.
 """
 
 from __future__ import annotations
@@ -54,14 +55,12 @@ def measure(problem: Path, k: int, limit: float) -> dict:
     start = time.monotonic()
     solver = InterdictionSolver(oracle)
     outcome = solver.best_removal(k)
-    row.update(exact_s=round(time.monotonic() - start, 2), exact_calls=oracle.stats.calls,
+    row.update(exact_by_relaxed_landmark=bool(outcome.evidence)
+               and outcome.evidence[-1]["by"] == "relaxed landmark",
+               exact_s=round(time.monotonic() - start, 4), exact_calls=oracle.stats.calls,
                exact_proved=outcome.proved,
                exact_optimum="inf" if outcome.unsolvable and outcome.proved else outcome.cost)
     oracle.close()
-    if not solver.base.solved and not solver.base.unsolvable:
-        row.update(branching_optimum=None, branching_done=False, branching_s=None, branching_calls=0,
-                   speedup=None, out_of_reach=True)
-        return row
     budget = Budget(limit)
     oracle = Oracle(task, planner, budget, jobs=1)
     start = time.monotonic()
@@ -70,11 +69,13 @@ def measure(problem: Path, k: int, limit: float) -> dict:
         row.update(branching_optimum="inf" if math.isinf(value) else value, branching_done=True)
     except OutOfTime:
         row.update(branching_optimum=None, branching_done=False)
-    row.update(branching_s=round(time.monotonic() - start, 2), branching_calls=oracle.stats.calls)
+    row.update(branching_s=round(time.monotonic() - start, 4), branching_calls=oracle.stats.calls)
     oracle.close()
     if row["exact_proved"] and row["branching_done"]:
         row["same_optimum"] = row["exact_optimum"] == row["branching_optimum"]
-    row["speedup"] = round(row["branching_s"] / max(row["exact_s"], 1e-3), 1)
+    # When branching runs out of time, its time is a lower bound and so is the speedup.
+    ratio = round(row["branching_s"] / max(row["exact_s"], 1e-3), 1)
+    row["speedup"] = ratio if row["branching_done"] else f">{ratio}"
     return row
 
 
@@ -87,20 +88,17 @@ def main() -> None:
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
     rows = []
-    print("| domain | problem | ops | exact s (calls) | branching s (calls) | speedup | optimum | same |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| domain | problem | ops | exact s (calls) | branching s (calls) | speedup | optimum | same | by |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for domain in args.domains:
         for problem in smallest_problems(domain, args.instances):
             row = measure(problem, args.k, args.time_limit)
             rows.append(row)
-            if row.get("out_of_reach"):
-                print(f"| {row['domain']} | {row['problem']} | {row['operators']} | optimal planner finds no "
-                      f"plan within {args.time_limit:g} s | | | | |", flush=True)
-                continue
             exact = f"{row['exact_s']} ({row['exact_calls']})" + ("" if row["exact_proved"] else " timeout")
             branch = f"{row['branching_s']} ({row['branching_calls']})" + ("" if row["branching_done"] else " timeout")
             print(f"| {row['domain']} | {row['problem']} | {row['operators']} | {exact} | {branch} | "
-                  f"{row['speedup']}x | {row['exact_optimum']} | {row.get('same_optimum', '-')} |", flush=True)
+                  f"{row['speedup']}x | {row['exact_optimum']} | {row.get('same_optimum', '-')} | "
+                  f"{'relaxed landmark' if row['exact_by_relaxed_landmark'] else 'plans + FD'} |", flush=True)
             if args.json:
                 args.json.write_text(json.dumps(rows, indent=2))
 

@@ -65,6 +65,7 @@ def independent_hmax(task, removed) -> float:
 
 def small_tasks():
     tasks = [("air-cargo p02", DOMAIN, AIR_CARGO / "p02.pddl", 2),
+             ("air-cargo detours", DOMAIN, REPO / "misc" / "tests" / "tasks" / "air-cargo-detours.pddl", 2),
              ("air-cargo one plane", DOMAIN, AIR_CARGO / "p03-one-plane.pddl", 1)]
     root = benchmarks_root()
     if root is not None:
@@ -106,6 +107,18 @@ def test_landmark_certificate_is_rechecked_by_independent_hmax(name, domain, pro
             assert independent_hmax(task, set(result.indices) - {index}) < math.inf
     else:
         assert result.extra["certificate"] is None
+
+
+def test_exact_answers_from_a_relaxed_landmark_without_searching(translated):
+    task = translated("p02.pddl")
+    result = run_method(ExactMethod(), task, 2)
+    assert result.extra["proved"] and result.extra["unsolvable"]
+    assert result.extra["evidence"]["planner_calls"] == 0
+    assert result.extra["evidence"]["checks"][-1]["by"] == "relaxed landmark"
+    assert independent_hmax(task, set(result.indices)) == math.inf
+    # One removal fewer: no relaxed landmark, so the planner loop answers (finite optimum).
+    result = run_method(ExactMethod(), task, 1)
+    assert not result.extra["unsolvable"] and result.extra["evidence"]["planner_calls"] >= 1
 
 
 def test_landmark_without_a_small_landmark_fills_the_budget(translated):

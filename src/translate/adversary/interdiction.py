@@ -6,6 +6,10 @@ cheaper than the target, and ask FD's optimal search about the task without it: 
 cheaper plan survives (a new pool member) or S reaches a new best cost and the target rises.
 When no set of size <= k hits the pool, the best cost found is optimal. The pool stays valid
 across budgets, so a robustness curve for k = 0..K reuses it.
+
+Before any planner call, both questions ask the delete relaxation for a landmark of size <= k
+(`relaxed_landmarks`): removing one leaves no plan, the largest possible cost, so the answer is
+optimal and proved with no search at all (not even of the unattacked task).
 """
 
 from __future__ import annotations
@@ -18,6 +22,7 @@ from typing import Any
 from .hitting_sets import find_hitting_set
 from .oracle import SOLVED, UNSOLVABLE, Oracle, PlanResult
 from .relaxed import RelaxedTask
+from .relaxed_landmarks import RelaxedLandmarks
 
 
 @dataclass
@@ -42,9 +47,29 @@ class InterdictionSolver:
     def __init__(self, oracle: Oracle) -> None:
         self.oracle = oracle
         self.relaxed = RelaxedTask(oracle.task)
+        self.landmarks = RelaxedLandmarks(self.relaxed)
         self.pool: dict[frozenset[int], float] = {}
         self.calls = 0
-        self.base = self._solve(frozenset(), [])
+        self._base: PlanResult | None = None
+
+    @property
+    def base(self) -> PlanResult:
+        """The unattacked task's optimal plan, searched for on first use."""
+        if self._base is None:
+            self._base = self._solve(frozenset(), [])
+        return self._base
+
+    @property
+    def base_cost(self) -> float | None:
+        """The unattacked optimal cost if it was needed (and found), without searching for it."""
+        return None if self._base is None else self._base.cost
+
+    def _relaxed_landmark(self, limit: int, evidence: list[dict[str, Any]]) -> frozenset[int] | None:
+        landmark, _ = self.landmarks.smallest(limit, self.oracle.budget.expired)
+        if landmark is not None:
+            evidence.append({"removed": sorted(landmark), "status": UNSOLVABLE, "cost": None,
+                             "by": "relaxed landmark", "relaxed_plans": len(self.landmarks.plans)})
+        return landmark
 
     def _solve(self, removed: frozenset[int], evidence: list[dict[str, Any]]) -> PlanResult:
         if not self.relaxed.goal_reachable(removed):
@@ -62,6 +87,9 @@ class InterdictionSolver:
     def best_removal(self, k: int) -> Outcome:
         """Maximize the optimal plan cost over removal sets of size <= k."""
         evidence: list[dict[str, Any]] = []
+        landmark = self._relaxed_landmark(k, evidence)
+        if landmark is not None:
+            return Outcome(landmark, None, True, math.inf, math.inf, evidence)
         if self.base.unsolvable:
             return Outcome(frozenset(), None, True, math.inf, math.inf, evidence)
         if not self.base.solved:
@@ -97,11 +125,16 @@ class InterdictionSolver:
     def fewest_to_unsolvable(self, limit: int) -> Outcome:
         """A smallest removal set (size <= limit) after which no plan exists."""
         evidence: list[dict[str, Any]] = []
+        landmark = self._relaxed_landmark(limit, [])
+        if landmark is not None and len(landmark) == 0:
+            return Outcome(landmark, None, True, evidence=evidence)
         if self.base.unsolvable:
             return Outcome(frozenset(), None, True, evidence=evidence)
         if not self.base.solved:
             return Outcome(frozenset(), self.base.cost, False, evidence=evidence)
-        for size in range(1, limit + 1):
+        # Sizes below the smallest relaxed landmark need the planner; at its size it is the answer.
+        searched = limit if landmark is None else len(landmark) - 1
+        for size in range(1, searched + 1):
             while True:
                 candidate = find_hitting_set(list(self.pool), size)
                 if candidate is None:
@@ -111,5 +144,8 @@ class InterdictionSolver:
                     return Outcome(candidate, None, True, evidence=evidence)
                 if not result.solved:
                     return Outcome(frozenset(), None, False, evidence=evidence)
+        if landmark is not None:
+            self._relaxed_landmark(limit, evidence)
+            return Outcome(landmark, None, True, evidence=evidence)
         # Proved: no set of size <= limit hits every plan.
         return Outcome(frozenset(), self.base.cost, True, evidence=evidence)

@@ -25,15 +25,18 @@ class ExactMethod(Method):
 
     def attack(self, context: AttackContext) -> AttackResult:
         solver, outcome = solve(context, self.name, lambda s: s.best_removal(context.k))
-        result = AttackResult(base_cost=solver.base.cost, timed_out=not outcome.proved,
+        result = AttackResult(base_cost=solver.base_cost, timed_out=not outcome.proved,
                               attacked_unsolvable=outcome.unsolvable if outcome.proved or outcome.unsolvable else None)
         for index in sorted(outcome.removed):
             result.removals.append(Removal(
                 index, context.task.operators[index].name, predicted_cost=outcome.cost,
-                predicted_damage=None if outcome.cost is None or solver.base.cost is None
-                else outcome.cost - solver.base.cost,
+                predicted_damage=None if outcome.cost is None or solver.base_cost is None
+                else outcome.cost - solver.base_cost,
                 makes_unsolvable=outcome.unsolvable, reason="optimal removal set"))
         if not outcome.proved:
             result.notes.append("time budget ran out before optimality was proved")
+        elif outcome.evidence and outcome.evidence[-1]["by"] == "relaxed landmark":
+            result.notes.append("proved by a relaxed landmark (h^max infinite after removal); "
+                                "the unattacked task was not searched")
         result.extra.update(outcome_report(outcome, solver))
         return result

@@ -14,7 +14,7 @@ class MinUnsolvableMethod(Method):
 
     def attack(self, context: AttackContext) -> AttackResult:
         solver, outcome = solve(context, self.name, lambda s: s.fewest_to_unsolvable(context.k))
-        result = AttackResult(base_cost=solver.base.cost, timed_out=not outcome.proved,
+        result = AttackResult(base_cost=solver.base_cost, timed_out=not outcome.proved,
                               attacked_unsolvable=outcome.unsolvable if outcome.proved else None)
         result.removals = [Removal(i, context.task.operators[i].name, makes_unsolvable=True,
                                    reason="smallest unsolvability set") for i in sorted(outcome.removed)]

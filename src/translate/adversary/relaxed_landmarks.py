@@ -1,0 +1,44 @@
+"""Smallest disjunctive action landmarks of the delete relaxation.
+
+A set of operators meeting every relaxed plan leaves the goal unreachable in the relaxation
+(h^max infinite) once removed, so the task is unsolvable. An implicit hitting-set loop over
+relaxed plans, by increasing size, finds a smallest such set. Relaxed plans cost one
+reachability sweep each, no planner call, which makes this the cheap first question of every
+exact attack: when it answers, the attack is optimal and proved without searching.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+from .hitting_sets import find_hitting_set
+from .relaxed import RelaxedTask
+
+
+class RelaxedLandmarks:
+    """Answers 'a smallest relaxed landmark of size <= limit', keeping its relaxed plans."""
+
+    def __init__(self, relaxed: RelaxedTask) -> None:
+        self.relaxed = relaxed
+        self.plans: list[frozenset[int]] = []
+        self._none_up_to = -1  # proved: no landmark of this size or smaller
+        self._found: frozenset[int] | None = None
+
+    def smallest(self, limit: int, expired: Callable[[], bool]) -> tuple[frozenset[int] | None, bool]:
+        """(a smallest landmark of size <= limit or None, whether that answer is proved)."""
+        if self._found is not None:
+            return (self._found, True) if len(self._found) <= limit else (None, True)
+        for size in range(self._none_up_to + 1, limit + 1):
+            while True:
+                if expired():
+                    return None, False
+                candidate = find_hitting_set(self.plans, size)
+                if candidate is None:
+                    break
+                plan = self.relaxed.relaxed_plan(candidate)
+                if plan is None:
+                    self._found = candidate
+                    return candidate, True
+                self.plans.append(plan)
+            self._none_up_to = size
+        return None, True
