@@ -30,7 +30,7 @@ def test_window_is_the_default_and_uses_the_shipped_table(fast_downward):
     report = run.report()
     assert report["method"] == "window"
     assert report["table"] == "shipped:air-cargo.json"
-    assert report["matches"] == len(report["removed"]) == 2
+    assert report["matches"] >= len(report["removed"]) == 2
     assert run.cost() >= 17  # the unattacked optimum
 
 
@@ -62,7 +62,7 @@ def test_fill_completes_fewer_matches(fast_downward, tmp_path):
     table["windows"] = table["windows"][-1:]
     path = tmp_path / "one.json"
     path.write_text(json.dumps(table))
-    run = attack(fast_downward, f"k=3,table={path},fill=random-plan,jobs=1", DOMAIN, AIR_CARGO / "p02.pddl")
+    run = attack(fast_downward, f"k=3,cut=none,table={path},fill=random-plan,jobs=1", DOMAIN, AIR_CARGO / "p02.pddl")
     report = run.report()
     assert run.returncode == 0 and len(report["removed"]) == 3
     assert report["fill"]["removed"] == 3 - report["matches"]
@@ -108,7 +108,7 @@ def test_plan_guided_and_first_match_selection(fast_downward, tmp_path):
     printed (every match during the search); both stay within k and never reuse a removed operator."""
     runs = {}
     for select in ("plan", "first"):
-        run = fast_downward("--adversary", f"k=3,select={select}", "--adversary-report", f"{select}.json",
+        run = fast_downward("--adversary", f"k=3,cut=none,select={select}", "--adversary-report", f"{select}.json",
                             "--plan-file", f"{select}.plan", DOMAIN, AIR_CARGO / "p06.pddl", *SEARCH)
         assert run.returncode in (0, 11), run.stderr
         report = run.report(f"{select}.json")
@@ -116,3 +116,55 @@ def test_plan_guided_and_first_match_selection(fast_downward, tmp_path):
         runs[select] = report
     assert runs["plan"]["plan_matches"] >= 1 and runs["plan"]["plan_searches"] >= 1
     assert "plan_matches" not in runs["first"]
+
+
+def test_a_small_relaxed_landmark_is_cut_first_with_its_certificate(fast_downward):
+    """p06 needs three removals to cut c3 off; at k=2 the window search runs, at k=3 the cut."""
+    import math
+
+    from test_exact import independent_hmax
+    from conftest import translate
+
+    run = attack(fast_downward, "k=2", DOMAIN, AIR_CARGO / "p06.pddl")
+    assert run.returncode == 0 and run.report()["cut"] == "none"
+    run = attack(fast_downward, "k=3", DOMAIN, AIR_CARGO / "p06.pddl")
+    report = run.report()
+    assert run.returncode == 11, "the agent's search proves the attacked task unsolvable"
+    assert report["cut"] == "landmark" and report["attacked_unsolvable"] is True
+    assert report["certificate"]["hmax_infinite"] and len(report["removed"]) == 3
+    task = translate(DOMAIN, AIR_CARGO / "p06.pddl")
+    removed = {i for i, op in enumerate(task.operators) if op.name in report["removed"]}
+    assert independent_hmax(task, removed) == math.inf
+
+
+def test_relaxed_damage_tells_a_vital_operator_from_a_harmless_one():
+    from adversarial_translate.adversary.heuristics import RelaxedDamage
+    from adversarial_translate.adversary.task_view import TaskView
+    from conftest import REPO, translate
+
+    task = translate(DOMAIN, AIR_CARGO / "p03-one-plane.pddl")
+    view = TaskView(task)
+    index = {op.name: i for i, op in enumerate(task.operators)}
+    damage = RelaxedDamage(view)
+    # The only plane must load c1 where both are: no alternative at all (h_add infinite).
+    assert damage.hurts(view.init, index["(load c1 p1 sfo)"])
+    # Reaching JFK from PHX is never cheaper than flying there from SFO, where the plane is.
+    assert not damage.hurts(view.init, index["(fly p1 phx jfk)"])
+    assert all(view.alive), "the check must leave the task as it found it"
+    # The relaxation's blind spot: with three planes, losing this load costs a real detour
+    # (another plane flies in), but relaxed planes stay where they were, so h_add does not move.
+    task = translate(DOMAIN, REPO / "misc" / "tests" / "tasks" / "air-cargo-detours.pddl")
+    view = TaskView(task)
+    index = {op.name: i for i, op in enumerate(task.operators)}
+    assert not RelaxedDamage(view).hurts(view.init, index["(load c1 p1 sfo)"])
+
+
+def test_damage_none_is_algorithm_2_as_printed(fast_downward):
+    reports = {}
+    for mode in ("none", "relaxed"):
+        run = attack(fast_downward, f"k=2,damage={mode}", DOMAIN, AIR_CARGO / "p06.pddl")
+        assert run.returncode == 0, run.stderr
+        reports[mode] = run.report()
+    plain, checked = reports["none"], reports["relaxed"]
+    assert plain["matches"] == len(plain["removed"]) == 2 and plain["relaxed_damage_checks"] == 0
+    assert checked["relaxed_damage_checks"] >= 1 and len(checked["removed"]) == 2

@@ -8,26 +8,38 @@ an implicit hitting-set loop over relaxed plans, by increasing size, so it is a 
 
 from __future__ import annotations
 
-from ..hitting_sets import find_hitting_set
-from ..relaxed import RelaxedTask, certificate
+import time
+
+from ..relaxed import RelaxedTask, certificate, unsupported_features
+from ..relaxed_landmarks import RelaxedLandmarks
 from .base import AttackContext, AttackResult, Method, Removal
 from .exact_support import require_supported
 from .fill import FILL_KEY, complete
 
 
-def smallest_relaxed_landmark(relaxed: RelaxedTask, limit: int, expired) -> tuple[frozenset[int] | None, int]:
-    """A smallest operator set (size <= limit) cutting the goal off in the relaxation, and #relaxed plans."""
-    plans: list[frozenset[int]] = []
-    for size in range(limit + 1):
-        while not expired():
-            candidate = find_hitting_set(plans, size)
-            if candidate is None:
-                break
-            plan = relaxed.relaxed_plan(candidate)
-            if plan is None:
-                return candidate, len(plans)
-            plans.append(plan)
-    return None, len(plans)
+def certified_cut(context: AttackContext, result: AttackResult) -> bool:
+    """Remove a smallest relaxed landmark of size <= k if one is found within `cut-time`; say so.
+
+    The window method's first step: no table, no search, and the attacked task is provably
+    unsolvable. Tasks with conditional effects or axioms are left to the window search."""
+    if unsupported_features(context.task):
+        return False
+    deadline = time.monotonic() + context.spec.options.get("cut-time", 1.0)
+    landmarks = RelaxedLandmarks(RelaxedTask(context.task))
+    landmark, proved = landmarks.smallest(
+        context.k, lambda: context.budget.expired() or time.monotonic() > deadline)
+    result.extra["relaxed_plans"] = len(landmarks.plans)
+    if landmark is None:
+        result.notes.append(f"no relaxed landmark of size <= {context.k}"
+                            + ("" if proved else " found within cut-time") + "; window search")
+        return False
+    for index in sorted(landmark):
+        result.removals.append(Removal(index, context.task.operators[index].name, makes_unsolvable=True,
+                                       reason="relaxed landmark (certified cut)"))
+        context.log(f"Adversary certified cut: {context.task.operators[index].name}")
+    result.attacked_unsolvable = True
+    result.extra["certificate"] = certificate(context.task, landmark)
+    return True
 
 
 class LandmarkMethod(Method):
@@ -37,10 +49,10 @@ class LandmarkMethod(Method):
 
     def attack(self, context: AttackContext) -> AttackResult:
         require_supported(context.task, self.name)
-        relaxed = RelaxedTask(context.task)
-        landmark, plans = smallest_relaxed_landmark(relaxed, context.k, context.budget.expired)
+        landmarks = RelaxedLandmarks(RelaxedTask(context.task))
+        landmark, _ = landmarks.smallest(context.k, context.budget.expired)
         result = AttackResult()
-        result.extra["relaxed_plans"] = plans
+        result.extra["relaxed_plans"] = len(landmarks.plans)
         if landmark is None:
             result.timed_out = context.budget.exhausted
             result.notes.append(f"no disjunctive action landmark of size <= {context.k} "

@@ -15,7 +15,7 @@ import time
 from .. import planner as planner_config
 from ..planning import PLANNING_KEYS
 from ..search import ALGORITHMS, EXHAUSTED, GOAL, Search, trace
-from ..heuristics import HEURISTICS, is_native
+from ..heuristics import HEURISTICS, RelaxedDamage, is_native
 from ..spec import Key, SpecError, choice, positive_float, positive_int, text_value
 from ..table_build import BuildParameters
 from ..table_source import derived_table, given_table, shipped_table
@@ -26,11 +26,13 @@ from ..window_table import TableError, WindowTable
 from ..windows import window_from_trace
 from .base import AttackContext, AttackResult, Method, Removal
 from .fill import FILL_KEY, complete
+from .landmark import certified_cut
 
 DEFAULT_SEARCH, DEFAULT_H = "astar", "add"
 DEFAULT_EXPANSIONS = 200_000
 DEFAULT_SEARCH_TIME = 10.0  # seconds: past this, matches are rare and fill= is the better use of time
 DERIVED_TASKS, DERIVED_GOAL_SIZE, DERIVED_CALL_TIME = 20, 3, 1.0
+DEFAULT_CUT_TIME = 1.0  # seconds: small landmarks, when they exist, are found in well under that
 
 
 class WindowMethod(Method):
@@ -44,6 +46,13 @@ class WindowMethod(Method):
         Key("select", choice("first", "plan"), "first",
             "first: every match during the search (Algorithm 2); plan: matches on the adversary's own plan "
             "first (stronger on some domains, slower: it searches to the goal)"),
+        Key("cut", choice("landmark", "none"), "landmark",
+            "landmark: when the delete relaxation has a landmark of at most k operators, remove it "
+            "(certified unsolvable, no table needed); none: the window search alone"),
+        Key("cut-time", positive_float, DEFAULT_CUT_TIME, "maximum seconds looking for that landmark"),
+        Key("damage", choice("relaxed", "none"), "relaxed",
+            "relaxed: a match is removed at once only if removing its operator raises h_add of the state "
+            "it is applied in (other matches wait for the budget left at the end); none: every match"),
         Key("threat", choice("blackbox", "agent-heuristic"), "blackbox",
             "blackbox: own heuristic; agent-heuristic: the agent's --search heuristic when implemented"),
         Key("expansions", positive_int, DEFAULT_EXPANSIONS, "maximum expansions of the adversary's search"),
@@ -63,6 +72,10 @@ class WindowMethod(Method):
         if context.k == 0:
             result.extra.update({"table": None, "matches": 0})
             return result
+        if context.spec.options.get("cut", "landmark") == "landmark" and certified_cut(context, result):
+            result.extra.update({"cut": "landmark", "table": None, "matches": 0})
+            return result
+        result.extra["cut"] = "none"
         table, table_notes = self._table(context)
         result.notes += table_notes
         algorithm, heuristic, threat_note = self._search_choice(context, table)
@@ -168,6 +181,16 @@ class WindowMethod(Method):
         schema_of = [schema for schema, _ in view.schemas]
         sequences = table.schema_sequences
         matches: list[str] = []
+        deferred: dict[int, str] = {}  # matched operators whose removal looked harmless, in order
+        damage = RelaxedDamage(view) if context.spec.options.get("damage", "relaxed") == "relaxed" else None
+
+        def remove(search: Search, op: int, reason: str) -> None:
+            search.remove_operator(op)
+            deferred.pop(op, None)
+            result.removals.append(Removal(op, context.task.operators[op].name, reason=reason))
+            context.log(f"Adversary window match {len(result.removals)}: {context.task.operators[op].name}")
+            if len(result.removals) >= context.k:
+                search.stop()
 
         def on_generate(search: Search, parent: int, op: int, child) -> bool:
             nodes = search.chain(parent, size - 1)
@@ -180,18 +203,20 @@ class WindowMethod(Method):
             if entry is None:
                 return False
             matches.append(entry.key)
-            search.remove_operator(op)
-            result.removals.append(Removal(
-                op, context.task.operators[op].name,
-                reason=f"window match {entry.key} (count {entry.count}, first seen in {entry.first_task})"))
-            context.log(f"Adversary window match {len(matches)}: {context.task.operators[op].name}")
-            if len(result.removals) >= context.k:
-                search.stop()
+            reason = f"window match {entry.key} (count {entry.count}, first seen in {entry.first_task})"
+            if damage is not None and not damage.hurts(search.states[parent], op):
+                deferred.setdefault(op, reason + ", no relaxed damage")
+                return False
+            remove(search, op, reason)
             return True
 
         search = Search(view, algorithm, heuristic, on_generate if table.entries else None,
                         max_expansions=context.spec.options["expansions"], deadline=self._deadline(context))
         outcome = search.run()
+        for op, reason in list(deferred.items()):
+            if len(result.removals) >= context.k or outcome.status == EXHAUSTED:
+                break
+            remove(search, op, reason)
         if outcome.status == EXHAUSTED:
             result.attacked_unsolvable = True
             if not result.removals:
@@ -202,7 +227,8 @@ class WindowMethod(Method):
             why = {GOAL: "the search reached the goal"}.get(outcome.status, f"search {outcome.status}")
             result.notes.append(f"window: {len(result.removals)} matches for k={context.k} ({why})")
         result.extra.update({
-            "search_matches": len(matches), "native_heuristic": is_native(search.h),
+            "search_matches": len(matches), "relaxed_damage_checks": damage.checks if damage else 0,
+            "native_heuristic": is_native(search.h),
             "search_status": outcome.status, "expansions": outcome.expansions,
             "generated": outcome.generated, "search_seconds": round(outcome.seconds, 4),
             "expansions_per_second": round(outcome.expansions_per_second, 1),
