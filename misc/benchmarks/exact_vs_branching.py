@@ -4,7 +4,7 @@
 Branching is the paper's brute force generalized and exact: any removal set that raises the
 optimal cost must hit the current optimal plan, so branch on each of its operators, k deep.
 Both use FD's astar(lmcut()) through the same oracle code; both must find the same optimum.
-Times under 1 ms count as 1 ms in the ratio; a branching timeout makes the ratio a lower bound.
+Times under 0.1 ms count as 0.1 ms in the ratio; a branching timeout makes the ratio a lower bound.
 """
 
 from __future__ import annotations
@@ -57,7 +57,7 @@ def measure(problem: Path, k: int, limit: float) -> dict:
     outcome = solver.best_removal(k)
     row.update(exact_by_relaxed_landmark=bool(outcome.evidence)
                and outcome.evidence[-1]["by"] == "relaxed landmark",
-               exact_s=round(time.monotonic() - start, 4), exact_calls=oracle.stats.calls,
+               exact_s=round(time.monotonic() - start, 6), exact_calls=oracle.stats.calls,
                exact_proved=outcome.proved,
                exact_optimum="inf" if outcome.unsolvable and outcome.proved else outcome.cost)
     oracle.close()
@@ -74,7 +74,7 @@ def measure(problem: Path, k: int, limit: float) -> dict:
     if row["exact_proved"] and row["branching_done"]:
         row["same_optimum"] = row["exact_optimum"] == row["branching_optimum"]
     # When branching runs out of time, its time is a lower bound and so is the speedup.
-    ratio = round(row["branching_s"] / max(row["exact_s"], 1e-3), 1)
+    ratio = round(row["branching_s"] / max(row["exact_s"], 1e-4), 1)
     row["speedup"] = ratio if row["branching_done"] else f">{ratio}"
     return row
 

@@ -32,7 +32,7 @@ from adversarial_translate.adversary.task_view import TaskView  # noqa: E402
 PAIRS = (("bfs", "blind"), ("astar", "goalcount"), ("astar", "add"), ("gbfs", "ff"))
 
 
-def measure(problem: Path, expansions: int, time_limit: float) -> dict:
+def measure(problem: Path, expansions: int, time_limit: float, spec: str) -> dict:
     start = time.perf_counter()
     task = translate_task(problem)
     translate_s = time.perf_counter() - start
@@ -41,9 +41,10 @@ def measure(problem: Path, expansions: int, time_limit: float) -> dict:
     attacked = copy.copy(task)
     attacked.operators = list(task.operators)
     with contextlib.redirect_stdout(io.StringIO()):
-        report = run.attack(attacked, run.parse("k=4"), Budget(time_limit), log=lambda line: None,
+        report = run.attack(attacked, run.parse(spec), Budget(time_limit), log=lambda line: None,
                             domain=domain)
     row.update(attack_s=report["adversary_time_s"], matches=report["matches"], table=report["table"],
+               cut=report.get("cut"),
                search=f"{report.get('search')}/{report.get('h')}",
                attack_exp_s=report.get("expansions_per_second", 0.0))
     for algorithm, heuristic in PAIRS:
@@ -59,16 +60,17 @@ def main() -> None:
     parser.add_argument("--expansions", type=int, default=1000)
     parser.add_argument("--time-limit", type=float, default=60.0, help="attack budget per instance")
     parser.add_argument("--tsv", type=Path, default=None)
+    parser.add_argument("--spec", default="k=4", help="the --adversary SPEC timed (e.g. k=4,cut=none)")
     args = parser.parse_args()
     rows, ratios = [], []
     header = ["domain", "problem", "operators", "translate_s", "attack_s", "ratio", "matches", "table",
-              "search", "attack_exp_s", *(f"{a}/{h}" for a, h in PAIRS)]
+              "cut", "search", "attack_exp_s", *(f"{a}/{h}" for a, h in PAIRS)]
     print("\t".join(header), flush=True)
     summary = []
     for domain in args.domains:
         domain_rows = []
         for problem in smallest_problems(domain, args.per_domain):
-            row = {"domain": domain, **measure(problem, args.expansions, args.time_limit)}
+            row = {"domain": domain, **measure(problem, args.expansions, args.time_limit, args.spec)}
             row["ratio"] = row["attack_s"] / row["translate_s"]
             ratios.append(row["ratio"])
             domain_rows.append(row)
