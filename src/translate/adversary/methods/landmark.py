@@ -9,6 +9,7 @@ an implicit hitting-set loop over relaxed plans, by increasing size, so it is a 
 from __future__ import annotations
 
 import time
+from typing import Callable
 
 from ..relaxed import RelaxedTask, certificate, unsupported_features
 from ..relaxed_landmarks import RelaxedLandmarks
@@ -17,29 +18,39 @@ from .exact_support import require_supported
 from .fill import FILL_KEY, complete
 
 
-def certified_cut(context: AttackContext, result: AttackResult) -> bool:
-    """Remove a smallest relaxed landmark of size <= k if one is found within `cut-time`; say so.
+def remove_landmark(context: AttackContext, result: AttackResult, expired: Callable[[], bool],
+                    reason: str) -> tuple[bool, bool]:
+    """Look for a smallest relaxed landmark of size <= k; if found, remove it into `result`.
 
-    The window method's first step: no table, no search, and the attacked task is provably
-    unsolvable. Tasks with conditional effects or axioms are left to the window search."""
+    Returns (found, proved): proved means the answer (also "none exists") is definitive."""
+    landmarks = RelaxedLandmarks(RelaxedTask(context.task))
+    landmark, proved = landmarks.smallest(context.k, expired)
+    result.extra["relaxed_plans"] = len(landmarks.plans)
+    if landmark is None:
+        return False, proved
+    for index in sorted(landmark):
+        result.removals.append(Removal(index, context.task.operators[index].name,
+                                       makes_unsolvable=True, reason=reason))
+        context.log(f"Adversary landmark operator: {context.task.operators[index].name}")
+    result.attacked_unsolvable = True
+    result.extra["certificate"] = certificate(context.task, landmark)
+    return True, True
+
+
+def certified_cut(context: AttackContext, result: AttackResult) -> bool:
+    """The window method's first step: a relaxed landmark of size <= k found within `cut-time`.
+
+    No table, no search, and the attacked task is provably unsolvable. Tasks with conditional
+    effects or axioms are left to the window search."""
     if unsupported_features(context.task):
         return False
     deadline = time.monotonic() + context.spec.options.get("cut-time", 1.0)
-    landmarks = RelaxedLandmarks(RelaxedTask(context.task))
-    landmark, proved = landmarks.smallest(
-        context.k, lambda: context.budget.expired() or time.monotonic() > deadline)
-    result.extra["relaxed_plans"] = len(landmarks.plans)
-    if landmark is None:
+    found, proved = remove_landmark(context, result, lambda: context.budget.expired() or time.monotonic() > deadline,
+                                    "relaxed landmark (certified cut)")
+    if not found:
         result.notes.append(f"no relaxed landmark of size <= {context.k}"
                             + ("" if proved else " found within cut-time") + "; window search")
-        return False
-    for index in sorted(landmark):
-        result.removals.append(Removal(index, context.task.operators[index].name, makes_unsolvable=True,
-                                       reason="relaxed landmark (certified cut)"))
-        context.log(f"Adversary certified cut: {context.task.operators[index].name}")
-    result.attacked_unsolvable = True
-    result.extra["certificate"] = certificate(context.task, landmark)
-    return True
+    return found
 
 
 class LandmarkMethod(Method):
@@ -49,20 +60,13 @@ class LandmarkMethod(Method):
 
     def attack(self, context: AttackContext) -> AttackResult:
         require_supported(context.task, self.name)
-        landmarks = RelaxedLandmarks(RelaxedTask(context.task))
-        landmark, _ = landmarks.smallest(context.k, context.budget.expired)
         result = AttackResult()
-        result.extra["relaxed_plans"] = len(landmarks.plans)
-        if landmark is None:
-            result.timed_out = context.budget.exhausted
+        found, proved = remove_landmark(context, result, context.budget.expired, "landmark operator")
+        if not found:
+            result.timed_out = not proved
             result.notes.append(f"no disjunctive action landmark of size <= {context.k} "
                                 f"in the delete relaxation" + (" (time budget ran out)" if result.timed_out else ""))
-            result.extra.update(unsolvable=False, proved=not result.timed_out, optimum=None, certificate=None)
+            result.extra.update(unsolvable=False, proved=proved, optimum=None, certificate=None)
             return complete(context, result)
-        for index in sorted(landmark):
-            result.removals.append(Removal(index, context.task.operators[index].name,
-                                           makes_unsolvable=True, reason="landmark operator"))
-        result.attacked_unsolvable = True
-        result.extra.update(unsolvable=True, proved=True, optimum=None,
-                            certificate=certificate(context.task, landmark))
+        result.extra.update(unsolvable=True, proved=True, optimum=None)
         return result
