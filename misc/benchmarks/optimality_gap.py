@@ -44,27 +44,44 @@ def method_removals(task, method: str, k: int, domain, limit: float) -> frozense
     return frozenset(METHODS[method]().attack(context).indices)
 
 
+def increase(cost: float | None, base: float | None) -> float | None:
+    """Optimal cost increase; inf when unsolvable; None when unknown (no cost, or no base cost)."""
+    if cost is None or math.isinf(cost):
+        return cost
+    return None if base is None else cost - base
+
+
 def measure(problem: Path, max_k: int, limit: float, method_limit: float) -> list[dict]:
+    """Rows for every k whose optimum exact proves within `limit` seconds (a fresh budget per k).
+
+    When the unattacked optimum is out of reach but exact proves unsolvability (a relaxed landmark),
+    cost increases are unknown ("?") and only "unsolvable" can be compared."""
     task = translate_task(problem)
     domain = read_domain(str(domain_file(problem)))
-    oracle = Oracle(task, from_text("astar(lmcut())"), Budget(limit), jobs=1)
-    solver = InterdictionSolver(oracle)
     rows = []
+    base, base_tried = None, False
     for k in range(1, max_k + 1):
+        oracle = Oracle(task, from_text("astar(lmcut())"), Budget(limit), jobs=1)
+        solver = InterdictionSolver(oracle)
         outcome = solver.best_removal(k)
-        if not outcome.proved:
-            break
-        base = solver.base.cost
+        if base is None and solver.base_cost is not None:
+            base = solver.base_cost
+        oracle.close()
+        if not outcome.proved or (base is None and not outcome.unsolvable):
+            continue
         row = {"domain": problem.parent.name, "problem": problem.name, "k": k, "base": base,
                "optimum_increase": math.inf if outcome.unsolvable else outcome.cost - base}
         check = Oracle(task, from_text("astar(lmcut())"), Budget(limit), jobs=2)
+        if base is None and not base_tried:  # a relaxed landmark answered without searching
+            base_tried, cost = True, attacked_optimum(check, frozenset())
+            base = None if cost is None or math.isinf(cost) else cost
+            row["base"] = base
         for method in METHOD_NAMES:
             removed = method_removals(task, method, k, domain, method_limit)
             cost = attacked_optimum(check, removed)
-            row[method] = None if cost is None else cost - base
+            row[method] = increase(cost, base)
         check.close()
         rows.append(row)
-    oracle.close()
     return rows
 
 
