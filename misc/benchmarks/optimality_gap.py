@@ -71,11 +71,13 @@ def measure(problem: Path, max_k: int, limit: float, method_limit: float) -> lis
             continue
         row = {"domain": problem.parent.name, "problem": problem.name, "k": k, "base": base,
                "optimum_increase": math.inf if outcome.unsolvable else outcome.cost - base}
-        check = Oracle(task, from_text("astar(lmcut())"), Budget(limit), jobs=2)
         if base is None and not base_tried:  # a relaxed landmark answered without searching
-            base_tried, cost = True, attacked_optimum(check, frozenset())
+            base_oracle = Oracle(task, from_text("astar(lmcut())"), Budget(limit), jobs=1)
+            base_tried, cost = True, attacked_optimum(base_oracle, frozenset())
+            base_oracle.close()
             base = None if cost is None or math.isinf(cost) else cost
             row["base"] = base
+        check = Oracle(task, from_text("astar(lmcut())"), Budget(limit), jobs=2)
         for method in METHOD_NAMES:
             removed = method_removals(task, method, k, domain, method_limit)
             cost = attacked_optimum(check, removed)

@@ -19,7 +19,9 @@ from collections import Counter
 from dataclasses import dataclass, field
 from typing import Any
 
-from .hitting_sets import find_hitting_set
+from itertools import islice
+
+from .hitting_sets import find_hitting_set, hitting_sets
 from .oracle import SOLVED, UNSOLVABLE, Oracle, PlanResult
 from .relaxed import RelaxedTask
 from .relaxed_landmarks import RelaxedLandmarks
@@ -39,6 +41,10 @@ class Outcome:
     @property
     def unsolvable(self) -> bool:
         return self.cost is None
+
+
+PROBE_TIME_FACTOR, PROBE_TIME_MIN_S = 2.0, 0.2
+PROBE_CANDIDATES = 50  # candidate removal sets refuted together by one probe (see _probe)
 
 
 class InterdictionSolver:
@@ -95,12 +101,17 @@ class InterdictionSolver:
         if not self.base.solved:
             return Outcome(frozenset(), None, False, evidence=evidence)
         best, best_cost = frozenset(), float(self.base.cost)
+        probing = True
         while True:
             cheaper = [plan for plan, cost in self.pool.items() if cost <= best_cost]
-            candidate = find_hitting_set(cheaper, k)
-            if candidate is None:
+            options = list(islice(hitting_sets(cheaper, k), PROBE_CANDIDATES))
+            if not options:
                 return Outcome(best, best_cost, True, best_cost, best_cost, evidence)
-            candidate = self._padded(candidate, k, cheaper)
+            if probing and len(options) > 1:
+                if self._probe(frozenset().union(*options), best_cost, evidence):
+                    continue
+                probing = False  # supersets stopped yielding cheap plans; test single candidates
+            candidate = self._padded(options[0], k, cheaper)
             result = self._solve(candidate, evidence)
             if result.unsolvable:
                 return Outcome(candidate, None, True, math.inf, math.inf, evidence)
@@ -108,6 +119,27 @@ class InterdictionSolver:
                 return Outcome(best, best_cost, False, best_cost, None, evidence)
             if result.cost > best_cost:
                 best, best_cost = candidate, float(result.cost)
+
+    def _probe(self, removed: frozenset[int], best_cost: float, evidence: list[dict[str, Any]]) -> bool:
+        """Is there a plan no dearer than `best_cost` avoiding the union of many candidates?
+
+        One bounded search (plans cheaper than best_cost + 1) that, when it succeeds, refutes all
+        those candidates at once; its plan is a plan of the task, so the pool stays sound. The
+        answer says nothing about removing the union, which may exceed k: it is never a result."""
+        if not self.relaxed.goal_reachable(removed):
+            return False
+        # Exhausting the f <= best_cost plateau can take far longer than finding a plan on it:
+        # a probe gets a few times the unattacked search's time, then probing stops.
+        cap = PROBE_TIME_FACTOR * self.base.time_s + PROBE_TIME_MIN_S
+        result = self.oracle.solve(removed, bound=best_cost + 1, time_limit=cap)
+        self.calls += 1
+        evidence.append({"removed": sorted(removed), "status": result.status, "cost": result.cost,
+                         "by": "fd (probe, bound %g)" % (best_cost + 1)})
+        if result.status != SOLVED:
+            return False
+        key = frozenset(result.plan)
+        self.pool[key] = min(result.cost, self.pool.get(key, math.inf))
+        return True
 
     @staticmethod
     def _padded(candidate: frozenset[int], k: int, plans: list[frozenset[int]]) -> frozenset[int]:
