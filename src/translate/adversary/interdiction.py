@@ -21,7 +21,7 @@ from typing import Any
 
 from itertools import islice
 
-from .hitting_sets import find_hitting_set, hitting_sets
+from .hitting_sets import hitting_sets
 from .oracle import SOLVED, UNSOLVABLE, Oracle, PlanResult
 from .relaxed import RelaxedTask
 from .relaxed_landmarks import RelaxedLandmarks
@@ -121,7 +121,7 @@ class InterdictionSolver:
                 best, best_cost = candidate, float(result.cost)
 
     def _probe(self, removed: frozenset[int], best_cost: float, evidence: list[dict[str, Any]]) -> bool:
-        """Is there a plan no dearer than `best_cost` avoiding the union of many candidates?
+        """Is there a plan no dearer than `best_cost` (inf: any plan) avoiding the union of many candidates?
 
         One bounded search (plans cheaper than best_cost + 1) that, when it succeeds, refutes all
         those candidates at once; its plan is a plan of the task, so the pool stays sound. The
@@ -131,10 +131,11 @@ class InterdictionSolver:
         # Exhausting the f <= best_cost plateau can take far longer than finding a plan on it:
         # a probe gets a few times the unattacked search's time, then probing stops.
         cap = PROBE_TIME_FACTOR * self.base.time_s + PROBE_TIME_MIN_S
-        result = self.oracle.solve(removed, bound=best_cost + 1, time_limit=cap)
+        bound = None if math.isinf(best_cost) else best_cost + 1
+        result = self.oracle.solve(removed, bound=bound, time_limit=cap)
         self.calls += 1
         evidence.append({"removed": sorted(removed), "status": result.status, "cost": result.cost,
-                         "by": "fd (probe, bound %g)" % (best_cost + 1)})
+                         "by": "fd (probe)" if bound is None else f"fd (probe, bound {bound:g})"})
         if result.status != SOLVED:
             return False
         key = frozenset(result.plan)
@@ -166,11 +167,17 @@ class InterdictionSolver:
             return Outcome(frozenset(), self.base.cost, False, evidence=evidence)
         # Sizes below the smallest relaxed landmark need the planner; at its size it is the answer.
         searched = limit if landmark is None else len(landmark) - 1
+        probing = True
         for size in range(1, searched + 1):
             while True:
-                candidate = find_hitting_set(list(self.pool), size)
-                if candidate is None:
+                options = list(islice(hitting_sets(list(self.pool), size), PROBE_CANDIDATES))
+                if not options:
                     break
+                if probing and len(options) > 1:
+                    if self._probe(frozenset().union(*options), math.inf, evidence):
+                        continue
+                    probing = False
+                candidate = options[0]
                 result = self._solve(candidate, evidence)
                 if result.unsolvable:
                     return Outcome(candidate, None, True, evidence=evidence)
