@@ -17,9 +17,8 @@ from __future__ import annotations
 import math
 from collections import Counter
 from dataclasses import dataclass, field
-from typing import Any
-
 from itertools import islice
+from typing import Any, Callable
 
 from .hitting_sets import hitting_sets
 from .oracle import SOLVED, UNSOLVABLE, Oracle, PlanResult
@@ -57,6 +56,7 @@ class InterdictionSolver:
         self.pool: dict[frozenset[int], float] = {}
         self.calls = 0
         self._base: PlanResult | None = None
+        self._probing = True  # per question: off after the first probe that refutes nothing
 
     @property
     def base(self) -> PlanResult:
@@ -70,12 +70,29 @@ class InterdictionSolver:
         """The unattacked optimal cost if it was needed (and found), without searching for it."""
         return None if self._base is None else self._base.cost
 
-    def _relaxed_landmark(self, limit: int, evidence: list[dict[str, Any]]) -> frozenset[int] | None:
+    def _relaxed_landmark(self, limit: int) -> frozenset[int] | None:
         landmark, _ = self.landmarks.smallest(limit, self.oracle.budget.expired)
-        if landmark is not None:
-            evidence.append({"removed": sorted(landmark), "status": UNSOLVABLE, "cost": None,
-                             "by": "relaxed landmark", "relaxed_plans": len(self.landmarks.plans)})
         return landmark
+
+    def _landmark_evidence(self, landmark: frozenset[int]) -> dict[str, Any]:
+        return {"removed": sorted(landmark), "status": UNSOLVABLE, "cost": None,
+                "by": "relaxed landmark", "relaxed_plans": len(self.landmarks.plans)}
+
+    def _candidate(self, plans: Callable[[], list[frozenset[int]]], size: int, target: float,
+                   evidence: list[dict[str, Any]]) -> frozenset[int] | None:
+        """The next hitting set (size <= `size`) of `plans()` to test, or None when none is left.
+
+        While probes pay off, a probe first tries to refute up to PROBE_CANDIDATES of them at once
+        with a plan no dearer than `target` (inf: any plan) that avoids their union."""
+        while True:
+            options = list(islice(hitting_sets(plans(), size), PROBE_CANDIDATES))
+            if not options:
+                return None
+            if self._probing and len(options) > 1:
+                if self._probe(frozenset().union(*options), target, evidence):
+                    continue
+                self._probing = False
+            return options[0]
 
     def _solve(self, removed: frozenset[int], evidence: list[dict[str, Any]]) -> PlanResult:
         if not self.relaxed.goal_reachable(removed):
@@ -93,25 +110,25 @@ class InterdictionSolver:
     def best_removal(self, k: int) -> Outcome:
         """Maximize the optimal plan cost over removal sets of size <= k."""
         evidence: list[dict[str, Any]] = []
-        landmark = self._relaxed_landmark(k, evidence)
+        landmark = self._relaxed_landmark(k)
         if landmark is not None:
+            evidence.append(self._landmark_evidence(landmark))
             return Outcome(landmark, None, True, math.inf, math.inf, evidence)
         if self.base.unsolvable:
             return Outcome(frozenset(), None, True, math.inf, math.inf, evidence)
         if not self.base.solved:
             return Outcome(frozenset(), None, False, evidence=evidence)
         best, best_cost = frozenset(), float(self.base.cost)
-        probing = True
+        self._probing = True
+
+        def cheaper() -> list[frozenset[int]]:
+            return [plan for plan, cost in self.pool.items() if cost <= best_cost]
+
         while True:
-            cheaper = [plan for plan, cost in self.pool.items() if cost <= best_cost]
-            options = list(islice(hitting_sets(cheaper, k), PROBE_CANDIDATES))
-            if not options:
+            candidate = self._candidate(cheaper, k, best_cost, evidence)
+            if candidate is None:
                 return Outcome(best, best_cost, True, best_cost, best_cost, evidence)
-            if probing and len(options) > 1:
-                if self._probe(frozenset().union(*options), best_cost, evidence):
-                    continue
-                probing = False  # supersets stopped yielding cheap plans; test single candidates
-            candidate = self._padded(options[0], k, cheaper)
+            candidate = self._padded(candidate, k, cheaper())
             result = self._solve(candidate, evidence)
             if result.unsolvable:
                 return Outcome(candidate, None, True, math.inf, math.inf, evidence)
@@ -158,7 +175,7 @@ class InterdictionSolver:
     def fewest_to_unsolvable(self, limit: int) -> Outcome:
         """A smallest removal set (size <= limit) after which no plan exists."""
         evidence: list[dict[str, Any]] = []
-        landmark = self._relaxed_landmark(limit, [])
+        landmark = self._relaxed_landmark(limit)
         if landmark is not None and len(landmark) == 0:
             return Outcome(landmark, None, True, evidence=evidence)
         if self.base.unsolvable:
@@ -167,24 +184,19 @@ class InterdictionSolver:
             return Outcome(frozenset(), self.base.cost, False, evidence=evidence)
         # Sizes below the smallest relaxed landmark need the planner; at its size it is the answer.
         searched = limit if landmark is None else len(landmark) - 1
-        probing = True
+        self._probing = True
         for size in range(1, searched + 1):
             while True:
-                options = list(islice(hitting_sets(list(self.pool), size), PROBE_CANDIDATES))
-                if not options:
+                candidate = self._candidate(lambda: list(self.pool), size, math.inf, evidence)
+                if candidate is None:
                     break
-                if probing and len(options) > 1:
-                    if self._probe(frozenset().union(*options), math.inf, evidence):
-                        continue
-                    probing = False
-                candidate = options[0]
                 result = self._solve(candidate, evidence)
                 if result.unsolvable:
                     return Outcome(candidate, None, True, evidence=evidence)
                 if not result.solved:
                     return Outcome(frozenset(), None, False, evidence=evidence)
         if landmark is not None:
-            self._relaxed_landmark(limit, evidence)
+            evidence.append(self._landmark_evidence(landmark))
             return Outcome(landmark, None, True, evidence=evidence)
         # Proved: no set of size <= limit hits every plan.
         return Outcome(frozenset(), self.base.cost, True, evidence=evidence)
