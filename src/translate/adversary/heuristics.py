@@ -199,9 +199,9 @@ class RelaxedDamage:
 
     def hurts(self, state: Sequence[int], op: int) -> bool:
         self.checks += 1
-        before = self.h_add(state)
         if not self.view.alive[op]:
             return False
+        before = self.h_add(state)
         self.view.alive[op] = False
         try:
             after = self.h_add(state)

@@ -133,17 +133,16 @@ class NativeExploration:
         self._lib.adv_relaxed_set_alive(self._handle, bytes(alive))
 
     def h_add(self, state: Sequence[int]) -> float:
-        if self._view.alive != self._alive_seen:
-            self._sync_alive()
-        values = array("i", state)
-        if len(values) != self._num_vars:
-            raise ValueError(f"state of {len(values)} values for {self._num_vars} variables")
-        return self._h_add(self._handle, values.buffer_info()[0])
+        return self._evaluate(self._h_add, state)
 
     def h_ff(self, state: Sequence[int]) -> float:
+        return self._evaluate(self._h_ff, state)
+
+    def _evaluate(self, function, state: Sequence[int]) -> float:
+        """One C++ evaluation, after telling the library which operators are still alive."""
         if self._view.alive != self._alive_seen:
             self._sync_alive()
         values = array("i", state)
         if len(values) != self._num_vars:
             raise ValueError(f"state of {len(values)} values for {self._num_vars} variables")
-        return self._h_ff(self._handle, values.buffer_info()[0])
+        return function(self._handle, values.buffer_info()[0])
