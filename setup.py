@@ -1,5 +1,5 @@
 """Build step for the C++ part (src/search/): CMake builds libadversary_search.so into builds/release/,
-and build_ext copies it into the package as adversarial_translate/adversary/_native/ (the source tree
+and build_ext copies it into the package as adversarial_translate/adversary/windows/_native/ (the source tree
 for `pip install -e .`, the wheel for `pip install .`). Everything else is in pyproject.toml.
 
 A missing cmake or compiler, or a failed build, is a warning, not an error: the heuristics then run
@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parent
 SOURCE = ROOT / "src" / "search"
 BUILD = ROOT / "builds" / "release"
 LIBRARY = "libadversary_search.so" if sys.platform != "darwin" else "libadversary_search.dylib"
-EXTENSION = "adversarial_translate.adversary._native.libadversary_search"
+EXTENSION = "adversarial_translate.adversary.windows._native.libadversary_search"
 
 
 def cmake_program() -> str | None:

@@ -9,9 +9,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from adversarial_translate.adversary import run
+from adversarial_translate.adversary import attack as run
 from adversarial_translate.adversary.methods import DEFAULT_METHOD, METHODS
-from adversarial_translate.adversary.spec import COMMON_KEYS, AdversarySpec
+from adversarial_translate.adversary.core.spec import COMMON_KEYS, AdversarySpec
 
 ADVERSARY = "--adversary"
 REPORT = "--adversary-report"

@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 
 from adversarial_translate import fd_install
-from adversarial_translate.adversary.spec import SpecError
+from adversarial_translate.adversary.core.spec import SpecError
 
 from . import arguments, translate_step
 

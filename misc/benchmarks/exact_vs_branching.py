@@ -17,10 +17,10 @@ from pathlib import Path
 
 from tasks import PAPER_DOMAINS, smallest_problems, translate_task
 
-from adversarial_translate.adversary.budget import Budget
-from adversarial_translate.adversary.interdiction import InterdictionSolver
-from adversarial_translate.adversary.oracle import Oracle
-from adversarial_translate.adversary.planner import from_text
+from adversarial_translate.adversary.core.budget import Budget
+from adversarial_translate.adversary.relaxed.interdiction import InterdictionSolver
+from adversarial_translate.adversary.oracle.fd_search import Oracle
+from adversarial_translate.adversary.oracle.planner_config import from_text
 
 
 class OutOfTime(Exception):

@@ -15,8 +15,8 @@ from collections import Counter
 
 from tasks import PAPER_DOMAINS, smallest_problems, translate_task
 
-from adversarial_translate.adversary.relaxed import RelaxedTask
-from adversarial_translate.adversary.relaxed_landmarks import RelaxedLandmarks
+from adversarial_translate.adversary.relaxed.reachability import RelaxedTask
+from adversarial_translate.adversary.relaxed.landmarks import RelaxedLandmarks
 
 
 def main() -> None:

@@ -18,14 +18,14 @@ from pathlib import Path
 
 from tasks import PAPER_DOMAINS, domain_file, smallest_problems, translate_task
 
-from adversarial_translate.adversary.budget import Budget
-from adversarial_translate.adversary.domain_info import read_domain
-from adversarial_translate.adversary.interdiction import InterdictionSolver
+from adversarial_translate.adversary.core.budget import Budget
+from adversarial_translate.adversary.core.domain import read_domain
+from adversarial_translate.adversary.relaxed.interdiction import InterdictionSolver
 from adversarial_translate.adversary.methods import METHODS
-from adversarial_translate.adversary.methods.base import AttackContext
-from adversarial_translate.adversary.oracle import Oracle
-from adversarial_translate.adversary.planner import from_text
-from adversarial_translate.adversary.run import parse
+from adversarial_translate.adversary.core.method import AttackContext
+from adversarial_translate.adversary.oracle.fd_search import Oracle
+from adversarial_translate.adversary.oracle.planner_config import from_text
+from adversarial_translate.adversary.attack import parse
 
 METHOD_NAMES = ("window", "bruteforce", "random-plan")
 

@@ -45,7 +45,7 @@ def translate_task(problem: Path):
 
     from fast_downward.translate import options
 
-    from adversarial_translate.hook import translate
+    from adversarial_translate.translator import translate
 
     domain = domain_file(problem)
     options.set_options([str(domain), str(problem)])

@@ -23,11 +23,11 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from tasks import PAPER_DOMAINS, domain_file, smallest_problems, translate_task  # noqa: E402
 
-from adversarial_translate.adversary import run  # noqa: E402
-from adversarial_translate.adversary.budget import Budget  # noqa: E402
-from adversarial_translate.adversary.domain_info import read_domain  # noqa: E402
-from adversarial_translate.adversary.search import plan_with  # noqa: E402
-from adversarial_translate.adversary.task_view import TaskView  # noqa: E402
+from adversarial_translate.adversary import attack as run  # noqa: E402
+from adversarial_translate.adversary.core.budget import Budget  # noqa: E402
+from adversarial_translate.adversary.core.domain import read_domain  # noqa: E402
+from adversarial_translate.adversary.windows.task_search import plan_with  # noqa: E402
+from adversarial_translate.adversary.windows.task_view import TaskView  # noqa: E402
 
 PAIRS = (("bfs", "blind"), ("astar", "goalcount"), ("astar", "add"), ("gbfs", "ff"))
 

@@ -26,11 +26,11 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from tasks import PAPER_DOMAINS, benchmarks_root, domain_file, translate_task  # noqa: E402
 
-from adversarial_translate.adversary import run  # noqa: E402
-from adversarial_translate.adversary.budget import Budget  # noqa: E402
-from adversarial_translate.adversary.domain_info import read_domain  # noqa: E402
-from adversarial_translate.adversary.oracle import Oracle  # noqa: E402
-from adversarial_translate.adversary.planner import PlannerConfig  # noqa: E402
+from adversarial_translate.adversary import attack as run  # noqa: E402
+from adversarial_translate.adversary.core.budget import Budget  # noqa: E402
+from adversarial_translate.adversary.core.domain import read_domain  # noqa: E402
+from adversarial_translate.adversary.oracle.fd_search import Oracle  # noqa: E402
+from adversarial_translate.adversary.oracle.planner_config import PlannerConfig  # noqa: E402
 
 AGENT = ("--evaluator", "hff=ff()", "--evaluator", "hcea=cea()",
          "--search", "lazy_greedy([hff, hcea], preferred=[hff, hcea])")

@@ -10,16 +10,16 @@ import sys
 
 import pytest
 
-from adversarial_translate.adversary.budget import Budget
-from adversarial_translate.adversary.hitting_sets import find_hitting_set, minimum_hitting_set
-from adversarial_translate.adversary.methods.base import AttackContext
+from adversarial_translate.adversary.core.budget import Budget
+from adversarial_translate.adversary.relaxed.hitting_sets import find_hitting_set, minimum_hitting_set
+from adversarial_translate.adversary.core.method import AttackContext
 from adversarial_translate.adversary.methods.exact import ExactMethod
 from adversarial_translate.adversary.methods.exact_support import UnsupportedTask
 from adversarial_translate.adversary.methods.landmark import LandmarkMethod
 from adversarial_translate.adversary.methods.min_unsolvable import MinUnsolvableMethod
-from adversarial_translate.adversary.oracle import Oracle
-from adversarial_translate.adversary.planner import from_text
-from adversarial_translate.adversary.run import parse
+from adversarial_translate.adversary.oracle.fd_search import Oracle
+from adversarial_translate.adversary.oracle.planner_config import from_text
+from adversarial_translate.adversary.attack import parse
 from conftest import AIR_CARGO, DOMAIN, REPO, benchmarks_root, translate
 
 

@@ -11,10 +11,10 @@ from pathlib import Path
 
 import pytest
 
-from adversarial_translate.adversary import native_heuristics
-from adversarial_translate.adversary.heuristics import RelaxedExploration, is_native, make_heuristic
-from adversarial_translate.adversary.search import Search
-from adversarial_translate.adversary.task_view import TaskView
+from adversarial_translate.adversary.windows import native_heuristics
+from adversarial_translate.adversary.windows.search_heuristics import RelaxedExploration, is_native, make_heuristic
+from adversarial_translate.adversary.windows.task_search import Search
+from adversarial_translate.adversary.windows.task_view import TaskView
 from conftest import AIR_CARGO, DOMAIN, benchmarks_root, translate
 
 FORCED_PYTHON = os.environ.get("ADVERSARY_NATIVE", "").lower() in ("0", "off")

@@ -1,6 +1,6 @@
-from adversarial_translate.adversary.budget import Budget
-from adversarial_translate.adversary.oracle import BOUND, SOLVED, UNSOLVABLE, Oracle, parse_plan
-from adversarial_translate.adversary.planner import from_text
+from adversarial_translate.adversary.core.budget import Budget
+from adversarial_translate.adversary.oracle.fd_search import BOUND, SOLVED, UNSOLVABLE, Oracle, parse_plan
+from adversarial_translate.adversary.oracle.planner_config import from_text
 
 
 def make_oracle(task, jobs=2):

@@ -1,7 +1,7 @@
 import io
 
-from adversarial_translate.adversary.run import remove_operators
-from adversarial_translate.adversary.sas_text import SASText
+from adversarial_translate.adversary.attack import remove_operators
+from adversarial_translate.adversary.oracle.render import SASText
 
 
 def test_render_equals_translator_output(translated):

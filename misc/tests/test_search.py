@@ -6,9 +6,9 @@ import math
 
 import pytest
 
-from adversarial_translate.adversary.heuristics import make_heuristic
-from adversarial_translate.adversary.search import GOAL, STOPPED, Search, plan_with, trace
-from adversarial_translate.adversary.task_view import TaskView
+from adversarial_translate.adversary.windows.search_heuristics import make_heuristic
+from adversarial_translate.adversary.windows.task_search import GOAL, STOPPED, Search, plan_with, trace
+from adversarial_translate.adversary.windows.task_view import TaskView
 
 
 @pytest.mark.parametrize("algorithm,heuristic", [("bfs", "blind"), ("astar", "blind"), ("astar", "goalcount")])

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from adversarial_translate.adversary.task_view import TaskView, operator_schema, parse_atom
+from adversarial_translate.adversary.windows.task_view import TaskView, operator_schema, parse_atom
 
 
 def test_parse_atom_and_schema():

@@ -9,10 +9,10 @@ import sys
 import pytest
 
 from conftest import AIR_CARGO, DOMAIN, REPO
-from adversarial_translate.adversary.domain_info import read_domain
-from adversarial_translate.adversary.window_table import (
+from adversarial_translate.adversary.core.domain import read_domain
+from adversarial_translate.adversary.windows.table import (
     TableEntry, TableError, WindowTable, from_json, load, save)
-from adversarial_translate.adversary.windows import canonical_key, canonical_text, normalize
+from adversarial_translate.adversary.windows.canonical import canonical_key, canonical_text, normalize
 
 STATES = [{("at", ("c", "a"))}, {("in", ("c", "p"))}]
 OPS = [("load", ("c", "p", "a"))]

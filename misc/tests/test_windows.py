@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import random
 
-from adversarial_translate.adversary.windows import canonical_key, normalize, quick_signature
+from adversarial_translate.adversary.windows.canonical import canonical_key, normalize, quick_signature
 
 
 def at(x, y):

@@ -1,3 +1,3 @@
-from .hook import main
+from .translator import main
 
 main()

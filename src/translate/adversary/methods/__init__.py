@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from ..spec import Key
-from .base import Method
+from ..core.spec import Key
+from ..core.method import Method
 from .bruteforce import BruteforceMethod
 from .exact import ExactMethod
 from .landmark import LandmarkMethod

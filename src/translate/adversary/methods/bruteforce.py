@@ -7,10 +7,10 @@ candidates only where that provably cannot change the choice (see most_damaging)
 
 from __future__ import annotations
 
-from ..most_damaging import most_damaging
-from ..planning import PlanningMethod, PlanningSession
-from ..relaxed import RelaxedTask, unsupported_features
-from .base import AttackContext, AttackResult, Removal
+from ..relaxed.most_damaging import most_damaging
+from ..oracle.session import PlanningMethod, PlanningSession
+from ..relaxed.reachability import RelaxedTask, unsupported_features
+from ..core.method import AttackContext, AttackResult, Removal
 
 
 class BruteforceMethod(PlanningMethod):

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import math
 
-from ..interdiction import InterdictionSolver, Outcome
-from .base import AttackContext, AttackResult, Method, Removal
+from ..relaxed.interdiction import InterdictionSolver, Outcome
+from ..core.method import AttackContext, AttackResult, Method, Removal
 from .exact_support import EXACT_KEYS, solve
 
 

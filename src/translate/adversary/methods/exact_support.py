@@ -6,12 +6,12 @@ from typing import Callable
 
 from fast_downward.translate.sas_tasks import SASTask
 
-from .. import planner as planner_config
-from ..interdiction import InterdictionSolver, Outcome
-from ..oracle import Oracle
-from ..relaxed import unsupported_features
-from ..spec import Key, SpecError, text_value
-from .base import AttackContext
+from ..oracle import planner_config
+from ..relaxed.interdiction import InterdictionSolver, Outcome
+from ..oracle.fd_search import Oracle
+from ..relaxed.reachability import unsupported_features
+from ..core.spec import Key, SpecError, text_value
+from ..core.method import AttackContext
 
 EXACT_KEYS = (
     Key("planner", text_value, "astar(lmcut())", "an optimal FD search (A* with an admissible heuristic)"),

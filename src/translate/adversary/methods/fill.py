@@ -9,8 +9,8 @@ from __future__ import annotations
 import copy
 import dataclasses
 
-from ..spec import Key, SpecError, choice
-from .base import AttackContext, AttackResult
+from ..core.spec import Key, SpecError, choice
+from ..core.method import AttackContext, AttackResult
 
 FILL_METHODS = ("none", "bruteforce", "random-plan")
 FILL_KEY = Key("fill", choice(*FILL_METHODS), "none",

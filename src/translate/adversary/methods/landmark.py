@@ -11,9 +11,9 @@ from __future__ import annotations
 import time
 from typing import Callable
 
-from ..relaxed import RelaxedTask, certificate, unsupported_features
-from ..relaxed_landmarks import RelaxedLandmarks
-from .base import AttackContext, AttackResult, Method, Removal
+from ..relaxed.reachability import RelaxedTask, certificate, unsupported_features
+from ..relaxed.landmarks import RelaxedLandmarks
+from ..core.method import AttackContext, AttackResult, Method, Removal
 from .exact_support import require_supported
 from .fill import FILL_KEY, complete
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from ..spec import Key, SpecError, text_value
-from .base import AttackContext, AttackResult, Method, Removal
+from ..core.spec import Key, SpecError, text_value
+from ..core.method import AttackContext, AttackResult, Method, Removal
 
 _OPERATOR = re.compile(r"\(([^()]*)\)")
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .base import AttackContext, AttackResult, Method, Removal
+from ..core.method import AttackContext, AttackResult, Method, Removal
 from .exact import outcome_report
 from .exact_support import EXACT_KEYS, solve
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .base import AttackContext, AttackResult, Method, Removal
+from ..core.method import AttackContext, AttackResult, Method, Removal
 
 
 class RandomMethod(Method):

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from ..planning import PlanningMethod, PlanningSession
-from .base import AttackContext, AttackResult, Removal
+from ..oracle.session import PlanningMethod, PlanningSession
+from ..core.method import AttackContext, AttackResult, Removal
 
 
 class RandomPlanMethod(PlanningMethod):

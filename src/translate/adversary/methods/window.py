@@ -12,19 +12,19 @@ from __future__ import annotations
 
 import time
 
-from .. import planner as planner_config
-from ..planning import PLANNING_KEYS
-from ..search import ALGORITHMS, EXHAUSTED, GOAL, Search, trace
-from ..heuristics import HEURISTICS, RelaxedDamage, is_native
-from ..spec import Key, SpecError, choice, positive_float, positive_int, text_value
-from ..table_build import BuildParameters
-from ..table_source import derived_table, given_table, shipped_table
-from ..task_view import TaskView
-from ..threat import agent_model
-from ..translation import is_trivially_unsolvable
-from ..window_table import TableError, WindowTable
-from ..windows import window_from_trace
-from .base import AttackContext, AttackResult, Method, Removal
+from ..oracle import planner_config
+from ..oracle.session import PLANNING_KEYS
+from ..windows.task_search import ALGORITHMS, EXHAUSTED, GOAL, Search, trace
+from ..windows.search_heuristics import HEURISTICS, RelaxedDamage, is_native
+from ..core.spec import Key, SpecError, choice, positive_float, positive_int, text_value
+from ..windows.table_builder import BuildParameters
+from ..windows.table_lookup import derived_table, given_table, shipped_table
+from ..windows.task_view import TaskView
+from ..windows.threat import agent_model
+from ...translation import is_trivially_unsolvable
+from ..windows.table import TableError, WindowTable
+from ..windows.canonical import window_from_trace
+from ..core.method import AttackContext, AttackResult, Method, Removal
 from .fill import FILL_KEY, complete
 from .landmark import certified_cut
 

@@ -8,10 +8,10 @@ from __future__ import annotations
 
 from typing import AbstractSet, Any, Sequence
 
-from . import planner as planner_config
-from .methods.base import AttackContext, AttackResult, Method
-from .oracle import DEFINITIVE, Oracle, PlanResult
-from .spec import Key, SpecError, positive_float, positive_int
+from . import planner_config
+from ..core.method import AttackContext, AttackResult, Method
+from .fd_search import DEFINITIVE, Oracle, PlanResult
+from ..core.spec import Key, SpecError, positive_float, positive_int
 
 PLANNING_KEYS: tuple[Key, ...] = planner_config.PLANNER_KEYS + (
     Key("jobs", positive_int, None, "parallel planner calls (default: number of cores)"),

@@ -14,17 +14,17 @@ import time
 from dataclasses import asdict, dataclass
 from typing import Callable, Iterable
 
-from .budget import Budget
-from .domain_info import DomainInfo
-from .most_damaging import most_damaging
-from .oracle import DEFINITIVE, Oracle
-from .planner import PlannerConfig
-from .relaxed import RelaxedTask, unsupported_features
-from .search import trace
+from ..core.budget import Budget
+from ..core.domain import DomainInfo
+from ..relaxed.most_damaging import most_damaging
+from ..oracle.fd_search import DEFINITIVE, Oracle
+from ..oracle.planner_config import PlannerConfig
+from ..relaxed.reachability import RelaxedTask, unsupported_features
+from .task_search import trace
 from .task_view import TaskView
 from .training import TrainingTask
-from .window_table import TableEntry, WindowTable
-from .windows import canonical_key, canonical_text, window_from_trace
+from .table import TableEntry, WindowTable
+from .canonical import canonical_key, canonical_text, window_from_trace
 
 Progress = Callable[[int, int, str], None]
 

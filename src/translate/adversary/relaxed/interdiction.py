@@ -21,9 +21,9 @@ from itertools import islice
 from typing import Any, Callable
 
 from .hitting_sets import hitting_sets
-from .oracle import SOLVED, UNSOLVABLE, Oracle, PlanResult
-from .relaxed import RelaxedTask
-from .relaxed_landmarks import RelaxedLandmarks
+from ..oracle.fd_search import SOLVED, UNSOLVABLE, Oracle, PlanResult
+from .reachability import RelaxedTask
+from .landmarks import RelaxedLandmarks
 
 
 @dataclass

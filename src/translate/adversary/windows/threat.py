@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import re
 
-from .heuristics import HEURISTICS
+from .search_heuristics import HEURISTICS
 
 _CALL = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_]*)\s*(\(|$|,|\]|\))")
 _LET = re.compile(r"^\s*let\(\s*([A-Za-z_]\w*)\s*,(.*)\)\s*$", re.S)

@@ -16,16 +16,16 @@ import os
 import sys
 from pathlib import Path
 
-from .adversary import planner as planner_config
-from .adversary.budget import Budget
-from .adversary.domain_info import DomainError, read_domain
-from .adversary.heuristics import HEURISTICS
-from .adversary.progress import ProgressBar
-from .adversary.search import ALGORITHMS
-from .adversary.table_build import BuildParameters, build_table
-from .adversary.training import derived_tasks, problem_tasks
-from .adversary.translation import TranslateError, is_trivially_unsolvable, load_task
-from .adversary.window_table import save
+from ..adversary.oracle import planner_config
+from ..adversary.core.budget import Budget
+from ..adversary.core.domain import DomainError, read_domain
+from ..adversary.windows.search_heuristics import HEURISTICS
+from ..adversary.core.progress import ProgressBar
+from ..adversary.windows.task_search import ALGORITHMS
+from ..adversary.windows.table_builder import BuildParameters, build_table
+from ..adversary.windows.training import derived_tasks, problem_tasks
+from ..translation import TranslateError, is_trivially_unsolvable, load_task
+from ..adversary.windows.table import save
 
 TRANSLATE_INPUT_ERROR = 31
 DRIVER_INPUT_ERROR = 36

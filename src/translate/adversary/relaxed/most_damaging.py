@@ -16,8 +16,8 @@ import math
 from dataclasses import dataclass
 from typing import AbstractSet, Callable, Sequence
 
-from .oracle import UNSOLVABLE, PlanResult
-from .relaxed import RelaxedTask
+from ..oracle.fd_search import UNSOLVABLE, PlanResult
+from .reachability import RelaxedTask
 
 
 @dataclass

@@ -12,7 +12,7 @@ from __future__ import annotations
 from typing import Callable
 
 from .hitting_sets import find_hitting_set
-from .relaxed import RelaxedTask
+from .reachability import RelaxedTask
 
 
 class RelaxedLandmarks:

@@ -1,7 +1,7 @@
 """ctypes binding of the C++ relaxed exploration (src/search/) behind heuristics.py's h_add and h_ff.
 
 The library `libadversary_search.so` is built by the package's install step (setup.py runs CMake)
-into `adversary/_native/`; a developer's own `cmake --build builds/release` at the repository root
+into `adversary/windows/_native/`; a developer's own `cmake --build builds/release` at the repository root
 is found too. When it is missing or does not load, `load()` says so once on stderr and returns
 None, and the heuristics stay in Python. ADVERSARY_NATIVE=0 forces Python; ADVERSARY_NATIVE=PATH
 names the library file.
@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Sequence
 
 if TYPE_CHECKING:
-    from .heuristics import RelaxedExploration
+    from .search_heuristics import RelaxedExploration
 
 ABI_VERSION = 1
 LIBRARY_NAMES = ("libadversary_search.so", "libadversary_search.dylib")
@@ -34,7 +34,7 @@ def candidates() -> list[Path]:
     setting = os.environ.get("ADVERSARY_NATIVE", "")
     if setting and setting not in ("0", "1", "off", "on"):
         return [Path(setting)]
-    folders = [_HERE / "_native", _HERE.parents[2] / "builds" / "release"]
+    folders = [_HERE / "_native", _HERE.parents[3] / "builds" / "release"]
     return [folder / name for folder in folders for name in LIBRARY_NAMES]
 
 

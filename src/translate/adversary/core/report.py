@@ -9,8 +9,8 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from .. import __version__, fd_install
-from .methods.base import AttackResult
+from ... import __version__, fd_install
+from .method import AttackResult
 from .spec import AdversarySpec
 
 LOG_PREFIX = "Adversary"

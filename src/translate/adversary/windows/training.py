@@ -18,9 +18,9 @@ from typing import Iterator
 
 from fast_downward.translate.sas_tasks import SASGoal, SASInit, SASTask
 
-from .domain_info import DomainInfo, read_domain
+from ..core.domain import DomainInfo, read_domain
 from .task_view import TaskView
-from .translation import TranslateError, is_trivially_unsolvable, load_task
+from ...translation import TranslateError, is_trivially_unsolvable, load_task
 
 
 @dataclass

@@ -17,14 +17,14 @@ from pathlib import Path
 
 from fast_downward.translate.sas_tasks import SASTask
 
-from .budget import Budget
-from .domain_info import DomainInfo
-from .planner import PlannerConfig
-from .table_build import BuildParameters, build_table
+from ..core.budget import Budget
+from ..core.domain import DomainInfo
+from ..oracle.planner_config import PlannerConfig
+from .table_builder import BuildParameters, build_table
 from .training import derived_tasks
-from .window_table import TableError, WindowTable, load, save
+from .table import TableError, WindowTable, load, save
 
-SHIPPED = Path(__file__).resolve().parent.parent / "tables"
+SHIPPED = Path(__file__).resolve().parents[2] / "tables"
 
 
 def cache_dir() -> Path:

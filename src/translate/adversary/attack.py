@@ -7,12 +7,12 @@ from typing import Any, Callable
 
 from fast_downward.translate.sas_tasks import SASTask
 
-from .budget import Budget
-from .domain_info import DomainInfo
+from .core.budget import Budget
+from .core.domain import DomainInfo
 from .methods import DEFAULT_METHOD, METHODS, method_keys
-from .methods.base import AttackContext
-from .report import build_report
-from .spec import AdversarySpec, parse_spec
+from .core.method import AttackContext
+from .core.report import build_report
+from .core.spec import AdversarySpec, parse_spec
 
 
 def parse(text: str) -> AdversarySpec:

@@ -18,10 +18,10 @@ from typing import AbstractSet, Iterable, Sequence
 
 from fast_downward.translate.sas_tasks import SASTask
 
-from .. import fd_install
-from .budget import MIN_CALL_S, Budget
-from .planner import PlannerConfig
-from .sas_text import SASText
+from ... import fd_install
+from ..core.budget import MIN_CALL_S, Budget
+from .planner_config import PlannerConfig
+from .render import SASText
 
 SOLVED, UNSOLVABLE, BOUND, GAVE_UP, TIMEOUT, MEMORY, SKIPPED, ERROR = (
     "solved", "unsolvable", "no-plan-within-bound", "gave-up", "timeout", "out-of-memory",

@@ -9,9 +9,9 @@ from typing import Any, Callable, ClassVar
 
 from fast_downward.translate.sas_tasks import SASTask
 
-from ..budget import Budget
-from ..domain_info import DomainInfo
-from ..spec import AdversarySpec, Key
+from .budget import Budget
+from .domain import DomainInfo
+from .spec import AdversarySpec, Key
 
 
 @dataclass

@@ -9,8 +9,8 @@ from __future__ import annotations
 import shlex
 from dataclasses import dataclass
 
-from .. import fd_install
-from .spec import Key, text_value
+from ... import fd_install
+from ..core.spec import Key, text_value
 
 DEFAULT_PLANNER = "astar(lmcut())"
 DEFAULT_FALLBACK = "lama-first"

@@ -16,13 +16,13 @@ import math
 import sys
 from pathlib import Path
 
-from .adversary import planner as planner_config
-from .adversary.budget import Budget
-from .adversary.interdiction import InterdictionSolver
-from .adversary.oracle import Oracle
-from .adversary.relaxed import unsupported_features
-from .adversary.report import write_atomically
-from .hook import translate
+from ..adversary.oracle import planner_config
+from ..adversary.core.budget import Budget
+from ..adversary.relaxed.interdiction import InterdictionSolver
+from ..adversary.oracle.fd_search import Oracle
+from ..adversary.relaxed.reachability import unsupported_features
+from ..adversary.core.report import write_atomically
+from ..translator import translate
 
 SEARCH_UNSUPPORTED, DRIVER_INPUT_ERROR = 34, 36
 

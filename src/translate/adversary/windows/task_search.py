@@ -15,7 +15,7 @@ from collections import deque
 from dataclasses import dataclass, field
 from typing import Callable, Sequence
 
-from .heuristics import Heuristic, make_heuristic
+from .search_heuristics import Heuristic, make_heuristic
 from .task_view import State, TaskView
 
 ALGORITHMS = ("bfs", "astar", "gbfs")

@@ -15,8 +15,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .domain_info import DomainInfo
-from .windows import Window, canonical_key, quick_signature
+from ..core.domain import DomainInfo
+from .canonical import Window, canonical_key, quick_signature
 
 FORMAT = "adversarial-downward window table"
 SCHEMA_VERSION = 1
@@ -104,7 +104,7 @@ class WindowTable:
 
 def save(table: WindowTable, path: str | Path) -> None:
     # imported here: report imports the method registry, which imports the window method
-    from .report import write_atomically
+    from ..core.report import write_atomically
 
     write_atomically(Path(path), json.dumps(table.as_json(), indent=1, sort_keys=False) + "\n")
     umask = os.umask(0)

@@ -18,12 +18,12 @@ from pathlib import Path
 from fast_downward.translate import normalize, options, pddl_parser, timers
 from fast_downward.translate.main import dump_statistics, pddl_to_sas
 
-from .adversary import run
-from .adversary.budget import Budget
-from .adversary.domain_info import DomainError, read_domain
-from .adversary.report import log_lines, write_atomically, write_report
+from .adversary import attack as run
+from .adversary.core.budget import Budget
+from .adversary.core.domain import DomainError, read_domain
+from .adversary.core.report import log_lines, write_atomically, write_report
 from .adversary.methods.exact_support import UnsupportedTask
-from .adversary.spec import SpecError
+from .adversary.core.spec import SpecError
 
 TRANSLATE_OUT_OF_MEMORY = 20
 TRANSLATE_OUT_OF_TIME = 21

@@ -1,0 +1,1 @@
+"""What every stage of the adversary shares: the SPEC, the time budget, the attack contract, the report."""

@@ -1,0 +1,1 @@
+"""The delete relaxation and the exact machinery: reachability, landmarks, hitting sets, interdiction."""

@@ -1,0 +1,1 @@
+"""Our commands besides the driver: build-window-table and robustness-curve."""
