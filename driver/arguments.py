@@ -1,32 +1,23 @@
 """The driver options we add to FD's: `--adversary SPEC` and `--adversary-report FILE`.
 
 They are taken out of the command line before FD's own argument parser sees it, so every
-FD option keeps its meaning; the SPEC is validated here, before anything runs.
+FD option keeps its meaning; the SPEC is validated here, before anything runs. The adversary is
+imported only when a run asks for it: a plain FD run loads none of it.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from adversarial_translate.adversary import attack as run
-from adversarial_translate.adversary.methods import DEFAULT_METHOD, METHODS
-from adversarial_translate.adversary.core.spec import COMMON_KEYS, AdversarySpec
+from adversarial_translate.errors import UsageError
+
+if TYPE_CHECKING:
+    from adversarial_translate.adversary.core.spec import AdversarySpec
 
 ADVERSARY = "--adversary"
 REPORT = "--adversary-report"
-
-HELP = f"""adversary options (adversarial-downward):
-  {ADVERSARY} SPEC         remove up to k grounded operators before search. SPEC is
-                        comma-separated key=value: k=INT (required), method=NAME
-                        (default {DEFAULT_METHOD}), seed=INT, time-limit=SECONDS and
-                        method keys. Methods: {', '.join(METHODS)}.
-  {REPORT} FILE  JSON report (default: adversary.json beside the plan file)
-"""
-
-
-class ArgumentError(ValueError):
-    pass
 
 
 @dataclass
@@ -36,7 +27,17 @@ class AdversaryOptions:
 
 
 def method_help() -> str:
-    lines = [HELP, "  common keys: " + ", ".join(f"{key.name} ({key.help})" for key in COMMON_KEYS)]
+    """Our options and every method's keys, printed before FD's own --help."""
+    from adversarial_translate.adversary.core.spec import COMMON_KEYS
+    from adversarial_translate.adversary.methods import DEFAULT_METHOD, METHODS
+
+    lines = [f"""adversary options (adversarial-downward):
+  {ADVERSARY} SPEC         remove up to k grounded operators before search. SPEC is
+                        comma-separated key=value: k=INT (required), method=NAME
+                        (default {DEFAULT_METHOD}), seed=INT, time-limit=SECONDS and
+                        method keys. Methods: {', '.join(METHODS)}.
+  {REPORT} FILE  JSON report (default: adversary.json beside the plan file)
+""", "  common keys: " + ", ".join(f"{key.name} ({key.help})" for key in COMMON_KEYS)]
     for name, cls in METHODS.items():
         keys = ", ".join(key.name for key in cls.keys) or "none"
         lines.append(f"  method {name}: {cls.summary}; keys: {keys}")
@@ -44,7 +45,9 @@ def method_help() -> str:
 
 
 def split_adversary_args(argv: list[str]) -> tuple[list[str], AdversaryOptions | None]:
-    """Remove our options from argv; return FD's argv and our options (None: plain FD)."""
+    """Remove our options from argv; return FD's argv and our options (None: plain FD).
+
+    Raises UsageError (or SpecError, one of its kinds) for a missing value or a bad SPEC."""
     remaining: list[str] = []
     values: dict[str, str] = {}
     position = 0
@@ -54,19 +57,21 @@ def split_adversary_args(argv: list[str]) -> tuple[list[str], AdversaryOptions |
         if name in (ADVERSARY, REPORT):
             if not has_value:
                 if position + 1 >= len(argv):
-                    raise ArgumentError(f"{name} needs a value")
+                    raise UsageError(f"{name} needs a value")
                 position += 1
                 value = argv[position]
             if name in values:
-                raise ArgumentError(f"{name} given twice")
+                raise UsageError(f"{name} given twice")
             values[name] = value
         else:
             remaining.append(arg)
         position += 1
     if ADVERSARY not in values:
         if REPORT in values:
-            raise ArgumentError(f"{REPORT} needs {ADVERSARY}")
+            raise UsageError(f"{REPORT} needs {ADVERSARY}")
         return remaining, None
-    spec = run.parse(values[ADVERSARY])
+    from adversarial_translate.adversary.attack import parse
+
+    spec = parse(values[ADVERSARY])
     report = Path(values[REPORT]) if REPORT in values else None
     return remaining, AdversaryOptions(spec, report)

@@ -4,17 +4,12 @@ from __future__ import annotations
 
 import sys
 
-from adversarial_translate import fd_install
-from adversarial_translate.adversary.core.spec import SpecError
+from adversarial_translate import __version__, fd_install
+from adversarial_translate.errors import AdversaryError, UsageError, exit_on
 
 from . import arguments, translate_step
 
-DRIVER_INPUT_ERROR = 36
-
-
-def _fail(message: str) -> None:
-    print(f"adversary: {message}", file=sys.stderr)
-    sys.exit(DRIVER_INPUT_ERROR)
+PREFIX = "adversary"
 
 
 def _require_translate(parse_args):
@@ -23,24 +18,23 @@ def _require_translate(parse_args):
         args = parse_args()
         components = getattr(args, "components", None)
         if components is not None and "translate" not in components:
-            _fail("--adversary needs the translate component (PDDL input, not a SAS file)")
+            exit_on(UsageError("--adversary needs the translate component (PDDL input, not a SAS file)"), PREFIX)
         return args
     return parse
 
 
 def main(argv: list[str] | None = None) -> None:
     argv = list(sys.argv[1:] if argv is None else argv)
-    if "-h" in argv or "--help" in argv:
-        print(arguments.method_help())
     try:
+        if "-h" in argv or "--help" in argv:
+            print(arguments.method_help())
+        if "--version" in argv or "-v" in argv:
+            print(f"adversarial-downward {__version__} (Fast Downward {fd_install.fd_version()})")
+            sys.exit(0)
         fd_argv, options = arguments.split_adversary_args(argv)
-    except (arguments.ArgumentError, SpecError) as error:
-        _fail(str(error))
-    try:
         fd_main = fd_install.driver_module("main")
-    except fd_install.FastDownwardNotFound as error:
-        print(error, file=sys.stderr)
-        sys.exit(35)
+    except (AdversaryError, fd_install.FastDownwardNotFound) as error:
+        exit_on(error, PREFIX)
     if options is not None:
         run_components = fd_install.driver_module("run_components")
         run_components.run_translate = translate_step.make_run_translate(options)

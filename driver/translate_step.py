@@ -14,11 +14,9 @@ from pathlib import Path
 from typing import Callable
 
 from adversarial_translate import fd_install
+from adversarial_translate.errors import code
 
 from .arguments import AdversaryOptions
-
-TRANSLATE_CRITICAL_ERROR = 30
-DRIVER_INPUT_ERROR = 36
 
 
 def report_path(options: AdversaryOptions, plan_file: Path) -> Path:
@@ -34,7 +32,7 @@ def make_run_translate(options: AdversaryOptions) -> Callable:
         report = report_path(options, args.plan_file)
         if not report.parent.is_dir():
             print(f"adversary: the directory of the report {report} does not exist", file=sys.stderr)
-            return DRIVER_INPUT_ERROR, False
+            return code("DRIVER_INPUT_ERROR"), False
         time_limit = limits.get_time_limit(args.translate_time_limit, args.overall_time_limit)
         memory_limit = limits.get_memory_limit(args.translate_memory_limit, args.overall_memory_limit)
         cmd = [sys.executable, "-m", "adversarial_translate",
@@ -52,7 +50,7 @@ def make_run_translate(options: AdversaryOptions) -> Callable:
         if returncode == 0:
             return 0, True
         if returncode == 1:
-            return TRANSLATE_CRITICAL_ERROR, False
+            return code("TRANSLATE_CRITICAL_ERROR"), False
         return returncode, False
 
     return run_translate

@@ -33,7 +33,7 @@ def method_keys() -> dict[str, set[str]]:
     """Method -> the SPEC keys it accepts beyond the common ones."""
     from adversarial_translate.adversary import methods
 
-    return {name: {getattr(key, "name", str(key)) for key in keys} for name, keys in methods.method_keys().items()}
+    return {name: {key.name for key in methods.method_keys(name)} for name in methods.METHOD_NAMES}
 
 
 def adversary_spec(method: str, k: int, settings: project.Settings) -> str:

@@ -140,20 +140,11 @@ def available_methods(wanted: list[str]) -> list[str]:
     """The wanted methods that the installed adversary offers (others are skipped, with a message)."""
     from adversarial_translate.adversary import methods as registry
 
-    offered = set(_offered_methods(registry))
+    offered = set(registry.METHOD_NAMES)
     kept = [m for m in wanted if m in offered]
     for missing in sorted(set(wanted) - offered):
         print(f"experiments: method {missing!r} is not available in this checkout; skipped", file=sys.stderr)
     return kept
-
-
-def _offered_methods(registry: object) -> list[str]:
-    for attr in ("METHODS", "REGISTRY", "methods"):
-        table = getattr(registry, attr, None)
-        if isinstance(table, dict):
-            return list(table)
-    names = getattr(registry, "names", None)
-    return list(names()) if callable(names) else []
 
 
 def read_baseline(root: Path, agent: str = "ffcea") -> dict[tuple[str, str], float]:

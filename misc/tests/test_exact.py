@@ -14,7 +14,6 @@ from adversarial_translate.adversary.core.budget import Budget
 from adversarial_translate.adversary.relaxed.hitting_sets import find_hitting_set, minimum_hitting_set
 from adversarial_translate.adversary.core.method import AttackContext
 from adversarial_translate.adversary.methods.exact import ExactMethod
-from adversarial_translate.adversary.methods.exact_support import UnsupportedTask
 from adversarial_translate.adversary.methods.landmark import LandmarkMethod
 from adversarial_translate.adversary.methods.min_unsolvable import MinUnsolvableMethod
 from adversarial_translate.adversary.oracle.fd_search import Oracle

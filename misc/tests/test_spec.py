@@ -1,7 +1,8 @@
 import pytest
 
+from adversarial_translate.errors import SpecError
 from adversarial_translate.adversary.attack import parse
-from adversarial_translate.adversary.core.spec import SpecError, split_pairs
+from adversarial_translate.adversary.core.spec import split_pairs
 
 
 def test_split_keeps_commas_inside_brackets_and_quotes():

@@ -1,6 +1,7 @@
 """Command line: ``maze-attack {experiment,build-table,draw,run,generate}``.
 
-Every user error becomes one line on stderr and a non-zero exit, never a traceback.
+Every user error becomes one line on stderr and FD's matching exit code (the shared
+adversarial_translate.errors module), never a traceback.
 """
 from __future__ import annotations
 
@@ -10,6 +11,8 @@ import random
 import sys
 import time
 from pathlib import Path
+
+from adversarial_translate.errors import INTERRUPTED, OutputError, UsageError, exit_on
 
 from .asciimap import format_ascii, load_maze
 from .attack import run_online_attack
@@ -271,11 +274,9 @@ def main(argv: list[str] | None = None) -> None:
             raise MazeError("--walls must be >= 0")
         args.func(args)
     except MazeError as exc:
-        print(f"{PROG}: error: {exc}", file=sys.stderr)
-        sys.exit(2)
+        exit_on(UsageError(str(exc)), f"{PROG}: error")
     except OSError as exc:
-        print(f"{PROG}: error: {exc}", file=sys.stderr)
-        sys.exit(1)
+        exit_on(OutputError(str(exc)), f"{PROG}: error")
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted", file=sys.stderr)
-        sys.exit(130)
+        sys.exit(INTERRUPTED)

@@ -1,8 +1,9 @@
-"""Translate PDDL to a SAS task in memory, quietly, with errors as exceptions (for table building).
+"""PDDL to a SAS task in memory with FD's translator API: the one translate stage of every command.
 
-The hook translates the attacked task itself; this is for the other tasks the adversary needs:
-training problems given on the command line. FD's translator prints its progress to stdout and
-reads global options, so both are handled here.
+FD's translator reads global options and prints its progress to stdout; `translate` sets the
+options for the two files unless the caller set them already (the translator entry passes FD's
+own translator options), prints FD's log lines or swallows them (`quiet`), and turns every
+error FD's parser and normalizer raise on odd PDDL into one TranslateError, never an exit.
 """
 
 from __future__ import annotations
@@ -11,13 +12,11 @@ import contextlib
 import io
 from pathlib import Path
 
-from fast_downward.translate import normalize, options, pddl_parser
-from fast_downward.translate.main import pddl_to_sas
+from fast_downward.translate import normalize, options, pddl_parser, timers
+from fast_downward.translate.main import dump_statistics, pddl_to_sas
 from fast_downward.translate.sas_tasks import SASTask
 
-
-class TranslateError(ValueError):
-    """The PDDL input cannot be read, parsed or translated."""
+from .errors import TranslateError
 
 
 def is_trivially_unsolvable(task: SASTask) -> bool:
@@ -26,18 +25,37 @@ def is_trivially_unsolvable(task: SASTask) -> bool:
             and any(task.init.values[var] != value for var, value in task.goal.pairs))
 
 
-def load_task(domain: str | Path, problem: str | Path) -> SASTask:
+def _first_line(error: BaseException) -> str:
+    text = str(error).strip()
+    return text.splitlines()[0] if text else type(error).__name__
+
+
+def translate(domain: str | Path, problem: str | Path, quiet: bool = True,
+              set_options: bool = True) -> SASTask:
+    """FD's pipeline up to the SAS task (parse, normalize, pddl_to_sas); raises TranslateError."""
     for kind, path in (("domain", domain), ("problem", problem)):
         if not Path(path).is_file():
-            raise TranslateError(f"cannot read {kind} file {path}: no such file")
-    sink = io.StringIO()
-    try:
-        with contextlib.redirect_stdout(sink):
-            options.set_options([str(domain), str(problem)])
-            task = pddl_parser.open(domain_filename=str(domain), problem_filename=str(problem))
-            normalize.normalize(task)
-            return pddl_to_sas(task)
-    except SystemExit as error:
-        raise TranslateError(f"{problem}: {str(error.code).strip().splitlines()[0]}") from None
-    except (pddl_parser.ParseError, AssertionError, KeyError, ValueError) as error:
-        raise TranslateError(f"{problem}: cannot translate: {str(error).splitlines()[0] if str(error) else type(error).__name__}") from None
+            why = "is a directory" if Path(path).is_dir() else "no such file"
+            raise TranslateError(f"cannot read {kind} file {path}: {why}")
+    sink = io.StringIO() if quiet else None
+    with contextlib.redirect_stdout(sink) if sink is not None else contextlib.nullcontext():
+        try:
+            if set_options:
+                options.set_options([str(domain), str(problem)])
+            with timers.timing("Parsing", True):
+                task = pddl_parser.open(domain_filename=str(domain), problem_filename=str(problem))
+            with timers.timing("Normalizing task"):
+                normalize.normalize(task)
+            sas_task = pddl_to_sas(task)
+        except MemoryError:
+            raise
+        except pddl_parser.ParseError as error:
+            raise TranslateError(f"cannot parse PDDL input: {_first_line(error)}") from None
+        except SystemExit as error:  # FD's parser exits on some errors, with the message as code
+            raise TranslateError(f"{problem}: {_first_line(Exception(error.code))}") from None
+        except Exception as error:  # FD's normalizer and grounder raise odd exceptions on odd PDDL
+            raise TranslateError(f"{problem}: cannot translate: {_first_line(error)}") from None
+        if not quiet:
+            dump_statistics(sas_task)
+    return sas_task
+

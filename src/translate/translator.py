@@ -1,4 +1,4 @@
-"""The translator hook: translate once with FD's translator API, attack the SAS task, write output.sas.
+"""The translator entry: translate once with FD's translator API, attack the SAS task, write output.sas.
 
 Run by our driver in place of `python -m fast_downward.translate`, under the same time and
 memory limits. The stages and their log lines follow FD's translator, with the attack
@@ -14,22 +14,18 @@ import os
 import signal
 import sys
 from pathlib import Path
+from typing import NoReturn
 
-from fast_downward.translate import normalize, options, pddl_parser, timers
-from fast_downward.translate.main import dump_statistics, pddl_to_sas
+from fast_downward.translate import options, timers
 
-from .adversary import attack as run
+from .adversary import attack
 from .adversary.core.budget import Budget
-from .adversary.core.domain import DomainError, read_domain
-from .adversary.core.report import log_lines, write_atomically, write_report
-from .adversary.methods.exact_support import UnsupportedTask
-from .adversary.core.spec import SpecError
+from .adversary.core.domain import read_domain
+from .adversary.core.report import log_lines, write_report
+from .errors import AdversaryError, DomainError, OutputError, TranslateError, code, exit_code_of
+from .files import write_atomically
+from .translation import translate
 
-TRANSLATE_OUT_OF_MEMORY = 20
-TRANSLATE_OUT_OF_TIME = 21
-TRANSLATE_INPUT_ERROR = 31
-SEARCH_UNSUPPORTED = 34
-DRIVER_INPUT_ERROR = 36
 # Share of the translate budget (at most 1 s) kept back for writing output.sas and the report.
 WRITE_RESERVE_SHARE, WRITE_RESERVE_MAX_S = 0.1, 1.0
 
@@ -46,35 +42,17 @@ def parse_args(argv: list[str]) -> tuple[argparse.Namespace, list[str]]:
     return parser.parse_args(argv[:split]), argv[split + 1:]
 
 
-def _exit(message: str, code: int) -> None:
+def _fail(message: str, exit_code: int) -> NoReturn:
+    """End the translator process at once (the oracle's worker threads are not waited for)."""
     print(message, file=sys.stderr)
     sys.stdout.flush()
-    os._exit(code)
+    os._exit(exit_code)
 
 
 def _on_time_limit(signum, frame) -> None:
     print("\nTranslator hit the time limit")
     sys.stdout.flush()
-    os._exit(TRANSLATE_OUT_OF_TIME)
-
-
-def translate(domain: str, problem: str):
-    """FD's translation pipeline up to the SAS task, in memory."""
-    for kind, path in (("domain", domain), ("problem", problem)):
-        if not Path(path).is_file():
-            _exit(f"Error: cannot read {kind} file {path}: no such file", TRANSLATE_INPUT_ERROR)
-    try:
-        with timers.timing("Parsing", True):
-            task = pddl_parser.open(domain_filename=domain, problem_filename=problem)
-    except pddl_parser.ParseError as error:
-        _exit(f"Error: cannot parse PDDL input: {error}", TRANSLATE_INPUT_ERROR)
-    except SystemExit as error:
-        _exit(str(error.code).strip(), TRANSLATE_INPUT_ERROR)
-    with timers.timing("Normalizing task"):
-        normalize.normalize(task)
-    sas_task = pddl_to_sas(task)
-    dump_statistics(sas_task)
-    return sas_task
+    os._exit(code("TRANSLATE_OUT_OF_TIME"))
 
 
 def _domain_info(path: str):
@@ -85,46 +63,51 @@ def _domain_info(path: str):
         return None
 
 
-def main(argv: list[str] | None = None) -> None:
-    args, translator_argv = parse_args(sys.argv[1:] if argv is None else argv)
-    signal.signal(signal.SIGXCPU, _on_time_limit)
-    try:
-        spec = run.parse(args.adversary)
-    except SpecError as error:
-        _exit(f"adversary: {error}", DRIVER_INPUT_ERROR)
+def _budget(spec_limit: float | None, translate_limit: float | None) -> Budget:
+    limit = spec_limit
+    if translate_limit is not None:
+        limit = min(filter(None, [limit, translate_limit]))
+    return Budget(limit, reserve_s=min(WRITE_RESERVE_MAX_S, WRITE_RESERVE_SHARE * (limit or 0)))
+
+
+def run(args: argparse.Namespace, translator_argv: list[str]) -> None:
+    """Translate, attack, write output.sas and the report; raises AdversaryError on bad input."""
+    spec = attack.parse(args.adversary)
     try:
         options.set_options(translator_argv)
     except SystemExit as error:
         if not error.code:  # --help: argparse printed it
             sys.stdout.flush()
             os._exit(0)
-        _exit("Error: bad translator options (argparse's message is above)", TRANSLATE_INPUT_ERROR)
+        raise TranslateError("bad translator options (argparse's message is above)") from None
     timer = timers.Timer()
-    budget_limit = spec.time_limit
-    if args.adversary_time_limit is not None:
-        budget_limit = min(filter(None, [budget_limit, args.adversary_time_limit]))
-    try:
-        sas_task = translate(options.options.domain, options.options.problem)
-        budget = Budget(budget_limit, reserve_s=min(WRITE_RESERVE_MAX_S, WRITE_RESERVE_SHARE * (budget_limit or 0)))
-        with timers.timing("Attacking task", block=True):
-            report = run.attack(sas_task, spec, budget, log=lambda line: print(line, flush=True),
-                                agent_search=json.loads(args.agent_search),
-                                domain=_domain_info(options.options.domain))
-        for line in log_lines(report):
-            print(line)
-        with timers.timing("Writing output"):
-            text = io.StringIO()
-            sas_task.output(text)
+    sas_task = translate(options.options.domain, options.options.problem, quiet=False, set_options=False)
+    budget = _budget(spec.time_limit, args.adversary_time_limit)
+    with timers.timing("Attacking task", block=True):
+        report = attack.attack(sas_task, spec, budget, log=lambda line: print(line, flush=True),
+                               agent_search=json.loads(args.agent_search),
+                               domain=_domain_info(options.options.domain))
+    for line in log_lines(report):
+        print(line)
+    with timers.timing("Writing output"):
+        text = io.StringIO()
+        sas_task.output(text)
+        try:
             write_atomically(Path(options.options.sas_file), text.getvalue())
             write_report(args.adversary_report, report)
-    except SpecError as error:
-        _exit(f"adversary: {error}", DRIVER_INPUT_ERROR)
-    except UnsupportedTask as error:
-        _exit(f"adversary: {error}", SEARCH_UNSUPPORTED)
-    except MemoryError:
-        _exit("Translator ran out of memory", TRANSLATE_OUT_OF_MEMORY)
-    except OSError as error:
-        _exit(f"Error: cannot write output: {error}", TRANSLATE_INPUT_ERROR)
+        except OSError as error:
+            raise OutputError(f"cannot write output: {error}") from None
     print(f"Adversary report: {args.adversary_report}")
     print("Done! %s" % timer)
     sys.stdout.flush()
+
+
+def main(argv: list[str] | None = None) -> None:
+    args, translator_argv = parse_args(sys.argv[1:] if argv is None else argv)
+    signal.signal(signal.SIGXCPU, _on_time_limit)
+    try:
+        run(args, translator_argv)
+    except MemoryError:
+        _fail("Translator ran out of memory", exit_code_of(MemoryError()))
+    except AdversaryError as error:
+        _fail(f"{error.prefix}: {error}", exit_code_of(error))

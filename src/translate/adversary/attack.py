@@ -9,7 +9,7 @@ from fast_downward.translate.sas_tasks import SASTask
 
 from .core.budget import Budget
 from .core.domain import DomainInfo
-from .methods import DEFAULT_METHOD, METHODS, method_keys
+from .methods import DEFAULT_METHOD, METHOD_NAMES, method_class, method_keys
 from .core.method import AttackContext
 from .core.report import build_report
 from .core.spec import AdversarySpec, parse_spec
@@ -17,7 +17,7 @@ from .core.spec import AdversarySpec, parse_spec
 
 def parse(text: str) -> AdversarySpec:
     """Parse and validate a SPEC against the known methods (raises SpecError)."""
-    return parse_spec(text, method_keys(), DEFAULT_METHOD)
+    return parse_spec(text, METHOD_NAMES, method_keys, DEFAULT_METHOD)
 
 
 def remove_operators(task: SASTask, indices: list[int]) -> None:
@@ -31,7 +31,7 @@ def attack(task: SASTask, spec: AdversarySpec, budget: Budget, log: Callable[[st
     """Attack `task` in place; returns the report."""
     start = time.monotonic()
     before = len(task.operators)
-    method = METHODS[spec.method]()
+    method = method_class(spec.method)()
     context = AttackContext(task, spec, budget, log=log, agent_search=agent_search or [], domain=domain)
     result = method.attack(context)
     if spec.k > before:

@@ -5,8 +5,9 @@
       [--planner SEARCH] [--fallback SEARCH|none] [--call-time S] [--goal-size G] [--time-limit S]
       [--search ALG --h HEURISTIC]
 
-Bad input is one line on stderr and FD's input error exit codes: 36 for bad options, 31 for
-unusable PDDL or training tasks; the table is written atomically, so never half-written.
+Bad input is one line on stderr and FD's input error exit codes (adversarial_translate.errors):
+the driver's for bad options, the translator's for unusable PDDL or training tasks; the table is
+written atomically, so never half-written.
 """
 
 from __future__ import annotations
@@ -16,25 +17,19 @@ import os
 import sys
 from pathlib import Path
 
+from ..errors import AdversaryError, ArgumentParser, OutputError, TranslateError, UsageError, exit_on
 from ..adversary.oracle import planner_config
 from ..adversary.core.budget import Budget
-from ..adversary.core.domain import DomainError, read_domain
+from ..adversary.core.domain import read_domain
 from ..adversary.windows.search_heuristics import HEURISTICS
 from ..adversary.core.progress import ProgressBar
 from ..adversary.windows.task_search import ALGORITHMS
 from ..adversary.windows.table_builder import BuildParameters, build_table
 from ..adversary.windows.training import derived_tasks, problem_tasks
-from ..translation import TranslateError, is_trivially_unsolvable, load_task
+from ..translation import is_trivially_unsolvable, translate
 from ..adversary.windows.table import save
 
-TRANSLATE_INPUT_ERROR = 31
-DRIVER_INPUT_ERROR = 36
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # one line, FD's driver input error code
-        print(f"build-window-table: error: {message}", file=sys.stderr)
-        sys.exit(DRIVER_INPUT_ERROR)
+PROG = "build-window-table"
 
 
 def _positive(kind):
@@ -47,7 +42,7 @@ def _positive(kind):
 
 
 def parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="build-window-table", description="Build a table of advantageous windows "
+    p = ArgumentParser(prog=PROG, description="Build a table of advantageous windows "
                 "(the paper's Algorithm 1) for the window attack.")
     p.add_argument("--domain", required=True, type=Path)
     source = p.add_mutually_exclusive_group(required=True)
@@ -78,51 +73,46 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
-def _fail(message: str, code: int = TRANSLATE_INPUT_ERROR) -> None:
-    print(f"build-window-table: error: {message}", file=sys.stderr)
-    sys.exit(code)
-
-
 def main(argv: list[str] | None = None) -> None:
     args = parser().parse_args(argv)
     try:
-        domain = read_domain(args.domain) if args.domain.is_file() else None
-    except DomainError as error:
-        _fail(str(error))
-    if domain is None:
-        _fail(f"cannot read domain file {args.domain}: no such file")
-    try:
-        primary = planner_config.from_text(args.planner)
-        fallback = None if args.fallback == "none" else planner_config.from_text(args.fallback)
-    except ValueError as error:
-        _fail(str(error), DRIVER_INPUT_ERROR)
+        build(args)
+    except AdversaryError as error:
+        exit_on(error, f"{PROG}: error")
+
+
+def build(args: argparse.Namespace) -> None:
+    """Train on the tasks the options name and write the table; raises AdversaryError."""
+    if not args.domain.is_file():
+        raise TranslateError(f"cannot read domain file {args.domain}: no such file")
+    domain = read_domain(args.domain)
+    primary = planner_config.from_text(args.planner)
+    fallback = None if args.fallback == "none" else planner_config.from_text(args.fallback)
     if args.out.parent and not args.out.parent.is_dir():
-        _fail(f"output directory {args.out.parent} does not exist", DRIVER_INPUT_ERROR)
+        raise UsageError(f"output directory {args.out.parent} does not exist")
     errors: list[str] = []
     if args.derive_from is not None:
-        try:
-            target = load_task(args.domain, args.derive_from)
-        except TranslateError as error:
-            _fail(str(error))
+        target = translate(args.domain, args.derive_from)
         if is_trivially_unsolvable(target):
-            _fail(f"{args.derive_from}: the translator proved the task unsolvable; nothing to learn from")
+            raise TranslateError(f"{args.derive_from}: the translator proved the task unsolvable; "
+                                 "nothing to learn from")
         tasks = derived_tasks(target, args.tasks, args.goal_size, args.seed, args.derive_from.name)
         total = len(tasks)
     else:
         missing = [str(p) for p in args.problems if not p.exists()]
         if missing:
-            _fail(f"no such problem file or directory: {missing[0]}")
+            raise TranslateError(f"no such problem file or directory: {missing[0]}")
         tasks = list(problem_tasks(args.domain, args.problems, args.tasks, args.seed, errors))
         total = len(tasks)
     if not tasks:
         detail = f" ({errors[0]})" if errors else ""
-        _fail(f"no usable training task{detail}")
+        raise TranslateError(f"no usable training task{detail}")
     params = BuildParameters(tasks=args.tasks, window=args.window, threshold=args.threshold,
                              keep=args.keep, seed=args.seed, planner=args.planner, fallback=args.fallback,
                              call_time=args.call_time, jobs=args.jobs,
                              source=f"derive-from {args.derive_from.name}" if args.derive_from
                              else "problems " + " ".join(p.name for p in args.problems))
-    bar = None if args.quiet else ProgressBar("build-window-table")
+    bar = None if args.quiet else ProgressBar(PROG)
     table = build_table(tasks, total, domain, params, primary, fallback, Budget(args.time_limit), bar)
     if bar is not None:
         bar.close()
@@ -132,13 +122,13 @@ def main(argv: list[str] | None = None) -> None:
     try:
         save(table, args.out)
     except OSError as error:
-        _fail(f"cannot write {args.out}: {error.strerror or error}")
+        raise OutputError(f"cannot write {args.out}: {error.strerror or error}") from None
     stats = table.stats
-    print(f"build-window-table: {stats['windows_kept']} windows kept of {stats['windows_found']} found "
+    print(f"{PROG}: {stats['windows_kept']} windows kept of {stats['windows_found']} found "
           f"from {stats['tasks_used']} tasks {stats['outcomes']} in {stats['build_seconds']}s -> {args.out}",
           file=sys.stderr)
     if not table.entries:
-        print("build-window-table: warning: the table is empty (no training task had a damaging operator "
+        print(f"{PROG}: warning: the table is empty (no training task had a damaging operator "
               "that passed the threshold)", file=sys.stderr)
 
 

@@ -8,27 +8,25 @@ every budget.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import csv
 import io
 import json
-import math
-import sys
 from pathlib import Path
 
+from ..errors import AdversaryError, ArgumentParser, OutputError, UsageError, exit_on
+from ..files import write_atomically
 from ..adversary.oracle import planner_config
 from ..adversary.core.budget import Budget
 from ..adversary.relaxed.interdiction import InterdictionSolver
 from ..adversary.oracle.fd_search import Oracle
-from ..adversary.relaxed.reachability import unsupported_features
-from ..adversary.core.report import write_atomically
-from ..translator import translate
+from ..adversary.relaxed.reachability import require_supported
+from ..translation import translate
 
-SEARCH_UNSUPPORTED, DRIVER_INPUT_ERROR = 34, 36
+PROG = "robustness-curve"
 
 
-def curve(task, max_k: int, planner: str, time_limit: float | None) -> dict:
-    oracle = Oracle(task, planner_config.from_text(planner), Budget(time_limit), jobs=1)
+def curve(task, max_k: int, planner: planner_config.PlannerConfig, time_limit: float | None) -> dict:
+    oracle = Oracle(task, planner, Budget(time_limit), jobs=1)
     try:
         solver = InterdictionSolver(oracle)
         rows = []
@@ -87,47 +85,57 @@ def plot(result: dict, path: Path, title: str) -> None:
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=120)
     plt.close(figure)
-    temporary = path.with_name(f".{path.name}.tmp")
-    temporary.write_bytes(buffer.getvalue())
-    temporary.replace(path)
+    write_atomically(path, buffer.getvalue())
 
 
 def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
     parser.add_argument("domain")
     parser.add_argument("problem")
     parser.add_argument("--max-k", type=int, default=3)
-    parser.add_argument("--planner", default="astar(lmcut())", help="an optimal FD search")
+    parser.add_argument("--planner", default=planner_config.DEFAULT_PLANNER, help="an optimal FD search")
     parser.add_argument("--time-limit", type=float, default=None, help="seconds in all")
-    parser.add_argument("--out", type=Path, default=None, help="directory for curve.json/.csv/.png")
+    parser.add_argument("--out", type=Path, default=None,
+                        help="directory for curve.json/.csv/.md/.png (created if missing)")
     args = parser.parse_args(argv)
+    try:
+        run(args)
+    except AdversaryError as error:
+        exit_on(error, PROG)
+
+
+def run(args: argparse.Namespace) -> None:
+    """Translate once, answer every budget, print the table and write the files; raises AdversaryError."""
     if args.max_k < 0:
-        print("robustness-curve: --max-k must be >= 0", file=sys.stderr)
-        sys.exit(DRIVER_INPUT_ERROR)
-    if args.out and not args.out.is_dir():
-        print(f"robustness-curve: output directory {args.out} does not exist", file=sys.stderr)
-        sys.exit(DRIVER_INPUT_ERROR)
-    from fast_downward.translate import options
-    options.set_options([args.domain, args.problem])
-    with contextlib.redirect_stdout(io.StringIO()):
-        task = translate(args.domain, args.problem)
-    features = unsupported_features(task)
-    if features:
-        print(f"robustness-curve: tasks with {' and '.join(features)} are not supported", file=sys.stderr)
-        sys.exit(SEARCH_UNSUPPORTED)
-    result = curve(task, args.max_k, args.planner, args.time_limit)
+        raise UsageError("--max-k must be >= 0")
+    planner = planner_config.optimal_planner(args.planner)
+    task = translate(args.domain, args.problem)
+    require_supported(task, PROG)
+    if args.out:
+        try:
+            args.out.mkdir(parents=True, exist_ok=True)
+        except OSError as error:
+            raise OutputError(f"cannot create output directory {args.out}: {error.strerror or error}") from None
+    result = curve(task, args.max_k, planner, args.time_limit)
     result.update(domain=args.domain, problem=args.problem, max_k=args.max_k)
     text = markdown(result)
     print(text, end="")
     if args.out:
-        write_atomically(args.out / "curve.json", json.dumps(result, indent=2) + "\n")
-        stream = io.StringIO()
-        writer = csv.writer(stream)
-        writer.writerow(["k", "optimal_cost", "unsolvable", "proved", "removed"])
-        for row in result["rows"]:
-            writer.writerow([row["k"], "" if row["optimal_cost"] is None else row["optimal_cost"],
-                             row["unsolvable"], row["proved"], " ".join(row["removed"])])
-        write_atomically(args.out / "curve.csv", stream.getvalue())
-        write_atomically(args.out / "curve.md", text)
-        plot(result, args.out / "curve.png", f"{Path(args.problem).name}: robustness")
+        try:
+            write_outputs(result, text, args.out, f"{Path(args.problem).name}: robustness")
+        except OSError as error:
+            raise OutputError(f"cannot write to {args.out}: {error.strerror or error}") from None
         print(f"wrote {args.out}/curve.{{json,csv,md,png}}")
+
+
+def write_outputs(result: dict, text: str, out: Path, title: str) -> None:
+    write_atomically(out / "curve.json", json.dumps(result, indent=2) + "\n")
+    stream = io.StringIO()
+    writer = csv.writer(stream)
+    writer.writerow(["k", "optimal_cost", "unsolvable", "proved", "removed"])
+    for row in result["rows"]:
+        writer.writerow([row["k"], "" if row["optimal_cost"] is None else row["optimal_cost"],
+                         row["unsolvable"], row["proved"], " ".join(row["removed"])])
+    write_atomically(out / "curve.csv", stream.getvalue())
+    write_atomically(out / "curve.md", text)
+    plot(result, out / "curve.png", title)

@@ -22,9 +22,7 @@ from pathlib import Path
 
 from fast_downward.translate.pddl_parser import pddl_file
 
-
-class DomainError(ValueError):
-    """The domain file cannot be read or parsed."""
+from ...errors import DomainError
 
 
 @dataclass(frozen=True)

@@ -1,34 +1,18 @@
-"""The attack report (JSON) and the log lines lab parsers read; files are written atomically."""
+"""The attack report (JSON, written atomically) and the log lines lab parsers read."""
 
 from __future__ import annotations
 
 import json
-import os
 import resource
-import tempfile
 from pathlib import Path
 from typing import Any
 
 from ... import __version__, fd_install
+from ...files import write_atomically
 from .method import AttackResult
 from .spec import AdversarySpec
 
 LOG_PREFIX = "Adversary"
-
-
-def write_atomically(path: Path, text: str) -> None:
-    """Write to a temporary file beside `path`, then rename: never a half-written file."""
-    path = Path(path)
-    handle, temporary = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".",
-                                         prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w") as stream:
-            stream.write(text)
-        os.replace(temporary, path)
-    except BaseException:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
-        raise
 
 
 def peak_memory_kb() -> dict[str, int]:

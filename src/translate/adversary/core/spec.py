@@ -9,9 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Callable, Sequence
 
-
-class SpecError(ValueError):
-    """A malformed SPEC: reported as FD's driver input error (exit 36)."""
+from ...errors import SpecError
 
 
 @dataclass(frozen=True)
@@ -127,8 +125,9 @@ def split_pairs(text: str) -> list[tuple[str, str]]:
     return pairs
 
 
-def parse_spec(text: str, method_keys: dict[str, Sequence[Key]], default_method: str) -> AdversarySpec:
-    """Parse SPEC against the keys of every known method (`method_keys[name]`)."""
+def parse_spec(text: str, methods: Sequence[str], keys_of: Callable[[str], Sequence[Key]],
+               default_method: str) -> AdversarySpec:
+    """Parse SPEC against the known method names and the keys of the chosen one (`keys_of(name)`)."""
     pairs = split_pairs(text)
     raw: dict[str, str] = {}
     for key, value in pairs:
@@ -136,9 +135,9 @@ def parse_spec(text: str, method_keys: dict[str, Sequence[Key]], default_method:
             raise SpecError(f"key {key!r} given twice")
         raw[key] = value
     method = raw.get("method", default_method)
-    if method not in method_keys:
-        raise SpecError(f"unknown method {method!r}; valid methods: {', '.join(sorted(method_keys))}")
-    keys = {key.name: key for key in (*COMMON_KEYS, *method_keys[method])}
+    if method not in methods:
+        raise SpecError(f"unknown method {method!r}; valid methods: {', '.join(sorted(methods))}")
+    keys = {key.name: key for key in (*COMMON_KEYS, *keys_of(method))}
     unknown = [key for key in raw if key not in keys]
     if unknown:
         raise SpecError(f"unknown key {unknown[0]!r} for method {method}; "

@@ -8,7 +8,8 @@ candidates only where that provably cannot change the choice (see most_damaging)
 from __future__ import annotations
 
 from ..relaxed.most_damaging import most_damaging
-from ..oracle.session import PlanningMethod, PlanningSession
+from ..oracle.session import PlanningSession
+from .planning_method import PlanningMethod
 from ..relaxed.reachability import RelaxedTask, unsupported_features
 from ..core.method import AttackContext, AttackResult, Removal
 

@@ -1,12 +1,35 @@
-"""`exact`: the optimal attack: maximize the optimal plan cost over removal sets of size <= k."""
+"""`exact`: the optimal attack: maximize the optimal plan cost over removal sets of size <= k.
+
+Also what `min-unsolvable` shares with it: the keys, the optimal oracle, the report figures.
+"""
 
 from __future__ import annotations
 
 import math
+from typing import Callable
 
-from ..relaxed.interdiction import InterdictionSolver, Outcome
 from ..core.method import AttackContext, AttackResult, Method, Removal
-from .exact_support import EXACT_KEYS, solve
+from ..core.spec import Key, text_value
+from ..oracle.fd_search import Oracle
+from ..oracle.planner_config import DEFAULT_PLANNER, optimal_planner
+from ..relaxed.interdiction import InterdictionSolver, Outcome
+from ..relaxed.reachability import require_supported
+
+EXACT_KEYS = (
+    Key("planner", text_value, DEFAULT_PLANNER, "an optimal FD search (A* with an admissible heuristic)"),
+)
+
+
+def solve(context: AttackContext, method: str,
+          question: Callable[[InterdictionSolver], Outcome]) -> tuple[InterdictionSolver, Outcome]:
+    """Check the input, set up the optimal oracle, and answer one interdiction question."""
+    require_supported(context.task, f"method {method}")
+    oracle = Oracle(context.task, optimal_planner(context.spec.options.get("planner")), context.budget, jobs=1)
+    try:
+        solver = InterdictionSolver(oracle)
+        return solver, question(solver)
+    finally:
+        oracle.close()
 
 
 def outcome_report(outcome: Outcome, solver: InterdictionSolver) -> dict:

@@ -9,8 +9,10 @@ from __future__ import annotations
 import copy
 import dataclasses
 
-from ..core.spec import Key, SpecError, choice
+from ...errors import SpecError
+from ..core.spec import Key, choice
 from ..core.method import AttackContext, AttackResult
+from . import method_class
 
 FILL_METHODS = ("none", "bruteforce", "random-plan")
 FILL_KEY = Key("fill", choice(*FILL_METHODS), "none",
@@ -23,14 +25,12 @@ def complete(context: AttackContext, result: AttackResult) -> AttackResult:
     left = context.k - len(result.removals)
     if fill == "none" or left <= 0 or result.attacked_unsolvable:
         return result
-    from . import METHODS  # the registry imports every method, this one included
-
     kept = [i for i in range(len(context.task.operators)) if i not in set(result.indices)]
     task = copy.copy(context.task)
     task.operators = [context.task.operators[i] for i in kept]
     spec = dataclasses.replace(context.spec, k=left, method=fill)
     try:
-        sub = METHODS[fill]().attack(dataclasses.replace(context, task=task, spec=spec))
+        sub = method_class(fill)().attack(dataclasses.replace(context, task=task, spec=spec))
     except SpecError as error:
         raise SpecError(f"fill={fill}: {error}") from None
     for removal in sub.removals:

@@ -5,7 +5,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from ..core.spec import Key, SpecError, text_value
+from ...errors import SpecError
+from ..core.spec import Key, text_value
 from ..core.method import AttackContext, AttackResult, Method, Removal
 
 _OPERATOR = re.compile(r"\(([^()]*)\)")

@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 from ..core.method import AttackContext, AttackResult, Method, Removal
-from .exact import outcome_report
-from .exact_support import EXACT_KEYS, solve
+from .exact import EXACT_KEYS, outcome_report, solve
 
 
 class MinUnsolvableMethod(Method):

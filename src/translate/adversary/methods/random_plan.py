@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from ..oracle.session import PlanningMethod, PlanningSession
+from ..oracle.session import PlanningSession
+from .planning_method import PlanningMethod
 from ..core.method import AttackContext, AttackResult, Removal
 
 

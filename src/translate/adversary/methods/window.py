@@ -12,21 +12,22 @@ from __future__ import annotations
 
 import time
 
+from ...errors import SpecError, TableError
 from ..oracle import planner_config
 from ..oracle.session import PLANNING_KEYS
 from ..windows.task_search import ALGORITHMS, EXHAUSTED, GOAL, Search, trace
 from ..windows.search_heuristics import HEURISTICS, RelaxedDamage, is_native
-from ..core.spec import Key, SpecError, choice, positive_float, positive_int, text_value
+from ..core.spec import Key, choice, positive_float, positive_int, text_value
 from ..windows.table_builder import BuildParameters
 from ..windows.table_lookup import derived_table, given_table, shipped_table
 from ..windows.task_view import TaskView
 from ..windows.threat import agent_model
 from ...translation import is_trivially_unsolvable
-from ..windows.table import TableError, WindowTable
+from ..windows.table import WindowTable
 from ..windows.canonical import window_from_trace
 from ..core.method import AttackContext, AttackResult, Method, Removal
+from ..relaxed.cut import certified_cut
 from .fill import FILL_KEY, complete
-from .landmark import certified_cut
 
 DEFAULT_SEARCH, DEFAULT_H = "astar", "add"
 DEFAULT_EXPANSIONS = 200_000
@@ -110,10 +111,7 @@ class WindowMethod(Method):
             table = shipped_table(domain, window)
             if table is not None:
                 return table, []
-        try:
-            primary, fallback = planner_config.from_options(options)
-        except ValueError as error:
-            raise SpecError(str(error)) from None
+        primary, fallback = planner_config.from_options(options)
         params = BuildParameters(tasks=options["tasks"], window=window or 4, seed=context.spec.seed,
                                  planner=primary.name, fallback=fallback.name if fallback else "none",
                                  call_time=options.get("planner-time") or DERIVED_CALL_TIME,

@@ -7,18 +7,21 @@ runs calls in parallel, and caches definitive answers by removal set.
 from __future__ import annotations
 
 import os
+import signal
 import subprocess
 import tempfile
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import AbstractSet, Iterable, Sequence
 
 from fast_downward.translate.sas_tasks import SASTask
 
 from ... import fd_install
+from ...errors import code
 from ..core.budget import MIN_CALL_S, Budget
 from .planner_config import PlannerConfig
 from .render import SASText
@@ -26,9 +29,16 @@ from .render import SASText
 SOLVED, UNSOLVABLE, BOUND, GAVE_UP, TIMEOUT, MEMORY, SKIPPED, ERROR = (
     "solved", "unsolvable", "no-plan-within-bound", "gave-up", "timeout", "out-of-memory",
     "skipped", "error")
-_STATUS_BY_EXIT_CODE = {0: SOLVED, 11: UNSOLVABLE, 12: GAVE_UP, 13: BOUND,
-                        22: MEMORY, 23: TIMEOUT, 24: TIMEOUT}
 DEFINITIVE = (SOLVED, UNSOLVABLE, BOUND)
+# FD's search exit codes (by name in its returncodes module) -> our status
+_STATUS_BY_CODE_NAME = {"SUCCESS": SOLVED, "SEARCH_UNSOLVABLE": UNSOLVABLE, "SEARCH_UNSOLVED_INCOMPLETE": GAVE_UP,
+                        "SEARCH_UNSOLVABLE_WITHIN_BOUND": BOUND, "SEARCH_OUT_OF_MEMORY": MEMORY,
+                        "SEARCH_OUT_OF_TIME": TIMEOUT, "SEARCH_OUT_OF_MEMORY_AND_TIME": TIMEOUT}
+
+
+@lru_cache(maxsize=1)
+def _status_by_exit_code() -> dict[int, str]:
+    return {code(name): status for name, status in _STATUS_BY_CODE_NAME.items()}
 
 
 @dataclass(frozen=True)
@@ -153,14 +163,14 @@ class Oracle:
         except subprocess.TimeoutExpired:
             return PlanResult(TIMEOUT, time_s=time.monotonic() - start, planner=self.planner.name)
         elapsed = time.monotonic() - start
-        code = completed.returncode
-        status = _STATUS_BY_EXIT_CODE.get(code, ERROR)
-        if code < 0:
-            status = TIMEOUT if code in (-9, -24) else ERROR
+        exit_code = completed.returncode
+        status = _status_by_exit_code().get(exit_code, ERROR)
+        if exit_code < 0:
+            status = TIMEOUT if -exit_code in (signal.SIGKILL, signal.SIGXCPU) else ERROR
         if status != SOLVED:
             tail = (completed.stderr or completed.stdout).strip().splitlines()[-1:] if status == ERROR else []
             return PlanResult(status, time_s=elapsed, planner=self.planner.name,
-                              message=f"exit code {code}" + (f": {tail[0]}" if tail else ""))
+                              message=f"exit code {exit_code}" + (f": {tail[0]}" if tail else ""))
         plan_text = Path(plan_path).read_text()
         os.unlink(plan_path)
         plan, cost = parse_plan(plan_text, self.index_by_name, removed)

@@ -10,6 +10,7 @@ import shlex
 from dataclasses import dataclass
 
 from ... import fd_install
+from ...errors import SpecError
 from ..core.spec import Key, text_value
 
 DEFAULT_PLANNER = "astar(lmcut())"
@@ -42,7 +43,7 @@ def from_text(text: str) -> PlannerConfig:
     except KeyError:
         pass
     if "(" not in text:
-        raise ValueError(f"unknown FD alias or search string {text!r}")
+        raise SpecError(f"unknown FD alias or search string {text!r}")
     return PlannerConfig(text, ("--search", text), optimal=_looks_optimal(text))
 
 
@@ -53,10 +54,18 @@ def _looks_optimal(text: str) -> bool:
 def from_options(options: dict) -> tuple[PlannerConfig, PlannerConfig | None]:
     """The (primary, fallback) planners that the SPEC asks for."""
     if options.get("planner") and options.get("planner-alias"):
-        raise ValueError("give planner= or planner-alias=, not both")
+        raise SpecError("give planner= or planner-alias=, not both")
     primary = from_text(options.get("planner-alias") or options.get("planner") or DEFAULT_PLANNER)
     fallback_text = options.get("fallback") or "none"
     fallback = None if fallback_text == "none" else from_text(fallback_text)
     if fallback is not None and fallback.search_args == primary.search_args:
         fallback = None
     return primary, fallback
+
+
+def optimal_planner(text: str | None) -> PlannerConfig:
+    """The optimal search the exact methods need (default DEFAULT_PLANNER); SpecError otherwise."""
+    config = from_text(text or DEFAULT_PLANNER)
+    if not config.optimal:
+        raise SpecError(f"planner {text!r} is not an optimal search; exact methods need astar(...)")
+    return config

@@ -8,10 +8,10 @@ from __future__ import annotations
 
 from typing import AbstractSet, Any, Sequence
 
+from ..core.method import AttackContext
+from ..core.spec import Key, positive_float, positive_int
 from . import planner_config
-from ..core.method import AttackContext, AttackResult, Method
 from .fd_search import DEFINITIVE, Oracle, PlanResult
-from ..core.spec import Key, SpecError, positive_float, positive_int
 
 PLANNING_KEYS: tuple[Key, ...] = planner_config.PLANNER_KEYS + (
     Key("jobs", positive_int, None, "parallel planner calls (default: number of cores)"),
@@ -22,10 +22,7 @@ PLANNING_KEYS: tuple[Key, ...] = planner_config.PLANNER_KEYS + (
 class PlanningSession:
     def __init__(self, context: AttackContext) -> None:
         options = context.spec.options
-        try:
-            self.primary, self.fallback = planner_config.from_options(options)
-        except ValueError as error:
-            raise SpecError(str(error)) from None
+        self.primary, self.fallback = planner_config.from_options(options)
         self.context = context
         self.oracle = Oracle(context.task, self.primary, context.budget, jobs=options.get("jobs"),
                              call_time_cap=options.get("planner-time"))
@@ -61,20 +58,3 @@ class PlanningSession:
                 "planner_calls": stats.calls, "planner_cache_hits": stats.cache_hits,
                 "planner_seconds": round(stats.seconds, 3), "planner_results": dict(stats.by_status)}
 
-
-class PlanningMethod(Method):
-    """A method that works from the adversary's own plans: it gets a session, the report its figures."""
-
-    keys = PLANNING_KEYS
-
-    def attack(self, context: AttackContext) -> AttackResult:
-        session = PlanningSession(context)
-        try:
-            result = self.attack_with(context, session)
-            result.extra.update(session.report())
-            return result
-        finally:
-            session.close()
-
-    def attack_with(self, context: AttackContext, session: PlanningSession) -> AttackResult:
-        raise NotImplementedError

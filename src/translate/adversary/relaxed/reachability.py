@@ -12,6 +12,8 @@ from typing import AbstractSet, Iterable
 
 from fast_downward.translate.sas_tasks import SASTask
 
+from ...errors import UnsupportedTask
+
 Fact = tuple[int, int]
 
 
@@ -23,6 +25,13 @@ def unsupported_features(task: SASTask) -> list[str]:
     if any(cond for op in task.operators for _, _, _, cond in op.pre_post):
         features.append("conditional effects")
     return features
+
+
+def require_supported(task: SASTask, who: str) -> None:
+    """Refuse (FD's "unsupported" code) a task that relaxed reasoning cannot answer soundly."""
+    features = unsupported_features(task)
+    if features:
+        raise UnsupportedTask(f"{who} does not support {' and '.join(features)}")
 
 
 class RelaxedTask:

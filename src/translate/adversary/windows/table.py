@@ -10,20 +10,17 @@ Layout (schema_version 1):
 from __future__ import annotations
 
 import json
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ...errors import TableError
+from ...files import write_atomically
 from ..core.domain import DomainInfo
 from .canonical import Window, canonical_key, quick_signature
 
 FORMAT = "adversarial-downward window table"
 SCHEMA_VERSION = 1
-
-
-class TableError(ValueError):
-    """A table that cannot be used: unreadable, corrupt, old schema or another domain."""
 
 
 @dataclass
@@ -103,13 +100,7 @@ class WindowTable:
 
 
 def save(table: WindowTable, path: str | Path) -> None:
-    # imported here: report imports the method registry, which imports the window method
-    from ..core.report import write_atomically
-
     write_atomically(Path(path), json.dumps(table.as_json(), indent=1, sort_keys=False) + "\n")
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(path, 0o666 & ~umask)  # a table is data to share, not a private temporary file
 
 
 def load(path: str | Path) -> WindowTable:

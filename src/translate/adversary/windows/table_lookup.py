@@ -17,12 +17,13 @@ from pathlib import Path
 
 from fast_downward.translate.sas_tasks import SASTask
 
+from ...errors import TableError
 from ..core.budget import Budget
 from ..core.domain import DomainInfo
 from ..oracle.planner_config import PlannerConfig
 from .table_builder import BuildParameters, build_table
 from .training import derived_tasks
-from .table import TableError, WindowTable, load, save
+from .table import WindowTable, load, save
 
 SHIPPED = Path(__file__).resolve().parents[2] / "tables"
 

@@ -18,9 +18,10 @@ from typing import Iterator
 
 from fast_downward.translate.sas_tasks import SASGoal, SASInit, SASTask
 
+from ...errors import TranslateError
 from ..core.domain import DomainInfo, read_domain
 from .task_view import TaskView
-from ...translation import TranslateError, is_trivially_unsolvable, load_task
+from ...translation import is_trivially_unsolvable, translate
 
 
 @dataclass
@@ -121,7 +122,7 @@ def problem_tasks(domain: Path, paths: list[Path], count: int, seed: int,
     for problem in files:
         domain_file = own_domain_file(problem) or domain
         try:
-            task = load_task(domain_file, problem)
+            task = translate(domain_file, problem)
         except TranslateError as error:
             errors.append(str(error))
             continue
