@@ -138,7 +138,7 @@ def test_a_small_relaxed_landmark_is_cut_first_with_its_certificate(fast_downwar
 
 
 def test_relaxed_damage_tells_a_vital_operator_from_a_harmless_one():
-    from adversarial_translate.adversary.windows.search_heuristics import RelaxedDamage
+    from adversarial_translate.adversary.windows.damage import RelaxedDamage
     from adversarial_translate.adversary.windows.task_view import TaskView
     from conftest import REPO, translate
 

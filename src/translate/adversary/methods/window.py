@@ -16,7 +16,8 @@ from ...errors import SpecError, TableError
 from ..oracle import planner_config
 from ..oracle.session import PLANNING_KEYS
 from ..windows.task_search import ALGORITHMS, EXHAUSTED, GOAL, Search, trace
-from ..windows.search_heuristics import HEURISTICS, RelaxedDamage, is_native
+from ..windows.damage import RelaxedDamage
+from ..windows.search_heuristics import HEURISTICS, is_native
 from ..core.spec import Key, choice, positive_float, positive_int, text_value
 from ..windows.table_builder import BuildParameters
 from ..windows.table_lookup import derived_table, given_table, shipped_table

@@ -13,8 +13,8 @@ from typing import AbstractSet, Iterable
 from fast_downward.translate.sas_tasks import SASTask
 
 from ...errors import UnsupportedTask
+from ..core.operators import Fact, compile_operators
 
-Fact = tuple[int, int]
 
 
 def unsupported_features(task: SASTask) -> list[str]:
@@ -43,11 +43,10 @@ class RelaxedTask:
         self.preconditions: list[list[Fact]] = []
         self.effects: list[list[Fact]] = []
         self.by_precondition: dict[Fact, list[int]] = {}
-        for index, op in enumerate(task.operators):
-            pre = list(op.prevail) + [(var, p) for var, p, _, _ in op.pre_post if p != -1]
-            self.preconditions.append(sorted(set(pre)))
-            self.effects.append([(var, post) for var, _, post, _ in op.pre_post])
-            for fact in self.preconditions[-1]:
+        for index, op in enumerate(compile_operators(task)):
+            self.preconditions.append(list(op.pre))
+            self.effects.append(list(op.all_effects))
+            for fact in op.pre:
                 self.by_precondition.setdefault(fact, []).append(index)
         self.no_precondition = [i for i, pre in enumerate(self.preconditions) if not pre]
 

@@ -1,4 +1,4 @@
-"""ctypes binding of the C++ relaxed exploration (src/search/) behind heuristics.py's h_add and h_ff.
+"""ctypes binding of the C++ relaxed exploration (src/search/) behind search_heuristics.py's h_add and h_ff.
 
 The library `libadversary_search.so` is built by the package's install step (setup.py runs CMake)
 into `adversary/windows/_native/`; a developer's own `cmake --build builds/release` at the repository root
@@ -15,10 +15,7 @@ import sys
 import weakref
 from array import array
 from pathlib import Path
-from typing import TYPE_CHECKING, Sequence
-
-if TYPE_CHECKING:
-    from .search_heuristics import RelaxedExploration
+from typing import Callable, Sequence
 
 ABI_VERSION = 1
 LIBRARY_NAMES = ("libadversary_search.so", "libadversary_search.dylib")
@@ -103,21 +100,26 @@ def _rows(rows: Sequence[Sequence[int]]) -> tuple[array, array]:
 
 
 class NativeExploration:
-    """The C++ twin of a RelaxedExploration: the same relaxed actions, the same tie-breaking."""
+    """The C++ relaxed exploration over plain arrays: facts are integers (variable offset + value),
+    relaxed action a has preconditions pre[a], effects eff[a], a cost and the operator op_of[a];
+    `alive()` returns the current flags, one per operator, of the operators not removed (read before
+    each evaluation, so removals made during a search count at once)."""
 
-    def __init__(self, lib: ctypes.CDLL, exploration: RelaxedExploration) -> None:
+    def __init__(self, lib: ctypes.CDLL, offsets: Sequence[int], num_facts: int,
+                 pre: Sequence[Sequence[int]], eff: Sequence[Sequence[int]], cost: Sequence[int],
+                 op_of: Sequence[int], goal: Sequence[int], num_operators: int,
+                 alive: Callable[[], list[bool]]) -> None:
         self._lib = lib
-        self._view = exploration.view
-        pre_start, pre_facts = _rows(exploration.pre)
-        eff_start, eff_facts = _rows(exploration.eff)
-        arrays = [_ints(exploration.offsets), pre_start, pre_facts, eff_start, eff_facts,
-                  _ints(exploration.cost), _ints(exploration.op_of), _ints(exploration.goal)]
-        offsets, pre_start, pre_facts, eff_start, eff_facts, cost, op_of, goal = (
-            a.buffer_info()[0] for a in arrays)
-        self._num_vars = len(exploration.offsets)
+        self._alive = alive
+        pre_start, pre_facts = _rows(pre)
+        eff_start, eff_facts = _rows(eff)
+        arrays = [_ints(offsets), pre_start, pre_facts, eff_start, eff_facts,
+                  _ints(cost), _ints(op_of), _ints(goal)]
+        pointers = [a.buffer_info()[0] for a in arrays]
+        self._num_vars = len(offsets)
         handle = lib.adv_relaxed_create(
-            self._num_vars, offsets, exploration.num_facts, len(exploration.pre), pre_start, pre_facts,
-            eff_start, eff_facts, cost, op_of, len(exploration.view.operators), len(exploration.goal), goal)
+            self._num_vars, pointers[0], num_facts, len(pre), *pointers[1:7], num_operators, len(goal),
+            pointers[7])
         if not handle:
             raise MemoryError("adv_relaxed_create failed")
         self._handle = handle
@@ -128,7 +130,7 @@ class NativeExploration:
         self._h_ff = lib.adv_relaxed_h_ff
 
     def _sync_alive(self) -> None:
-        alive = self._view.alive
+        alive = self._alive()
         self._alive_seen = list(alive)
         self._lib.adv_relaxed_set_alive(self._handle, bytes(alive))
 
@@ -140,7 +142,7 @@ class NativeExploration:
 
     def _evaluate(self, function, state: Sequence[int]) -> float:
         """One C++ evaluation, after telling the library which operators are still alive."""
-        if self._view.alive != self._alive_seen:
+        if self._alive() != self._alive_seen:
             self._sync_alive()
         values = array("i", state)
         if len(values) != self._num_vars:

@@ -69,7 +69,9 @@ class RelaxedExploration:
             if native:
                 raise RuntimeError(f"C++ relaxed exploration unavailable: {native_heuristics.load_error()}")
             return None
-        return native_heuristics.NativeExploration(lib, self)
+        return native_heuristics.NativeExploration(lib, self.offsets, self.num_facts, self.pre, self.eff,
+                                                   self.cost, self.op_of, self.goal, len(self.view.operators),
+                                                   lambda: self.view.alive)
 
     def _add(self, pre: list[int], eff: list[int], cost: int, op: int) -> None:
         action = len(self.pre)
@@ -182,29 +184,3 @@ def is_native(heuristic: Heuristic) -> bool | None:
     """Whether a make_heuristic("add"/"ff") function runs in C++; None for the other heuristics."""
     owner = getattr(heuristic, "__self__", None)
     return owner.native if isinstance(owner, RelaxedExploration) else None
-
-
-class RelaxedDamage:
-    """Would removing one operator hurt from a given state? h_add with and without it.
-
-    A cheap relaxed stand-in for re-planning: an operator with an equally cheap relaxed
-    alternative (a symmetric truck, another route) leaves h_add unchanged; one the state's
-    relaxed plan depends on raises it, up to infinity when nothing else reaches the goal.
-    """
-
-    def __init__(self, view: TaskView) -> None:
-        self.view = view
-        self.h_add = RelaxedExploration(view).h_add
-        self.checks = 0
-
-    def hurts(self, state: Sequence[int], op: int) -> bool:
-        self.checks += 1
-        if not self.view.alive[op]:
-            return False
-        before = self.h_add(state)
-        self.view.alive[op] = False
-        try:
-            after = self.h_add(state)
-        finally:
-            self.view.alive[op] = True
-        return after > before

@@ -9,10 +9,11 @@ Derived variables (axioms) are evaluated after each step, layer by layer, to a f
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
 from typing import Iterator, Sequence
 
 from fast_downward.translate.sas_tasks import SASTask
+
+from ..core.operators import compile_operators
 
 State = tuple[int, ...]
 Atom = tuple[str, tuple[str, ...]]  # (predicate, arguments)
@@ -35,31 +36,6 @@ def operator_schema(name: str) -> tuple[str, tuple[str, ...]]:
     return (tokens[0].lower() if tokens else ""), tuple(tokens[1:])
 
 
-@dataclass(frozen=True)
-class CompiledOperator:
-    """An operator as flat lists: preconditions, unconditional and conditional effects."""
-
-    pre: tuple[tuple[int, int], ...]
-    effects: tuple[tuple[int, int], ...]
-    conditional: tuple[tuple[tuple[tuple[int, int], ...], int, int], ...]
-    cost: int
-
-
-def compile_operator(op, unit_cost: bool) -> CompiledOperator:
-    pre = dict(op.prevail)
-    effects: list[tuple[int, int]] = []
-    conditional = []
-    for var, before, after, conditions in op.pre_post:
-        if before != -1:
-            pre[var] = before
-        if conditions:
-            conditional.append((tuple(conditions), var, after))
-        else:
-            effects.append((var, after))
-    return CompiledOperator(tuple(sorted(pre.items())), tuple(effects), tuple(conditional),
-                            1 if unit_cost else op.cost)
-
-
 class TaskView:
     """States and transitions of a SAS task, with operators that can be switched off."""
 
@@ -67,7 +43,7 @@ class TaskView:
         self.task = task
         variables = task.variables
         self.ranges = list(variables.ranges)
-        self.operators = [compile_operator(op, unit_cost=not task.metric) for op in task.operators]
+        self.operators = compile_operators(task)
         self.names = [op.name for op in task.operators]
         self.schemas = [operator_schema(name) for name in self.names]
         self.atoms: list[list[Atom | None]] = [[parse_atom(name) for name in names]
