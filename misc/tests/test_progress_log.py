@@ -1,11 +1,22 @@
-"""Progress lines: the throttle with a fake clock."""
+"""Progress lines: the throttle with a fake clock, and real attacks that print them (interval 0)."""
 
 from __future__ import annotations
 
+import copy
+import re
+
 import pytest
 
+from adversarial_translate.adversary.attack import parse
 from adversarial_translate.adversary.core import progress_log
+from adversarial_translate.adversary.core.budget import Budget
+from adversarial_translate.adversary.core.method import AttackContext
 from adversarial_translate.adversary.core.progress_log import ProgressLog
+from adversarial_translate.adversary.methods.exact import ExactMethod
+from adversarial_translate.adversary.methods.min_unsolvable import MinUnsolvableMethod
+from conftest import DOMAIN, REPO, translate
+
+DETOURS = REPO / "misc" / "tests" / "tasks" / "air-cargo-detours.pddl"
 
 
 class FakeClock:
@@ -44,3 +55,50 @@ def test_throttle_without_a_log_is_silent_and_the_default_interval_is_the_module
     assert not silent.maybe(lambda: pytest.fail("formatted without a log"))
     monkeypatch.setattr(progress_log, "INTERVAL_S", 7.0)
     assert ProgressLog(print, clock=clock).interval_s == 7.0
+
+
+@pytest.fixture
+def every_check(monkeypatch):
+    """Interval 0: a progress line at every check, so a small real task shows them all."""
+    monkeypatch.setattr(progress_log, "INTERVAL_S", 0.0)
+
+
+def run(method, problem, spec: str) -> tuple[object, list[str]]:
+    lines: list[str] = []
+    context = AttackContext(copy.copy(translate(DOMAIN, problem)), parse(spec), Budget(None), log=lines.append)
+    return method.attack(context), [line for line in lines if line.startswith(progress_log.PREFIX)]
+
+
+def numbers(pattern: str, lines: list[str]) -> list[tuple[float, ...]]:
+    found = [re.search(pattern, line) for line in lines]
+    return [tuple(float(g) for g in match.groups()) for match in found if match]
+
+
+def test_exact_reports_calls_pool_refutations_and_best_cost(every_check):
+    result, lines = run(ExactMethod(), DETOURS, "k=2,method=exact")
+    evidence = result.extra["evidence"]
+    figures = numbers(r"^Adversary progress: exact k=2: (\d+) planner calls, (\d+) plans pooled, "
+                      r"(\d+) candidates refuted, best cost (\d+) \(unattacked (\d+)\), [\d.]+s$", lines)
+    assert figures, lines
+    assert [f[0] for f in figures] == sorted(f[0] for f in figures)  # planner calls only grow
+    assert figures[-1][0] <= evidence["planner_calls"] and figures[-1][1] <= evidence["plans_collected"]
+    assert all(result.base_cost == f[4] <= f[3] <= result.extra["optimum"] for f in figures)
+    assert any("relaxed landmark search" in line for line in lines)
+
+
+def test_a_quick_attack_prints_no_progress_line(monkeypatch):
+    monkeypatch.setattr(progress_log, "INTERVAL_S", 1e9)
+    result, lines = run(ExactMethod(), DETOURS, "k=2,method=exact")
+    assert lines == [] and result.extra["evidence"]["planner_calls"] >= 1
+
+
+def test_min_unsolvable_reports_the_size_it_searches(every_check):
+    result, lines = run(MinUnsolvableMethod(), DETOURS, "k=2,method=min-unsolvable")
+    figures = numbers(r"^Adversary progress: min-unsolvable k=2: (\d+) planner calls, (\d+) plans pooled, "
+                      r"(\d+) candidates refuted, searching size (\d), no relaxed landmark of size <= 2", lines)
+    assert figures, lines
+    assert {f[3] for f in figures} <= {1.0, 2.0}
+    assert figures[-1][0] <= result.extra["evidence"]["planner_calls"]
+
+
+

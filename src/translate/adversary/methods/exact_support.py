@@ -41,11 +41,13 @@ def optimal_oracle(context: AttackContext) -> Oracle:
 
 def solve(context: AttackContext, method: str,
           question: Callable[[InterdictionSolver], Outcome]) -> tuple[InterdictionSolver, Outcome]:
-    """Check the input, set up the optimal oracle, and answer one interdiction question."""
+    """Check the input, set up the optimal oracle, and answer one interdiction question.
+
+    The solver gets the context's log for its progress lines on long questions."""
     require_supported(context.task, method)
     oracle = optimal_oracle(context)
     try:
-        solver = InterdictionSolver(oracle)
+        solver = InterdictionSolver(oracle, log=context.log)
         return solver, question(solver)
     finally:
         oracle.close()

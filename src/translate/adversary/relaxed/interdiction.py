@@ -10,6 +10,8 @@ across budgets, so a robustness curve for k = 0..K reuses it.
 Before any planner call, both questions ask the delete relaxation for a landmark of size <= k
 (`relaxed_landmarks`): removing one leaves no plan, the largest possible cost, so the answer is
 optimal and proved with no search at all (not even of the unattacked task).
+
+With a log, both questions report their figures every few seconds (core/progress_log.py).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from dataclasses import dataclass, field
 from itertools import islice
 from typing import Any, Callable
 
+from ..core.progress_log import ProgressLog
 from .hitting_sets import hitting_sets
 from ..oracle.fd_search import SOLVED, UNSOLVABLE, Oracle, PlanResult
 from .reachability import RelaxedTask
@@ -49,12 +52,15 @@ PROBE_CANDIDATES = 50  # candidate removal sets refuted together by one probe (s
 class InterdictionSolver:
     """Answers 'best k removals' and 'fewest removals to unsolvability' on one task."""
 
-    def __init__(self, oracle: Oracle) -> None:
+    def __init__(self, oracle: Oracle, log: Callable[[str], None] | None = None) -> None:
         self.oracle = oracle
         self.relaxed = RelaxedTask(oracle.task)
         self.landmarks = RelaxedLandmarks(self.relaxed)
         self.pool: dict[frozenset[int], float] = {}
         self.calls = 0
+        self.refuted = 0  # candidate removal sets shown to leave a plan no dearer than the target
+        self.progress = ProgressLog(log)
+        self._status: Callable[[], str] = lambda: "interdiction"  # what the current question reports
         self._base: PlanResult | None = None
         self._probing = True  # per question: off after the first probe that refutes nothing
 
@@ -70,9 +76,17 @@ class InterdictionSolver:
         """The unattacked optimal cost if it was needed (and found), without searching for it."""
         return None if self._base is None else self._base.cost
 
-    def _relaxed_landmark(self, limit: int) -> frozenset[int] | None:
-        landmark, _ = self.landmarks.smallest(limit, self.oracle.budget.expired)
+    def _relaxed_landmark(self, limit: int, label: str) -> frozenset[int] | None:
+        def expired() -> bool:  # called between relaxed plans: the place to report this phase
+            self.progress.maybe(lambda: f"{label}: relaxed landmark search, "
+                                        f"{len(self.landmarks.plans)} relaxed plans")
+            return self.oracle.budget.expired()
+        landmark, _ = self.landmarks.smallest(limit, expired)
         return landmark
+
+    def _figures(self) -> str:
+        return (f"{self.calls} planner calls, {len(self.pool)} plans pooled, "
+                f"{self.refuted} candidates refuted")
 
     def _landmark_evidence(self, landmark: frozenset[int]) -> dict[str, Any]:
         return {"removed": sorted(landmark), "status": UNSOLVABLE, "cost": None,
@@ -85,11 +99,13 @@ class InterdictionSolver:
         While probes pay off, a probe first tries to refute up to PROBE_CANDIDATES of them at once
         with a plan no dearer than `target` (inf: any plan) that avoids their union."""
         while True:
+            self.progress.maybe(self._status)  # between planner calls, figures up to date
             options = list(islice(hitting_sets(plans(), size), PROBE_CANDIDATES))
             if not options:
                 return None
             if self._probing and len(options) > 1:
                 if self._probe(frozenset().union(*options), target, evidence):
+                    self.refuted += len(options)
                     continue
                 self._probing = False
             return options[0]
@@ -110,7 +126,7 @@ class InterdictionSolver:
     def best_removal(self, k: int) -> Outcome:
         """Maximize the optimal plan cost over removal sets of size <= k."""
         evidence: list[dict[str, Any]] = []
-        landmark = self._relaxed_landmark(k)
+        landmark = self._relaxed_landmark(k, f"exact k={k}")
         if landmark is not None:
             evidence.append(self._landmark_evidence(landmark))
             return Outcome(landmark, None, True, math.inf, math.inf, evidence)
@@ -120,6 +136,8 @@ class InterdictionSolver:
             return Outcome(frozenset(), None, False, evidence=evidence)
         best, best_cost = frozenset(), float(self.base.cost)
         self._probing = True
+        self._status = lambda: (f"exact k={k}: {self._figures()}, "
+                                f"best cost {best_cost:g} (unattacked {self.base.cost:g})")
 
         def cheaper() -> list[frozenset[int]]:
             return [plan for plan, cost in self.pool.items() if cost <= best_cost]
@@ -136,6 +154,8 @@ class InterdictionSolver:
                 return Outcome(best, best_cost, False, best_cost, None, evidence)
             if result.cost > best_cost:
                 best, best_cost = candidate, float(result.cost)
+            else:
+                self.refuted += 1
 
     def _probe(self, removed: frozenset[int], best_cost: float, evidence: list[dict[str, Any]]) -> bool:
         """Is there a plan no dearer than `best_cost` (inf: any plan) avoiding the union of many candidates?
@@ -175,7 +195,7 @@ class InterdictionSolver:
     def fewest_to_unsolvable(self, limit: int) -> Outcome:
         """A smallest removal set (size <= limit) after which no plan exists."""
         evidence: list[dict[str, Any]] = []
-        landmark = self._relaxed_landmark(limit)
+        landmark = self._relaxed_landmark(limit, f"min-unsolvable k={limit}")
         if landmark is not None and len(landmark) == 0:
             return Outcome(landmark, None, True, evidence=evidence)
         if self.base.unsolvable:
@@ -185,6 +205,11 @@ class InterdictionSolver:
         # Sizes below the smallest relaxed landmark need the planner; at its size it is the answer.
         searched = limit if landmark is None else len(landmark) - 1
         self._probing = True
+        size = 1
+        known = f"a relaxed landmark of size {len(landmark)}" if landmark is not None \
+            else f"no relaxed landmark of size <= {limit}"
+        self._status = lambda: (f"min-unsolvable k={limit}: {self._figures()}, "
+                                f"searching size {size}, {known}")
         for size in range(1, searched + 1):
             while True:
                 candidate = self._candidate(lambda: list(self.pool), size, math.inf, evidence)
@@ -195,6 +220,7 @@ class InterdictionSolver:
                     return Outcome(candidate, None, True, evidence=evidence)
                 if not result.solved:
                     return Outcome(frozenset(), None, False, evidence=evidence)
+                self.refuted += 1
         if landmark is not None:
             evidence.append(self._landmark_evidence(landmark))
             return Outcome(landmark, None, True, evidence=evidence)
