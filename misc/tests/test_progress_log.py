@@ -12,6 +12,7 @@ from adversarial_translate.adversary.core import progress_log
 from adversarial_translate.adversary.core.budget import Budget
 from adversarial_translate.adversary.core.method import AttackContext
 from adversarial_translate.adversary.core.progress_log import ProgressLog
+from adversarial_translate.adversary.methods.bruteforce import BruteforceMethod
 from adversarial_translate.adversary.methods.exact import ExactMethod
 from adversarial_translate.adversary.methods.min_unsolvable import MinUnsolvableMethod
 from conftest import DOMAIN, REPO, translate
@@ -101,4 +102,10 @@ def test_min_unsolvable_reports_the_size_it_searches(every_check):
     assert figures[-1][0] <= result.extra["evidence"]["planner_calls"]
 
 
-
+def test_bruteforce_reports_its_scan(every_check):
+    result, lines = run(BruteforceMethod(), DETOURS, "k=2,method=bruteforce,jobs=1")
+    figures = numbers(r"^Adversary progress: bruteforce k=2: removal (\d) of 2, (\d+)/(\d+) plan operators "
+                      r"scanned, (\d+) planner calls, most damaging so far cost (\d+) \(plan cost (\d+)\)", lines)
+    assert {f[0] for f in figures} == {1.0, 2.0}, lines
+    assert all(0 < f[1] <= f[2] for f in figures)
+    assert figures[-1][3] <= result.extra["candidates"]["planner_calls"]

@@ -3,11 +3,13 @@
 Plan; re-plan without each operator of that plan (in parallel); remove the most damaging one
 (unsolvable counts as infinitely damaging); repeat on the attacked task. The scan skips
 candidates only where that provably cannot change the choice (see most_damaging).
+A long scan reports its figures in a progress line every few seconds (core/progress_log.py).
 """
 
 from __future__ import annotations
 
-from ..relaxed.most_damaging import most_damaging
+from ..core.progress_log import ProgressLog
+from ..relaxed.most_damaging import Scan, most_damaging
 from ..oracle.session import PlanningMethod, PlanningSession
 from ..relaxed.reachability import RelaxedTask, unsupported_features
 from ..core.method import AttackContext, AttackResult, Removal
@@ -18,12 +20,21 @@ class BruteforceMethod(PlanningMethod):
     summary = "re-plan without each plan operator, remove the most damaging; greedy for k > 1"
 
     def attack_with(self, context: AttackContext, session: PlanningSession) -> AttackResult:
+        progress = ProgressLog(context.log)  # elapsed time counted from the attack's start
         result = AttackResult()
         removed: frozenset[int] = frozenset()
         base = session.plan()
         result.base_cost = base.cost
         relaxed = None if unsupported_features(context.task) else RelaxedTask(context.task)
         totals = dict.fromkeys(("planner_calls", "skipped_by_relaxation", "skipped_by_bound", "unknown"), 0)
+
+        def report(scan: Scan) -> None:
+            progress.maybe(lambda: (
+                f"bruteforce k={context.k}: removal {len(result.removals) + 1} of {context.k}, "
+                f"{scan.scanned}/{scan.candidates} plan operators scanned, "
+                f"{totals['planner_calls'] + scan.planner_calls} planner calls, "
+                f"most damaging so far {scan.best_text()} (plan cost {base.cost:g})"))
+
         for _ in range(context.k):
             if base.unsolvable:
                 result.attacked_unsolvable = True
@@ -34,7 +45,7 @@ class BruteforceMethod(PlanningMethod):
                 result.notes.append(f"the adversary's planner found no plan ({base.status})")
                 break
             scan = most_damaging(base.plan, removed, base, session.plan_many, session.oracle.jobs,
-                                 relaxed=relaxed, optimal=session.oracle.planner.optimal)
+                                 relaxed=relaxed, optimal=session.oracle.planner.optimal, on_batch=report)
             for key in totals:
                 totals[key] += getattr(scan, key)
             if scan.best is None:

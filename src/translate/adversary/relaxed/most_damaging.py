@@ -8,6 +8,7 @@ calls without changing the answer:
 - with an optimal planner, any known plan avoiding a candidate bounds its re-planning cost
   from above, so a candidate whose bound cannot beat the best so far is skipped.
 Calls run in parallel batches of `jobs`, in plan order, so the result does not depend on timing.
+After each batch an optional `on_batch` hook sees the scan so far (for progress lines).
 """
 
 from __future__ import annotations
@@ -28,6 +29,14 @@ class Scan:
     skipped_by_relaxation: int = 0
     skipped_by_bound: int = 0
     unknown: int = 0
+    candidates: int = 0  # distinct plan operators to score
+    scanned: int = 0  # of them: scored by a call, or skipped by the bound, so far
+
+    def best_text(self) -> str:
+        """The most damaging re-planning answer so far, for a log line."""
+        if self.result is None:
+            return "none yet"
+        return "unsolvable" if self.result.unsolvable else f"cost {self.result.cost:g}"
 
 
 def _value(result: PlanResult) -> float | None:
@@ -38,7 +47,8 @@ def _value(result: PlanResult) -> float | None:
 
 def most_damaging(plan: Sequence[int], removed: AbstractSet[int], base: PlanResult,
                   solve_many: Callable[[list[frozenset[int]]], list[PlanResult]], jobs: int,
-                  relaxed: RelaxedTask | None = None, optimal: bool = False) -> Scan:
+                  relaxed: RelaxedTask | None = None, optimal: bool = False,
+                  on_batch: Callable[[Scan], None] | None = None) -> Scan:
     """The most damaging operator of `plan` given the already `removed` set."""
     candidates = list(dict.fromkeys(plan))
     removed = frozenset(removed)
@@ -54,7 +64,8 @@ def most_damaging(plan: Sequence[int], removed: AbstractSet[int], base: PlanResu
     else:
         scan_cut, position = candidates, None
     known_plans: list[tuple[float, frozenset[int]]] = [(base.cost, frozenset(base.plan))]
-    scan = Scan(None, None, skipped_by_relaxation=len(candidates) - len(scan_cut) - (position is not None))
+    scan = Scan(None, None, skipped_by_relaxation=len(candidates) - len(scan_cut) - (position is not None),
+                candidates=len(candidates))
     best_value = -math.inf
     queue = list(scan_cut)
     while queue:
@@ -65,12 +76,14 @@ def most_damaging(plan: Sequence[int], removed: AbstractSet[int], base: PlanResu
                 bound = min((cost for cost, ops in known_plans if op not in ops), default=math.inf)
                 if bound <= best_value:
                     scan.skipped_by_bound += 1
+                    scan.scanned += 1
                     continue
             batch.append(op)
         if not batch:
             break
         results = solve_many([removed | {op} for op in batch])
         scan.planner_calls += len(batch)
+        scan.scanned += len(batch)
         for op, result in zip(batch, results):
             value = _value(result)
             if value is None:
@@ -80,6 +93,8 @@ def most_damaging(plan: Sequence[int], removed: AbstractSet[int], base: PlanResu
                 known_plans.append((result.cost, frozenset(result.plan)))
             if value > best_value:
                 best_value, scan.best, scan.result = value, op, result
+        if on_batch is not None:
+            on_batch(scan)
         if math.isinf(best_value):
             return scan
     if position is not None:
