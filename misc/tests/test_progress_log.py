@@ -15,7 +15,11 @@ from adversarial_translate.adversary.core.progress_log import ProgressLog
 from adversarial_translate.adversary.methods.bruteforce import BruteforceMethod
 from adversarial_translate.adversary.methods.exact import ExactMethod
 from adversarial_translate.adversary.methods.min_unsolvable import MinUnsolvableMethod
-from conftest import DOMAIN, REPO, translate
+from adversarial_translate.adversary.oracle.planner_config import from_text
+from adversarial_translate.adversary.windows.table_builder import BuildParameters
+from adversarial_translate.adversary.windows.table_lookup import derived_table
+from adversarial_translate.cli import build_window_table
+from conftest import AIR_CARGO, DOMAIN, REPO, translate
 
 DETOURS = REPO / "misc" / "tests" / "tasks" / "air-cargo-detours.pddl"
 
@@ -109,3 +113,26 @@ def test_bruteforce_reports_its_scan(every_check):
     assert {f[0] for f in figures} == {1.0, 2.0}, lines
     assert all(0 < f[1] <= f[2] for f in figures)
     assert figures[-1][3] <= result.extra["candidates"]["planner_calls"]
+
+
+def test_a_table_built_during_an_attack_reports_tasks_and_windows(every_check):
+    lines: list[str] = []
+    params = BuildParameters(tasks=4, jobs=1)
+    table, _ = derived_table(translate(DOMAIN, AIR_CARGO / "p02.pddl"), None, params, 2,
+                             from_text(params.planner), from_text(params.fallback), Budget(None), lines.append)
+    figures = numbers(r"^Adversary progress: window table: (\d+)/(\d+) tasks, (\d+) windows", lines)
+    total = table.stats["tasks_used"]
+    assert figures[-1] == (total, total, table.stats["windows_found"]), lines
+    assert any("plan operators scanned" in line for line in lines)  # inside a task, too
+
+
+def test_build_window_table_prints_progress_lines_when_stderr_is_no_terminal(every_check, capsys, tmp_path):
+    out = tmp_path / "t.json"
+    build_window_table.main(["--domain", str(DOMAIN), "--derive-from", str(AIR_CARGO / "p02.pddl"),
+                             "--out", str(out), "--tasks", "3", "--jobs", "1"])
+    captured = capsys.readouterr()
+    assert "Adversary progress: window table: 3/3 tasks" in captured.out
+    assert out.is_file()
+    build_window_table.main(["--domain", str(DOMAIN), "--derive-from", str(AIR_CARGO / "p02.pddl"),
+                             "--out", str(out), "--tasks", "3", "--jobs", "1", "--quiet"])
+    assert progress_log.PREFIX not in capsys.readouterr().out

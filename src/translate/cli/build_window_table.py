@@ -7,6 +7,7 @@
 
 Bad input is one line on stderr and FD's input error exit codes: 36 for bad options, 31 for
 unusable PDDL or training tasks; the table is written atomically, so never half-written.
+Progress: a bar on stderr when it is a terminal, else a progress line on stdout every few seconds.
 """
 
 from __future__ import annotations
@@ -74,13 +75,17 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--search", choices=ALGORITHMS, default=None,
                    help="recommended adversary search for attacks with this table")
     p.add_argument("--h", choices=HEURISTICS, default=None, help="recommended adversary heuristic")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--quiet", action="store_true", help="no progress bar and no progress lines")
     return p
 
 
 def _fail(message: str, code: int = TRANSLATE_INPUT_ERROR) -> None:
     print(f"build-window-table: error: {message}", file=sys.stderr)
     sys.exit(code)
+
+
+def _print_flushed(line: str) -> None:
+    print(line, flush=True)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -123,7 +128,10 @@ def main(argv: list[str] | None = None) -> None:
                              source=f"derive-from {args.derive_from.name}" if args.derive_from
                              else "problems " + " ".join(p.name for p in args.problems))
     bar = None if args.quiet else ProgressBar("build-window-table")
-    table = build_table(tasks, total, domain, params, primary, fallback, Budget(args.time_limit), bar)
+    # The bar serves a terminal; logs (stderr not a terminal) get the progress lines instead.
+    log = None if bar is None or bar.tty else _print_flushed
+    table = build_table(tasks, total, domain, params, primary, fallback, Budget(args.time_limit), bar,
+                        log=log)
     if bar is not None:
         bar.close()
     if args.search or args.h:

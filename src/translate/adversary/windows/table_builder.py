@@ -5,6 +5,8 @@ re-plan without each plan operator, take the window that ends in the most damagi
 (the n-1 plan steps ending with it, states from the plan trace; shorter when it comes early,
 then starting at the initial state), normalize it and count it under its canonical form.
 Finally keep the windows seen at least `threshold` times, at most `keep` of them.
+With a log, a long build reports tasks done and windows found every few seconds
+(core/progress_log.py): for logs and for attacks that build a table on the fly.
 """
 
 from __future__ import annotations
@@ -16,7 +18,8 @@ from typing import Callable, Iterable
 
 from ..core.budget import Budget
 from ..core.domain import DomainInfo
-from ..relaxed.most_damaging import most_damaging
+from ..core.progress_log import ProgressLog
+from ..relaxed.most_damaging import Scan, most_damaging
 from ..oracle.fd_search import DEFINITIVE, Oracle
 from ..oracle.planner_config import PlannerConfig
 from ..relaxed.reachability import RelaxedTask, unsupported_features
@@ -58,7 +61,8 @@ def extract_window(view: TaskView, plan: tuple[int, ...], position: int, size: i
 
 
 def most_damaging_window(item: TrainingTask, primary: PlannerConfig, fallback: PlannerConfig | None,
-                         params: BuildParameters, budget: Budget) -> TaskOutcome:
+                         params: BuildParameters, budget: Budget,
+                         on_batch: Callable[[Scan], None] | None = None) -> TaskOutcome:
     """Brute force one training task and return its most adversarial window."""
     oracle = Oracle(item.task, primary, budget, jobs=params.jobs, call_time_cap=params.call_time)
     try:
@@ -77,7 +81,7 @@ def most_damaging_window(item: TrainingTask, primary: PlannerConfig, fallback: P
         latest_first = list(reversed(list(dict.fromkeys(base.plan))))
         relaxed = None if unsupported_features(item.task) else RelaxedTask(item.task)
         scan = most_damaging(latest_first, frozenset(), base, oracle.solve_many, oracle.jobs,
-                             relaxed=relaxed, optimal=oracle.planner.optimal)
+                             relaxed=relaxed, optimal=oracle.planner.optimal, on_batch=on_batch)
         if scan.best is None:
             return TaskOutcome("budget" if budget.expired() else "unsolved")
         best_damage = math.inf if scan.result.unsolvable else scan.result.cost - base.cost
@@ -93,20 +97,31 @@ def most_damaging_window(item: TrainingTask, primary: PlannerConfig, fallback: P
 
 def build_table(tasks: Iterable[TrainingTask], total: int, domain: DomainInfo, params: BuildParameters,
                 primary: PlannerConfig, fallback: PlannerConfig | None, budget: Budget,
-                progress: Progress | None = None, extra_schema_hashes: Iterable[str] = ()) -> WindowTable:
-    """Algorithm 1 over `tasks` (an iterable of `total` tasks); see the module docstring."""
+                progress: Progress | None = None, extra_schema_hashes: Iterable[str] = (),
+                log: Callable[[str], None] | None = None) -> WindowTable:
+    """Algorithm 1 over `tasks` (an iterable of `total` tasks); see the module docstring.
+
+    `progress` is called after each task (a progress bar); `log` gets the throttled progress lines."""
     start = time.monotonic()
     found: dict[str, TableEntry] = {}
     outcomes: dict[str, int] = {}
     hashes = {domain.schema_hash, *extra_schema_hashes}
     done = 0
+    progress_log = ProgressLog(log)
+
+    def status() -> str:
+        return f"window table: {done}/{total} tasks, {len(found)} windows"
+
+    def scanning(scan: Scan) -> None:  # inside one task: its brute-force scan so far
+        progress_log.maybe(lambda: f"{status()}, task {done + 1}: "
+                                   f"{scan.scanned}/{scan.candidates} plan operators scanned")
     for item in tasks:
         if budget.expired():
             outcomes["budget"] = outcomes.get("budget", 0) + 1
             break
         if item.domain is not None:
             hashes.add(item.domain.schema_hash)
-        outcome = most_damaging_window(item, primary, fallback, params, budget)
+        outcome = most_damaging_window(item, primary, fallback, params, budget, scanning)
         outcomes[outcome.status] = outcomes.get(outcome.status, 0) + 1
         if outcome.window is not None:
             key = canonical_key(outcome.window, domain.constants)
@@ -118,6 +133,7 @@ def build_table(tasks: Iterable[TrainingTask], total: int, domain: DomainInfo, p
         done += 1
         if progress is not None:
             progress(done, total, f"{len(found)} windows")
+        progress_log.maybe(status)
     kept = [entry for entry in found.values() if entry.count >= params.threshold]
     kept.sort(key=lambda entry: -entry.count)  # stable: first seen wins ties
     kept = kept[: params.keep]

@@ -77,7 +77,7 @@ def derived_table(task: SASTask, domain: DomainInfo | None, params: BuildParamet
     log(f"Adversary window: no table for this domain; building one from {params.tasks} derived tasks")
     tasks = derived_tasks(task, params.tasks, goal_size, params.seed, "target")
     info = domain or DomainInfo("unknown", frozenset(), "unknown", "unknown")
-    table = build_table(tasks, len(tasks), info, params, primary, fallback, budget)
+    table = build_table(tasks, len(tasks), info, params, primary, fallback, budget, log=log)
     table.source = "built (not cached)"
     if budget.exhausted:
         notes.append("the time budget ran out while building the table; it was used but not cached")
