@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import copy
+import io
 import re
+import sys
 
 import pytest
 
@@ -132,7 +134,22 @@ def test_build_window_table_prints_progress_lines_when_stderr_is_no_terminal(eve
                              "--out", str(out), "--tasks", "3", "--jobs", "1"])
     captured = capsys.readouterr()
     assert "Adversary progress: window table: 3/3 tasks" in captured.out
+    assert "%|" not in captured.err  # no bar either
     assert out.is_file()
     build_window_table.main(["--domain", str(DOMAIN), "--derive-from", str(AIR_CARGO / "p02.pddl"),
                              "--out", str(out), "--tasks", "3", "--jobs", "1", "--quiet"])
+    assert progress_log.PREFIX not in capsys.readouterr().out
+
+
+class FakeTerminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_build_window_table_shows_a_bar_and_no_lines_on_a_terminal(every_check, capsys, monkeypatch, tmp_path):
+    terminal = FakeTerminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    build_window_table.main(["--domain", str(DOMAIN), "--derive-from", str(AIR_CARGO / "p02.pddl"),
+                             "--out", str(tmp_path / "t.json"), "--tasks", "3", "--jobs", "1"])
+    assert "build-window-table: 100%" in terminal.getvalue() and "3/3" in terminal.getvalue()
     assert progress_log.PREFIX not in capsys.readouterr().out

@@ -11,13 +11,14 @@ import sys
 import time
 from pathlib import Path
 
+from tqdm import tqdm
+
 from .asciimap import format_ascii, load_maze
 from .attack import run_online_attack
 from .dstar_lite import DStarLite
 from .grid import Grid, MazeError, random_maze
 from .heuristics import NAMES as HEURISTICS
 from .movingai import Scenario, format_map, format_scen, read_scen
-from .progress import Progress
 from .table import WindowTable, load_table, save_table, shipped_table
 from .threats import THREATS, parse_threats
 
@@ -49,6 +50,11 @@ def _xy(text: str | None, what: str) -> tuple[int, int] | None:
     return x, y
 
 
+def _bar(total: int, label: str) -> tqdm:
+    """A progress bar on stderr, shown only when stderr is a terminal (tqdm's disable=None)."""
+    return tqdm(total=total, desc=label, unit="maze", disable=None)
+
+
 def _table_for(threat: str, mode: str, path: str | None) -> WindowTable:
     if path:
         return load_table(path)
@@ -76,10 +82,9 @@ def _experiment(a: argparse.Namespace) -> None:
     outcomes, t0 = [], time.monotonic()
     for size in sizes:
         cfg = Config(size, a.density, a.mazes, walls, threats, a.seed, a.heuristic, refs, a.attack)
-        bar = Progress(a.mazes, f"{size}x{size}")
         t1 = time.monotonic()
-        outcomes.append(run_experiment(cfg, jobs, bar))
-        bar.close()
+        with _bar(a.mazes, f"{size}x{size}") as bar:
+            outcomes.append(run_experiment(cfg, jobs, bar.update))
         print(f"# {size}x{size}: {a.mazes} mazes in {time.monotonic() - t1:.1f} s ({jobs} processes)",
               file=sys.stderr)
     written = write_outputs(outcomes, Path(a.out), plots=not a.no_plots)
@@ -103,18 +108,18 @@ def _build_table(a: argparse.Namespace) -> None:
         jobs = [(None, "online", a.threat)]
     for name, algorithm, key in jobs:
         out = Path(a.out) / f"{name}.json" if a.shipped else Path(a.out)
-        bar = Progress(a.mazes, str(out.name))
-        if algorithm == "paper":
-            p = dict(PRESETS[key])
-            p.update({k: v for k, v in (("heuristic", a.heuristic), ("threshold", a.threshold),
-                                         ("keep", a.keep)) if v is not None and not a.shipped})
-            table = build_table(a.mazes, a.size, a.density, p["heuristic"], p["threshold"], p["keep"],
-                                a.seed, a.reflect, bar)
-        else:
-            t = THREATS[key]
-            table = build_online_table(a.mazes, a.size, a.density, t.model_heuristic, t.predictor_name,
-                                       a.seed, reflect=a.reflect, validation=a.validation, progress=bar)
-        bar.close()
+        with _bar(a.mazes, str(out.name)) as bar:
+            if algorithm == "paper":
+                p = dict(PRESETS[key])
+                p.update({k: v for k, v in (("heuristic", a.heuristic), ("threshold", a.threshold),
+                                             ("keep", a.keep)) if v is not None and not a.shipped})
+                table = build_table(a.mazes, a.size, a.density, p["heuristic"], p["threshold"], p["keep"],
+                                    a.seed, a.reflect, bar.update)
+            else:
+                t = THREATS[key]
+                table = build_online_table(a.mazes, a.size, a.density, t.model_heuristic, t.predictor_name,
+                                           a.seed, reflect=a.reflect, validation=a.validation,
+                                           progress=bar.update)
         save_table(table, out)
         print(f"{out}: {len(table)} windows ({table.params.get('algorithm')})")
 

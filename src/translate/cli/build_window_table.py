@@ -17,11 +17,12 @@ import os
 import sys
 from pathlib import Path
 
+from tqdm import tqdm
+
 from ..adversary.oracle import planner_config
 from ..adversary.core.budget import Budget
 from ..adversary.core.domain import DomainError, read_domain
 from ..adversary.windows.search_heuristics import HEURISTICS
-from ..adversary.core.progress import ProgressBar
 from ..adversary.windows.task_search import ALGORITHMS
 from ..adversary.windows.table_builder import BuildParameters, build_table
 from ..adversary.windows.training import derived_tasks, problem_tasks
@@ -88,6 +89,11 @@ def _print_flushed(line: str) -> None:
     print(line, flush=True)
 
 
+def _advance(bar: tqdm, done: int, status: str) -> None:
+    bar.set_postfix_str(status, refresh=False)
+    bar.update(done - bar.n)
+
+
 def main(argv: list[str] | None = None) -> None:
     args = parser().parse_args(argv)
     try:
@@ -127,13 +133,12 @@ def main(argv: list[str] | None = None) -> None:
                              call_time=args.call_time, jobs=args.jobs,
                              source=f"derive-from {args.derive_from.name}" if args.derive_from
                              else "problems " + " ".join(p.name for p in args.problems))
-    bar = None if args.quiet else ProgressBar("build-window-table")
-    # The bar serves a terminal; logs (stderr not a terminal) get the progress lines instead.
-    log = None if bar is None or bar.tty else _print_flushed
-    table = build_table(tasks, total, domain, params, primary, fallback, Budget(args.time_limit), bar,
-                        log=log)
-    if bar is not None:
-        bar.close()
+    # disable=None: the bar only on a terminal; logs (stderr not a terminal) get progress lines instead.
+    bar = tqdm(total=total, desc="build-window-table", unit="task", disable=True if args.quiet else None)
+    log = None if args.quiet or not bar.disable else _print_flushed
+    with bar:
+        table = build_table(tasks, total, domain, params, primary, fallback, Budget(args.time_limit),
+                            lambda done, _, status: _advance(bar, done, status), log=log)
     if args.search or args.h:
         table.attack = {key: value for key, value in (("search", args.search), ("h", args.h)) if value}
     table.stats["skipped_inputs"] = errors
