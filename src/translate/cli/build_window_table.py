@@ -90,6 +90,7 @@ def _print_flushed(line: str) -> None:
 
 
 def _advance(bar: tqdm, done: int, status: str) -> None:
+    """build_table reports tasks done so far; tqdm counts increments."""
     bar.set_postfix_str(status, refresh=False)
     bar.update(done - bar.n)
 

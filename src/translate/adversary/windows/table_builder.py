@@ -115,6 +115,7 @@ def build_table(tasks: Iterable[TrainingTask], total: int, domain: DomainInfo, p
     def scanning(scan: Scan) -> None:  # inside one task: its brute-force scan so far
         progress_log.maybe(lambda: f"{status()}, task {done + 1}: "
                                    f"{scan.scanned}/{scan.candidates} plan operators scanned")
+
     for item in tasks:
         if budget.expired():
             outcomes["budget"] = outcomes.get("budget", 0) + 1
