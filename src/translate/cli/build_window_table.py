@@ -8,6 +8,7 @@
 Bad input is one line on stderr and FD's input error exit codes (adversarial_translate.errors):
 the driver's for bad options, the translator's for unusable PDDL or training tasks; the table is
 written atomically, so never half-written.
+Progress: a bar on stderr when it is a terminal, else a progress line on stdout every few seconds.
 """
 
 from __future__ import annotations
@@ -17,12 +18,13 @@ import os
 import sys
 from pathlib import Path
 
+from tqdm import tqdm
+
 from ..errors import AdversaryError, ArgumentParser, OutputError, TranslateError, UsageError, exit_on
 from ..adversary.oracle import planner_config
 from ..adversary.core.budget import Budget
 from ..adversary.core.domain import read_domain
 from ..adversary.windows.search_heuristics import HEURISTICS
-from ..adversary.core.progress import ProgressBar
 from ..adversary.windows.task_search import ALGORITHMS
 from ..adversary.windows.table_builder import BuildParameters, build_table
 from ..adversary.windows.training import derived_tasks, problem_tasks
@@ -69,8 +71,18 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--search", choices=ALGORITHMS, default=None,
                    help="recommended adversary search for attacks with this table")
     p.add_argument("--h", choices=HEURISTICS, default=None, help="recommended adversary heuristic")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--quiet", action="store_true", help="no progress bar and no progress lines")
     return p
+
+
+def _print_flushed(line: str) -> None:
+    print(line, flush=True)
+
+
+def _advance(bar: tqdm, done: int, status: str) -> None:
+    """build_table reports tasks done so far; tqdm counts increments."""
+    bar.set_postfix_str(status, refresh=False)
+    bar.update(done - bar.n)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -112,10 +124,12 @@ def build(args: argparse.Namespace) -> None:
                              call_time=args.call_time, jobs=args.jobs,
                              source=f"derive-from {args.derive_from.name}" if args.derive_from
                              else "problems " + " ".join(p.name for p in args.problems))
-    bar = None if args.quiet else ProgressBar(PROG)
-    table = build_table(tasks, total, domain, params, primary, fallback, Budget(args.time_limit), bar)
-    if bar is not None:
-        bar.close()
+    # disable=None: the bar only on a terminal; logs (stderr not a terminal) get progress lines instead.
+    bar = tqdm(total=total, desc=PROG, unit="task", disable=True if args.quiet else None)
+    log = None if args.quiet or not bar.disable else _print_flushed
+    with bar:
+        table = build_table(tasks, total, domain, params, primary, fallback, Budget(args.time_limit),
+                            lambda done, _, status: _advance(bar, done, status), log=log)
     if args.search or args.h:
         table.attack = {key: value for key, value in (("search", args.search), ("h", args.h)) if value}
     table.stats["skipped_inputs"] = errors

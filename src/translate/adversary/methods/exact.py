@@ -22,11 +22,13 @@ EXACT_KEYS = (
 
 def solve(context: AttackContext, method: str,
           question: Callable[[InterdictionSolver], Outcome]) -> tuple[InterdictionSolver, Outcome]:
-    """Check the input, set up the optimal oracle, and answer one interdiction question."""
+    """Check the input, set up the optimal oracle, and answer one interdiction question.
+
+    The solver gets the context's log for its progress lines on long questions."""
     require_supported(context.task, f"method {method}")
     oracle = Oracle(context.task, optimal_planner(context.spec.options.get("planner")), context.budget, jobs=1)
     try:
-        solver = InterdictionSolver(oracle)
+        solver = InterdictionSolver(oracle, log=context.log)
         return solver, question(solver)
     finally:
         oracle.close()
