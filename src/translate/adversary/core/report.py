@@ -6,6 +6,7 @@ import json
 import os
 import resource
 import tempfile
+from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -14,6 +15,9 @@ from .method import AttackResult
 from .spec import AdversarySpec
 
 LOG_PREFIX = "Adversary"
+# Raised when a key changes meaning or goes away; new keys keep the version (the schema allows them).
+SCHEMA_VERSION = 1
+SCHEMA_FILE = "report.schema.json"
 
 
 def write_atomically(path: Path, text: str) -> None:
@@ -40,6 +44,7 @@ def build_report(spec: AdversarySpec, result: AttackResult, operators_before: in
                  operators_after: int, seconds: float, extra: dict[str, Any] | None = None) -> dict[str, Any]:
     memory = peak_memory_kb()
     report: dict[str, Any] = {
+        "schema_version": SCHEMA_VERSION,
         "spec": spec.text, "method": spec.method, "k": spec.k, "seed": spec.seed,
         "removed": [removal.name for removal in result.removals],
         "removals": [removal.as_json() for removal in result.removals],
@@ -57,6 +62,12 @@ def build_report(spec: AdversarySpec, result: AttackResult, operators_before: in
     report.update(result.extra)
     report.update(extra or {})
     return report
+
+
+def load_schema() -> dict[str, Any]:
+    """The report's JSON Schema (draft 2020-12), shipped as package data so readers can validate reports."""
+    text = resources.files(__package__).joinpath(SCHEMA_FILE).read_text(encoding="utf-8")
+    return json.loads(text)
 
 
 def write_report(path: Path, report: dict[str, Any]) -> None:
