@@ -20,7 +20,8 @@ from adversarial_translate.adversary.methods.min_unsolvable import MinUnsolvable
 from adversarial_translate.adversary.oracle.fd_search import Oracle
 from adversarial_translate.adversary.oracle.planner_config import from_text
 from adversarial_translate.adversary.attack import parse
-from conftest import AIR_CARGO, DOMAIN, REPO, benchmarks_root, translate
+from adversarial_translate.adversary.core.report import build_report
+from conftest import AIR_CARGO, DOMAIN, REPO, benchmarks_root, check_report, translate
 
 
 def exhaustive(task, k: int) -> tuple[float, int | None]:
@@ -39,8 +40,12 @@ def exhaustive(task, k: int) -> tuple[float, int | None]:
 
 
 def run_method(method, task, k: int, spec_text: str | None = None):
+    """Run a method in process; the report it would produce is checked against the schema too."""
     spec = parse(spec_text or f"k={k},method={method.name}")
-    return method.attack(AttackContext(copy.copy(task), spec, Budget(None)))
+    result = method.attack(AttackContext(copy.copy(task), spec, Budget(None)))
+    before = len(task.operators)
+    check_report(build_report(spec, result, before, before - len(result.removals), 0.0))
+    return result
 
 
 def independent_hmax(task, removed) -> float:

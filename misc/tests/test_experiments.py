@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import AIR_CARGO, DOMAIN, REPO, benchmarks_root
+from conftest import AIR_CARGO, DOMAIN, REPO, ReportWatch, benchmarks_root, check_reports_under
 
 pytest.importorskip("lab")
 EXPERIMENTS = REPO / "experiments"
@@ -32,9 +32,11 @@ FFCEA = project.AGENTS["ffcea"][1]
 def run_driver(run_dir: Path, *args: str) -> int:
     """Run our driver like lab's ``planner`` command: stdout to run.log, lab's exit code line to driver.log."""
     run_dir.mkdir(parents=True, exist_ok=True)
+    watch = ReportWatch(args, run_dir)
     with open(run_dir / "run.log", "w") as log:
         code = subprocess.run([sys.executable, str(REPO / "fast-downward.py"), *args], cwd=run_dir,
                               stdout=log, stderr=subprocess.DEVNULL, timeout=300).returncode
+    watch.check(code)
     (run_dir / "driver.log").write_text(f"2026-01-01 00:00:00,000 INFO     node: test\n"
                                         f"2026-01-01 00:00:01,000 INFO     planner wall-clock time: 1.0s\n"
                                         f"2026-01-01 00:00:01,000 INFO     planner exit code: {code}\n")
@@ -160,6 +162,7 @@ def test_smoke_experiment_end_to_end(tmp_path):
     base = [r for r in runs if r["adv_k"] == 0]
     attacked = [r for r in runs if r["adv_k"] == 1]
     assert len(base) == 2 and len(attacked) == 2
+    assert len(check_reports_under(tmp_path / "smoke")) == len(attacked)  # one report per attacked run
     assert all(r["adv_outcome"] == "solved" and r["val_status"] in ("valid", "error") for r in base)
     for run in attacked:
         assert run["adv_method"] == "random-plan" and run["adv_removed"] == 1 and run["base_solved"] == 1

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import REPO
+from conftest import REPO, check_reports_under
 
 pytest.importorskip("lab")
 EXPERIMENTS = REPO / "experiments"
@@ -149,5 +149,6 @@ def test_smoke_experiment_through_slurm(tmp_path, slurm_cluster):
     assert summary.is_file(), (logs / "slurm.err").read_text()[-3000:] if (logs / "slurm.err").is_file() else ""
     props = json.loads((tmp_path / "smoke-slurm-eval" / "properties").read_text())
     assert len(props) == 4 and {r["adv_k"] for r in props.values()} == {0, 1}
+    assert len(check_reports_under(tmp_path / "smoke-slurm")) == 2  # the runs with k=1
     assert all(r["node"] == socket.gethostname() for r in props.values())
     assert json.loads(summary.read_text())["invalid_plans"] == 0
