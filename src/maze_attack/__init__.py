@@ -1,3 +1,3 @@
 """Online window attack on a D* Lite agent in grid mazes (paper section "D*Lite", Appendix C)."""
 
-__version__ = "0.1.0"
+from adversarial_translate import __version__ as __version__  # one version: pyproject.toml
