@@ -20,15 +20,15 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-import cli  # noqa: E402
-import project  # noqa: E402
-from experiment import AdversaryExperiment, build_tasks  # noqa: E402
+import grid_options  # noqa: E402
+import grid_settings  # noqa: E402
+from grid_experiment import AdversaryExperiment, build_tasks  # noqa: E402
 
 
 def main() -> None:
-    cli.parse_options("ipc")
-    settings = project.Settings.from_env()
-    exp = AdversaryExperiment(settings, path=cli.experiment_path())
+    grid_options.parse_options("ipc")
+    settings = grid_settings.Settings.from_env()
+    exp = AdversaryExperiment(settings, path=grid_options.experiment_path())
     exp.add_task_runs(build_tasks(settings))
     merge = [d for d in os.environ.get("ADV_EXP_MERGE", "").split(",") if d]  # other grids' eval dirs
     exp.add_standard_steps(merge_from=merge)

@@ -19,13 +19,13 @@ from downward.parsers.single_search_parser import SingleSearchParser
 from downward.parsers.translator_parser import TranslatorParser
 from lab.parser import Parser
 
-import project
+import grid_settings
 
 
 def map_extra_exit_codes(content: str, props: dict) -> None:
     """Name the exit codes lab 8.10 does not know (13) and drop the "unexplained" flag it gave them."""
     code = props.get("planner_exit_code")
-    name = project.EXTRA_EXIT_CODES.get(code)
+    name = grid_settings.EXTRA_EXIT_CODES.get(code)
     if name is None:
         return
     unknown = f"exitcode-{code}"
@@ -40,7 +40,7 @@ def map_extra_exit_codes(content: str, props: dict) -> None:
 def add_outcome(content: str, props: dict) -> None:
     """Outcome class of the agent's run: solved, unsolvable (proved: exit 10/11), gave-up, error."""
     code = props.get("planner_exit_code")
-    outcome = project.OUTCOME_CLASSES.get(code, "error") if code is not None else "error"
+    outcome = grid_settings.OUTCOME_CLASSES.get(code, "error") if code is not None else "error"
     if outcome == "solved" and props.get("cost") is None:
         outcome = "gave-up" if code else "error"
     props["adv_outcome"] = outcome

@@ -16,7 +16,7 @@ from pathlib import Path
 from lab.reports import Report
 
 import aggregate
-import project
+import grid_settings
 
 
 def _fmt(value: float | None, digits: int = 2) -> str:
@@ -112,7 +112,7 @@ class AdversaryTables(_RunsReport):
                     "success_rate_at_k": at_k.success_rate if at_k else None,
                     "success_rate_any_k": 100.0 * hit / n if n else None, "tasks": n,
                     "unsolvable_share_at_k3": at3.unsolvable_share if at3 else None,
-                    "paper": project.PAPER_TABLE2.get(d)}
+                    "paper": grid_settings.PAPER_TABLE2.get(d)}
         invalid = aggregate.invalid_plans(runs)
         base_counts = {d: {"tasks": len(rs), "solved": sum(r.get("adv_outcome") == "solved" for r in rs)}
                        for d, rs in base.items()}
@@ -148,7 +148,7 @@ class AdversaryTables(_RunsReport):
             tasks = max((r.get("tasks", 0) for r in rows), default=0)
             cells = "".join(f" {_fmt(r.get('success_rate_at_k'))} | {_fmt(r.get('success_rate_any_k'))} |"
                             for r in rows)
-            out.append(f"| {d} | {tasks} | {_fmt(project.PAPER_TABLE2.get(d))} |" + cells)
+            out.append(f"| {d} | {tasks} | {_fmt(grid_settings.PAPER_TABLE2.get(d))} |" + cells)
         return out + [""]
 
     def _unsolvable(self, s: dict) -> list[str]:

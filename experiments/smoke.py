@@ -16,29 +16,29 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from downward.suites import Task  # noqa: E402
 
-import cli  # noqa: E402
-import project  # noqa: E402
-from experiment import AdversaryExperiment, build_tasks  # noqa: E402
+import grid_options  # noqa: E402
+import grid_settings  # noqa: E402
+from grid_experiment import AdversaryExperiment, build_tasks  # noqa: E402
 
 SMOKE_TASKS = ["airport:p01-airport1-p1.pddl", "airport:p02-airport1-p1.pddl"]
 SMOKE_DEFAULTS = {"suite": SMOKE_TASKS, "budgets": [0, 1], "methods": ["random-plan"], "agents": ["ffcea"],
                   "time_limit": 60, "memory_limit": 2048, "processes": 2}
 
 
-def smoke_tasks(settings: project.Settings) -> list[Task]:
+def smoke_tasks(settings: grid_settings.Settings) -> list[Task]:
     """The IPC smoke tasks if the benchmarks are there, else two bundled air-cargo tasks."""
     try:
         return build_tasks(settings)
     except (SystemExit, FileNotFoundError, OSError):
-        cargo = project.EXAMPLES / "air-cargo"
+        cargo = grid_settings.EXAMPLES / "air-cargo"
         return [Task("air-cargo", p, problem_file=cargo / p, domain_file=cargo / "domain.pddl")
                 for p in ("p02.pddl", "p03-one-plane.pddl")]
 
 
 def main() -> None:
-    cli.parse_options("smoke")
-    settings = project.Settings.from_env(**SMOKE_DEFAULTS)
-    exp = AdversaryExperiment(settings, path=cli.experiment_path())
+    grid_options.parse_options("smoke")
+    settings = grid_settings.Settings.from_env(**SMOKE_DEFAULTS)
+    exp = AdversaryExperiment(settings, path=grid_options.experiment_path())
     exp.add_task_runs(smoke_tasks(settings))
     exp.add_standard_steps()
     exp.run_steps()

@@ -19,7 +19,7 @@ from jsonschema import Draft202012Validator
 
 from adversarial_driver.arguments import split_adversary_args
 from adversarial_driver.translate_step import report_path
-from adversarial_translate.adversary.core.report import load_schema
+from adversarial_translate.adversary.core.attack_report import load_schema
 from adversarial_translate.errors import UsageError
 from adversarial_translate.benchmarks import benchmarks_root  # noqa: F401 (tests import it from here)
 

@@ -19,7 +19,7 @@ from adversarial_translate.adversary.methods.min_unsolvable import MinUnsolvable
 from adversarial_translate.adversary.oracle.fd_search import Oracle
 from adversarial_translate.adversary.oracle.planner_config import from_text
 from adversarial_translate.adversary.attack import parse
-from adversarial_translate.adversary.core.report import build_report
+from adversarial_translate.adversary.core.attack_report import build_report
 from conftest import AIR_CARGO, DOMAIN, REPO, benchmarks_root, check_report, translate
 
 

@@ -20,13 +20,13 @@ sys.path.insert(0, str(EXPERIMENTS))
 import aggregate  # noqa: E402
 import derive  # noqa: E402
 import parsers  # noqa: E402
-import project  # noqa: E402
+import grid_settings  # noqa: E402
 import validate_plan  # noqa: E402
 from lab import tools  # noqa: E402
 
 AIRPORT = "airport"
 AIRPORT_P01 = "p01-airport1-p1.pddl"
-FFCEA = project.AGENTS["ffcea"][1]
+FFCEA = grid_settings.AGENTS["ffcea"][1]
 
 
 def run_driver(run_dir: Path, *args: str) -> int:
@@ -137,16 +137,16 @@ def test_validator_accepts_plans_and_rejects_bad_ones(tmp_path):
 
 def test_task_selection_uses_the_agents_baseline(monkeypatch):
     root = benchmarks_root()
-    if root is None or not (root / project.BASELINE_TSV).is_file():
+    if root is None or not (root / grid_settings.BASELINE_TSV).is_file():
         pytest.skip("no IPC benchmarks")
     monkeypatch.setenv("ADV_EXP_TASKS_PER_DOMAIN", "3")
     monkeypatch.setenv("ADV_EXP_BASELINE_TIME", "60")
-    settings = project.Settings.from_env()
-    picked = project.select_problems(root, AIRPORT, settings)
-    times = project.read_baseline(root)
+    settings = grid_settings.Settings.from_env()
+    picked = grid_settings.select_problems(root, AIRPORT, settings)
+    times = grid_settings.read_baseline(root)
     assert len(picked) == 3 and all(times[(AIRPORT, p)] <= 60 for p in picked)
-    assert project.select_problems(root, "openstacks-opt14-strips", settings) == []  # ffcea solves none
-    assert set(project.available_methods(["random-plan", "no-such-method"])) == {"random-plan"}
+    assert grid_settings.select_problems(root, "openstacks-opt14-strips", settings) == []  # ffcea solves none
+    assert set(grid_settings.available_methods(["random-plan", "no-such-method"])) == {"random-plan"}
 
 
 def test_smoke_experiment_end_to_end(tmp_path):

@@ -20,9 +20,9 @@ pytest.importorskip("lab")
 EXPERIMENTS = REPO / "experiments"
 sys.path.insert(0, str(EXPERIMENTS))
 
-import project  # noqa: E402
+import grid_settings  # noqa: E402
 import slurm_env  # noqa: E402
-from experiment import AdversaryExperiment  # noqa: E402
+from grid_experiment import AdversaryExperiment  # noqa: E402
 from smoke import SMOKE_DEFAULTS, smoke_tasks  # noqa: E402
 
 
@@ -33,7 +33,7 @@ def test_job_files_follow_the_variables(tmp_path, monkeypatch):
     monkeypatch.setenv("MY_VAR", "1")
     monkeypatch.setenv("ADV_EXP_NAME", "slurm-render")
     monkeypatch.setenv("ADV_EXP_ENVIRONMENT", "slurm")
-    settings = project.Settings.from_env(**SMOKE_DEFAULTS)
+    settings = grid_settings.Settings.from_env(**SMOKE_DEFAULTS)
     exp = AdversaryExperiment(settings, path=str(tmp_path / "exp"))
     exp.add_task_runs(smoke_tasks(settings))
     exp.add_standard_steps()

@@ -20,7 +20,7 @@ from adversarial_translate.adversary.methods.min_unsolvable import MinUnsolvable
 from adversarial_translate.adversary.oracle.planner_config import from_text
 from adversarial_translate.adversary.windows.table_builder import BuildParameters
 from adversarial_translate.adversary.windows.table_lookup import derived_table
-from adversarial_translate.cli import build_window_table
+from adversarial_translate.commands import build_window_table
 from conftest import AIR_CARGO, DOMAIN, REPO, translate
 
 DETOURS = REPO / "misc" / "tests" / "tasks" / "air-cargo-detours.pddl"

@@ -10,7 +10,7 @@ from jsonschema import Draft202012Validator, ValidationError
 
 from adversarial_translate.adversary.attack import parse
 from adversarial_translate.adversary.core.method import AttackResult, Removal
-from adversarial_translate.adversary.core.report import SCHEMA_VERSION, build_report, load_schema
+from adversarial_translate.adversary.core.attack_report import SCHEMA_VERSION, build_report, load_schema
 from adversarial_translate.adversary.methods import METHODS
 from adversarial_translate.adversary.oracle import fd_search
 from adversarial_translate.adversary.windows.search_heuristics import HEURISTICS

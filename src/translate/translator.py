@@ -21,7 +21,7 @@ from fast_downward.translate import options, timers
 from .adversary import attack
 from .adversary.core.budget import Budget
 from .adversary.core.domain import read_domain
-from .adversary.core.report import log_lines, write_report
+from .adversary.core.attack_report import log_lines, write_report
 from .errors import AdversaryError, DomainError, OutputError, TranslateError, code, exit_code_of
 from .files import write_atomically
 from .translation import translate

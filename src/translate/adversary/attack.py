@@ -11,7 +11,7 @@ from .core.budget import Budget
 from .core.domain import DomainInfo
 from .methods import DEFAULT_METHOD, METHOD_NAMES, method_class, method_keys
 from .core.method import AttackContext
-from .core.report import build_report
+from .core.attack_report import build_report
 from .core.spec import AdversarySpec, parse_spec
 
 

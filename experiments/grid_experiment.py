@@ -18,7 +18,7 @@ from lab.experiment import Experiment, Run
 
 import derive
 import parsers
-import project
+import grid_settings
 import reports
 from slurm_env import make_environment
 
@@ -36,7 +36,7 @@ def method_keys() -> dict[str, set[str]]:
     return {name: {key.name for key in methods.method_keys(name)} for name in methods.METHOD_NAMES}
 
 
-def adversary_spec(method: str, k: int, settings: project.Settings) -> str:
+def adversary_spec(method: str, k: int, settings: grid_settings.Settings) -> str:
     """The ``--adversary`` SPEC of one run: budget, method, the attack's time share, planner keys it accepts."""
     accepted = method_keys().get(method, set())
     parts = [f"k={k}", f"method={method}", f"time-limit={max(1, int(settings.time_limit * settings.attack_share))}"]
@@ -52,18 +52,18 @@ def adversary_spec(method: str, k: int, settings: project.Settings) -> str:
 class AdversaryExperiment(Experiment):
     """lab's Experiment for attacks on FD agents (FastDownwardExperiment wants an FD checkout and build)."""
 
-    def __init__(self, settings: project.Settings, path: str | None = None) -> None:
+    def __init__(self, settings: grid_settings.Settings, path: str | None = None) -> None:
         env = make_environment(settings.environment, settings.processes, settings.memory_limit)
         super().__init__(path=path, environment=env)
         self.settings = settings
-        self.add_resource("validator", project.EXPERIMENTS_DIR / "validate_plan.py", "validate_plan.py")
+        self.add_resource("validator", grid_settings.EXPERIMENTS_DIR / "validate_plan.py", "validate_plan.py")
         for parser in parsers.all_parsers():
             self.add_parser(parser)
         self.set_property("settings", {k: v for k, v in vars(settings).items()})
 
     def add_task_runs(self, tasks: list[suites.Task]) -> None:
         """One run per task x agent x (k=0, and every method x k>0)."""
-        methods = project.available_methods(self.settings.methods)
+        methods = grid_settings.available_methods(self.settings.methods)
         for task in tasks:
             for agent in self.settings.agents:
                 for k in self.settings.budgets:
@@ -72,12 +72,12 @@ class AdversaryExperiment(Experiment):
 
     def _make_run(self, task: suites.Task, agent: str, method: str, k: int) -> Run:
         s = self.settings
-        driver_options, component_options = project.AGENTS[agent]
+        driver_options, component_options = grid_settings.AGENTS[agent]
         run = Run(self)
         run.add_resource("domain", task.domain_file, "domain.pddl", symlink=True)
         run.add_resource("problem", task.problem_file, "problem.pddl", symlink=True)
         attack = ["--adversary", adversary_spec(method, k, s)] if k > 0 else []
-        command = [sys.executable, str(project.DRIVER), "--overall-time-limit", f"{s.time_limit}s",
+        command = [sys.executable, str(grid_settings.DRIVER), "--overall-time-limit", f"{s.time_limit}s",
                    "--overall-memory-limit", f"{s.memory_limit}M", *driver_options, *attack,
                    "{domain}", "{problem}", *component_options]
         # FD's driver enforces the limits; lab's are a safety net above them.
@@ -112,15 +112,15 @@ class AdversaryExperiment(Experiment):
         self.add_report(reports.AdversaryTables(suite=self.settings.suite), name="adversary-tables")
 
 
-def build_tasks(settings: project.Settings, root: Path | None = None) -> list[suites.Task]:
-    """The suite's tasks under the benchmarks root, restricted per domain by ``project.select_problems``."""
-    root = root or project.benchmarks_root()
+def build_tasks(settings: grid_settings.Settings, root: Path | None = None) -> list[suites.Task]:
+    """The suite's tasks under the benchmarks root, restricted per domain by ``grid_settings.select_problems``."""
+    root = root or grid_settings.benchmarks_root()
     tasks: list[suites.Task] = []
     for entry in settings.suite:
         if ":" in entry:
             tasks += suites.build_suite(root, [entry])
             continue
-        problems = project.select_problems(root, entry, settings, settings.agents[0])
+        problems = grid_settings.select_problems(root, entry, settings, settings.agents[0])
         if problems is None:
             tasks += suites.build_suite(root, [entry])
         else:

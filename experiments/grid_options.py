@@ -11,13 +11,13 @@ from pathlib import Path
 
 from lab.experiment import ARGPARSER
 
-import project
+import grid_settings
 
 OPTIONS = {  # option -> (variable, help)
     "--suite": ("SUITE", "comma-separated domains or domain:problem"),
     "--budgets": ("BUDGETS", "comma-separated budgets k (0 = the unattacked agent)"),
     "--methods": ("METHODS", "comma-separated attack methods"),
-    "--agents": ("AGENTS", f"comma-separated agents of {sorted(project.AGENTS)}"),
+    "--agents": ("AGENTS", f"comma-separated agents of {sorted(grid_settings.AGENTS)}"),
     "--time-limit": ("TIME_LIMIT", "seconds per run (FD's --overall-time-limit)"),
     "--memory-limit": ("MEMORY_LIMIT", "MiB per run (FD's --overall-memory-limit)"),
     "--attack-share": ("ATTACK_SHARE", "share of the time limit the attack may use"),
@@ -46,5 +46,5 @@ def parse_options(default_name: str) -> None:
 
 def experiment_path() -> str:
     """ADV_EXP_DATA_DIR (default experiments/data) / ADV_EXP_NAME."""
-    data = Path(os.environ.get("ADV_EXP_DATA_DIR", project.DATA_DIR))
+    data = Path(os.environ.get("ADV_EXP_DATA_DIR", grid_settings.DATA_DIR))
     return str(data / os.environ["ADV_EXP_NAME"])
