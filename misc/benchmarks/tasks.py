@@ -40,14 +40,6 @@ def smallest_problems(domain: str, count: int) -> list[Path]:
 
 def translate_task(problem: Path):
     """The SAS task of a benchmark problem, translated once with FD's translator API."""
-    import contextlib
-    import io
+    from adversarial_translate.translation import translate
 
-    from fast_downward.translate import options
-
-    from adversarial_translate.translator import translate
-
-    domain = domain_file(problem)
-    options.set_options([str(domain), str(problem)])
-    with contextlib.redirect_stdout(io.StringIO()):
-        return translate(str(domain), str(problem))
+    return translate(domain_file(problem), problem)

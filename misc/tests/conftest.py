@@ -161,14 +161,7 @@ def translated():
 
 
 def translate(domain: Path, problem: Path):
-    import contextlib
-    import io
+    """The SAS task of a problem, translated quietly with our one translate function."""
+    from adversarial_translate.translation import translate as translate_task
 
-    from fast_downward.translate import normalize, options, pddl_parser
-    from fast_downward.translate.main import pddl_to_sas
-
-    options.set_options([str(domain), str(problem)])
-    with contextlib.redirect_stdout(io.StringIO()):
-        task = pddl_parser.open(domain_filename=str(domain), problem_filename=str(problem))
-        normalize.normalize(task)
-        return pddl_to_sas(task)
+    return translate_task(domain, problem)

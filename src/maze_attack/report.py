@@ -5,6 +5,8 @@ import csv
 import io
 from pathlib import Path
 
+from adversarial_translate.files import write_atomically
+
 from .attack import run_online_attack
 from .dstar_lite import DStarLite
 from .experiment import COLUMNS, Config, Outcome, load_tables, maze_for
@@ -33,8 +35,8 @@ def write_outputs(outcomes: list[Outcome], out: Path, plots: bool = True) -> lis
     out.mkdir(parents=True, exist_ok=True)
     rows = [r for o in outcomes for r in o.rows()]
     written = [out / "results.csv", out / "results.md"]
-    (out / "results.csv").write_text(to_csv(rows))
-    (out / "results.md").write_text(to_markdown(rows))
+    write_atomically(out / "results.csv", to_csv(rows))
+    write_atomically(out / "results.md", to_markdown(rows))
     if not plots:
         return written
     for o in outcomes:

@@ -2,10 +2,10 @@
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from adversarial_translate.files import write_atomically
 
 from .grid import MazeError
 from .windows import Ring, anchored_ring_at, ring_at, ring_code, rotations, rows_to_ring
@@ -71,19 +71,7 @@ def save_table(table: WindowTable, path: str | Path) -> None:
     """Atomic write: a half-written table is never visible under ``path``."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; tables are meant to be shared
-        with os.fdopen(fd, "w") as fh:
-            json.dump(table.to_json(), fh, indent=1)
-            fh.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    write_atomically(path, json.dumps(table.to_json(), indent=1) + "\n")
 
 
 def load_table(path: str | Path) -> WindowTable:

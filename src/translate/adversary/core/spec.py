@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Sequence
 
 from ...errors import SpecError
+from .splitting import UnbalancedError, split_top_level
 
 
 @dataclass(frozen=True)
@@ -88,31 +89,10 @@ class AdversarySpec:
 
 def split_pairs(text: str) -> list[tuple[str, str]]:
     """Split `a=1,b="x, y",c=f(1,2)` at top-level commas into (key, value) pairs."""
-    pieces: list[str] = []
-    depth, quote, current = 0, "", []
-    for char in text:
-        if quote:
-            if char == quote:
-                quote = ""
-            else:
-                current.append(char)
-            continue
-        if char in "\"'":
-            quote = char
-        elif char in "([{":
-            depth += 1
-            current.append(char)
-        elif char in ")]}":
-            depth -= 1
-            current.append(char)
-        elif char == "," and depth == 0:
-            pieces.append("".join(current))
-            current = []
-        else:
-            current.append(char)
-    if quote or depth != 0:
-        raise SpecError(f"unbalanced quotes or brackets in {text!r}")
-    pieces.append("".join(current))
+    try:
+        pieces = split_top_level(text, unquote=True, strict=True)
+    except UnbalancedError as error:
+        raise SpecError(str(error)) from None
     pairs = []
     for piece in pieces:
         piece = piece.strip()

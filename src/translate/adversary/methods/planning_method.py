@@ -12,7 +12,7 @@ class PlanningMethod(Method):
     keys = PLANNING_KEYS
 
     def attack(self, context: AttackContext) -> AttackResult:
-        session = PlanningSession(context)
+        session = PlanningSession.for_attack(context)
         try:
             result = self.attack_with(context, session)
             result.extra.update(session.report())

@@ -1,17 +1,22 @@
 """A planning session for attacks that need the adversary's own plans (random-plan, bruteforce, ...).
 
-It owns the oracle and applies the fallback rule once: when the primary planner gives up on
-the task (time, memory, incomplete search), every later call uses the satisficing fallback.
+It owns the oracle and applies the fallback rule, the one place it is written: when the primary
+planner gives up on the task (time, memory, incomplete search), every later call uses the
+satisficing fallback. Attacks and window-table building (one session per training task) use it.
 """
 
 from __future__ import annotations
 
-from typing import AbstractSet, Any, Sequence
+from typing import AbstractSet, Any, Callable, Sequence
 
+from fast_downward.translate.sas_tasks import SASTask
+
+from ..core.budget import Budget
 from ..core.method import AttackContext
 from ..core.spec import Key, positive_float, positive_int
 from . import planner_config
 from .fd_search import DEFINITIVE, Oracle, PlanResult
+from .planner_config import PlannerConfig
 
 PLANNING_KEYS: tuple[Key, ...] = planner_config.PLANNER_KEYS + (
     Key("jobs", positive_int, None, "parallel planner calls (default: number of cores)"),
@@ -20,14 +25,24 @@ PLANNING_KEYS: tuple[Key, ...] = planner_config.PLANNER_KEYS + (
 
 
 class PlanningSession:
-    def __init__(self, context: AttackContext) -> None:
-        options = context.spec.options
-        self.primary, self.fallback = planner_config.from_options(options)
-        self.context = context
-        self.oracle = Oracle(context.task, self.primary, context.budget, jobs=options.get("jobs"),
-                             call_time_cap=options.get("planner-time"))
+    """The oracle of one task with the fallback rule; `for_attack` reads the planner keys of a SPEC."""
+
+    def __init__(self, task: SASTask, primary: PlannerConfig, fallback: PlannerConfig | None,
+                 budget: Budget, jobs: int | None = None, call_time_cap: float | None = None,
+                 log: Callable[[str], None] | None = None) -> None:
+        self.primary, self.fallback = primary, fallback
+        self.budget = budget
+        self.log = log or (lambda line: None)
+        self.oracle = Oracle(task, primary, budget, jobs=jobs, call_time_cap=call_time_cap)
         self.fallback_used = False
         self.fallback_reason = ""
+
+    @classmethod
+    def for_attack(cls, context: AttackContext) -> PlanningSession:
+        options = context.spec.options
+        primary, fallback = planner_config.from_options(options)
+        return cls(context.task, primary, fallback, context.budget, jobs=options.get("jobs"),
+                   call_time_cap=options.get("planner-time"), log=context.log)
 
     def close(self) -> None:
         self.oracle.close()
@@ -35,14 +50,14 @@ class PlanningSession:
     def plan(self, removed: AbstractSet[int] = frozenset()) -> PlanResult:
         """The adversary's plan for the task minus `removed`, switching to the fallback if needed."""
         cap = self.oracle.call_time_cap
-        remaining = self.context.budget.remaining()
+        remaining = self.budget.remaining()
         if cap is None and remaining is not None and self.fallback and not self.fallback_used:
             cap = remaining / 3  # leave the fallback time to work
         result = self.oracle.solve(removed, time_limit=cap)
         if result.status not in DEFINITIVE and self.fallback and not self.fallback_used:
             self.fallback_used = True
             self.fallback_reason = f"{self.primary.name}: {result.status}"
-            self.context.log(f"Adversary planner {self.primary.name} {result.status}; "
+            self.log(f"Adversary planner {self.primary.name} {result.status}; "
                              f"falling back to {self.fallback.name}")
             self.oracle.switch_planner(self.fallback)
             result = self.oracle.solve(removed)

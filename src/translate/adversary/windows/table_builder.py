@@ -20,7 +20,7 @@ from ..core.budget import Budget
 from ..core.domain import DomainInfo
 from ..core.progress_log import ProgressLog
 from ..relaxed.most_damaging import Scan, most_damaging
-from ..oracle.fd_search import DEFINITIVE, Oracle
+from ..oracle.session import PlanningSession
 from ..oracle.planner_config import PlannerConfig
 from ..relaxed.reachability import RelaxedTask, unsupported_features
 from .task_search import trace
@@ -64,12 +64,10 @@ def most_damaging_window(item: TrainingTask, primary: PlannerConfig, fallback: P
                          params: BuildParameters, budget: Budget,
                          on_batch: Callable[[Scan], None] | None = None) -> TaskOutcome:
     """Brute force one training task and return its most adversarial window."""
-    oracle = Oracle(item.task, primary, budget, jobs=params.jobs, call_time_cap=params.call_time)
+    session = PlanningSession(item.task, primary, fallback, budget, jobs=params.jobs,
+                              call_time_cap=params.call_time)
     try:
-        base = oracle.solve()
-        if base.status not in DEFINITIVE and fallback is not None and not budget.expired():
-            oracle.switch_planner(fallback)
-            base = oracle.solve()
+        base = session.plan()
         if budget.expired():
             return TaskOutcome("budget")
         if not base.solved:
@@ -80,8 +78,8 @@ def most_damaging_window(item: TrainingTask, primary: PlannerConfig, fallback: P
         # full one, not one cut short by the initial state.
         latest_first = list(reversed(list(dict.fromkeys(base.plan))))
         relaxed = None if unsupported_features(item.task) else RelaxedTask(item.task)
-        scan = most_damaging(latest_first, frozenset(), base, oracle.solve_many, oracle.jobs,
-                             relaxed=relaxed, optimal=oracle.planner.optimal, on_batch=on_batch)
+        scan = most_damaging(latest_first, frozenset(), base, session.plan_many, session.oracle.jobs,
+                             relaxed=relaxed, optimal=session.oracle.planner.optimal, on_batch=on_batch)
         if scan.best is None:
             return TaskOutcome("budget" if budget.expired() else "unsolved")
         best_damage = math.inf if scan.result.unsolvable else scan.result.cost - base.cost
@@ -92,7 +90,7 @@ def most_damaging_window(item: TrainingTask, primary: PlannerConfig, fallback: P
         return TaskOutcome("window", extract_window(view, base.plan, position, params.window),
                            best_damage)
     finally:
-        oracle.close()
+        session.close()
 
 
 def build_table(tasks: Iterable[TrainingTask], total: int, domain: DomainInfo, params: BuildParameters,

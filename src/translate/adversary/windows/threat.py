@@ -10,28 +10,13 @@ from __future__ import annotations
 
 import re
 
+from ..core.splitting import split_top_level
 from .search_heuristics import HEURISTICS
 
 _CALL = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_]*)\s*(\(|$|,|\]|\))")
 _LET = re.compile(r"^\s*let\(\s*([A-Za-z_]\w*)\s*,(.*)\)\s*$", re.S)
 # FD's heuristic plugin names for the ones we implement
 FD_HEURISTICS = {"ff": "ff", "add": "add", "goalcount": "goalcount", "blind": "blind"}
-
-
-def _split_top(text: str) -> list[str]:
-    parts, depth, current = [], 0, []
-    for char in text:
-        if char in "([":
-            depth += 1
-        elif char in ")]":
-            depth -= 1
-        if char == "," and depth == 0:
-            parts.append("".join(current))
-            current = []
-        else:
-            current.append(char)
-    parts.append("".join(current))
-    return parts
 
 
 def _algorithm(name: str) -> str | None:
@@ -56,7 +41,7 @@ def agent_model(agent_search: list[str]) -> tuple[str, str] | tuple[None, str]:
         return None, "no --search in the agent's options"
     while (let := _LET.match(search)):  # let(name, definition, body)
         name, rest = let.group(1), let.group(2)
-        parts = _split_top(rest)
+        parts = split_top_level(rest)
         definitions[name] = parts[0].strip()
         search = ",".join(parts[1:])
     call = _CALL.match(search)
@@ -66,7 +51,7 @@ def agent_model(agent_search: list[str]) -> tuple[str, str] | tuple[None, str]:
     if algorithm is None:
         return None, f"agent search {call.group(1)} is not one the adversary mirrors"
     inner = search[call.end():]
-    first = _split_top(inner.lstrip("[ "))[0]
+    first = split_top_level(inner.lstrip("[ "))[0]
     token = _CALL.match(first)
     if token is None:
         return None, f"cannot read the agent's heuristic in {search!r}"

@@ -21,6 +21,7 @@ from fast_downward.translate.sas_tasks import SASGoal, SASInit, SASTask
 from ...errors import TranslateError
 from ..core.domain import DomainInfo, read_domain
 from .task_view import TaskView
+from ...benchmarks import instance_domain_file
 from ...translation import is_trivially_unsolvable, translate
 
 
@@ -94,14 +95,6 @@ def derived_tasks(task: SASTask, count: int, max_goal_size: int, seed: int,
     return tasks
 
 
-def own_domain_file(problem: Path) -> Path | None:
-    """The IPC's per-problem domain file beside `problem`, if there is one."""
-    stem = problem.stem
-    candidates = [problem.with_name(f"{stem}-domain.pddl"), problem.with_name(f"domain_{stem}.pddl"),
-                  problem.with_name(f"{stem.split('-')[0]}-domain.pddl")]
-    return next((c for c in candidates if c.is_file()), None)
-
-
 def problem_files(paths: list[Path]) -> list[Path]:
     files: list[Path] = []
     for path in paths:
@@ -120,7 +113,7 @@ def problem_tasks(domain: Path, paths: list[Path], count: int, seed: int,
     if len(files) > count:
         files = sorted(random.Random(seed).sample(files, count))
     for problem in files:
-        domain_file = own_domain_file(problem) or domain
+        domain_file = instance_domain_file(problem) or domain
         try:
             task = translate(domain_file, problem)
         except TranslateError as error:
