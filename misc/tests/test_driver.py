@@ -171,3 +171,22 @@ def test_overall_time_limit_bounds_the_attack(fast_downward):
     assert re.search(r"translator time limit: [23]s", run.stdout)
     report = run.report()
     assert report["adversary_time_s"] < 3
+
+
+def test_version_names_ours_and_fds(fast_downward):
+    from adversarial_translate import __version__, fd_install
+
+    run = fast_downward("--version")
+    assert run.returncode == 0
+    assert run.stdout.strip() == f"adversarial-downward {__version__} (Fast Downward {fd_install.fd_version()})"
+
+
+def test_outputs_are_0644_like_fds(fast_downward):
+    import os
+
+    mask = os.umask(0)
+    os.umask(mask)
+    run = fast_downward("--translate", "--adversary", "k=1,method=random", DOMAIN, AIR_CARGO / "p02.pddl")
+    assert run.returncode == 0
+    for name in ("output.sas", "adversary.json"):
+        assert (run.cwd / name).stat().st_mode & 0o777 == 0o666 & ~mask, name

@@ -176,3 +176,24 @@ def test_robustness_curve_command(tmp_path):
     bad = subprocess.run([sys.executable, str(REPO / "robustness-curve.py"), str(DOMAIN),
                           str(AIR_CARGO / "p02.pddl"), "--max-k", "-1"], capture_output=True, text=True)
     assert bad.returncode == 36 and "Traceback" not in bad.stderr
+
+
+def test_robustness_curve_creates_its_output_directory_and_files_are_0644(tmp_path):
+    out = tmp_path / "new" / "curve"
+    done = subprocess.run([sys.executable, str(REPO / "robustness-curve.py"), str(DOMAIN),
+                           str(AIR_CARGO / "p02.pddl"), "--max-k", "1", "--out", str(out)],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    for name in ("curve.json", "curve.csv", "curve.md", "curve.png"):
+        mode = (out / name).stat().st_mode & 0o777
+        assert mode == 0o666 & ~_umask(), (name, oct(mode))
+    bad = subprocess.run([sys.executable, str(REPO / "robustness-curve.py"), str(DOMAIN),
+                          str(AIR_CARGO / "p02.pddl"), "--bogus"], capture_output=True, text=True)
+    assert bad.returncode == 36 and len(bad.stderr.strip().splitlines()) == 1
+
+
+def _umask() -> int:
+    import os
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask

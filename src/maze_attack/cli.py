@@ -6,7 +6,6 @@ adversarial_translate.errors module), never a traceback.
 from __future__ import annotations
 
 import argparse
-import os
 import random
 import sys
 import time
@@ -14,6 +13,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from adversarial_translate.resources import available_cores
 from adversarial_translate.errors import INTERRUPTED, OutputError, UsageError, exit_on
 
 from .asciimap import format_ascii, load_maze
@@ -79,7 +79,7 @@ def _experiment(a: argparse.Namespace) -> None:
     if a.heuristic not in HEURISTICS:
         raise MazeError(f"unknown heuristic {a.heuristic!r}")
     sizes, walls = _ints(a.size, "--size", 2), _ints(a.walls, "--walls", 0)
-    threats, jobs = tuple(parse_threats(a.threats)), a.jobs or min(2, os.cpu_count() or 1)
+    threats, jobs = tuple(parse_threats(a.threats)), a.jobs or min(2, available_cores())
     if a.mazes < 1:
         raise MazeError("--mazes must be >= 1")
     outcomes, t0 = [], time.monotonic()

@@ -2,7 +2,7 @@
 
   build-window-table --domain DOMAIN.pddl (--problems P [P ...] | --derive-from PROBLEM)
       --out TABLE.json [--tasks N] [--window N] [--threshold T] [--keep W] [--jobs J] [--seed S]
-      [--planner SEARCH] [--fallback SEARCH|none] [--call-time S] [--goal-size G] [--time-limit S]
+      [--planner SEARCH] [--fallback SEARCH|none] [--planner-time S] [--goal-size G] [--time-limit S]
       [--search ALG --h HEURISTIC]
 
 Bad input is one line on stderr and FD's input error exit codes (adversarial_translate.errors):
@@ -14,12 +14,12 @@ Progress: a bar on stderr when it is a terminal, else a progress line on stdout 
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
 from tqdm import tqdm
 
+from ..resources import available_cores
 from ..errors import AdversaryError, ArgumentParser, OutputError, TranslateError, UsageError, exit_on
 from ..adversary.oracle import planner_config
 from ..adversary.core.budget import Budget
@@ -57,14 +57,15 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--window", type=_positive(int), default=4, help="states per window, n (4)")
     p.add_argument("--threshold", type=int, default=1, help="minimum count to keep a window (1)")
     p.add_argument("--keep", type=_positive(int), default=50, help="maximum windows kept (50)")
-    p.add_argument("--jobs", type=_positive(int), default=min(2, os.cpu_count() or 1),
+    p.add_argument("--jobs", type=_positive(int), default=min(2, available_cores()),
                    help="parallel planner calls (2)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--planner", default=planner_config.DEFAULT_PLANNER,
                    help=f"adversary's FD planner (search string or alias; {planner_config.DEFAULT_PLANNER})")
     p.add_argument("--fallback", default=planner_config.DEFAULT_FALLBACK,
-                   help="planner for tasks the first one cannot solve in --call-time, or 'none'")
-    p.add_argument("--call-time", type=_positive(float), default=2.0, help="seconds per planner call (2)")
+                   help="planner for tasks the first one cannot solve in --planner-time, or 'none'")
+    p.add_argument("--planner-time", "--call-time", dest="call_time", type=_positive(float), default=2.0,
+                   help="seconds per planner call (2; the SPEC key planner-time; --call-time is its old name)")
     p.add_argument("--goal-size", type=_positive(int), default=3,
                    help="largest goal subset of derived tasks (3)")
     p.add_argument("--time-limit", type=_positive(float), default=None, help="seconds for the whole build")

@@ -13,6 +13,7 @@ from __future__ import annotations
 import time
 
 from ...errors import SpecError, TableError
+from ...resources import available_cores
 from ..oracle import planner_config
 from ..oracle.session import PLANNING_KEYS
 from ..windows.task_search import ALGORITHMS, EXHAUSTED, GOAL, Search, trace
@@ -116,7 +117,7 @@ class WindowMethod(Method):
         params = BuildParameters(tasks=options["tasks"], window=window or 4, seed=context.spec.seed,
                                  planner=primary.name, fallback=fallback.name if fallback else "none",
                                  call_time=options.get("planner-time") or DERIVED_CALL_TIME,
-                                 jobs=options.get("jobs") or 2, source="derived from the target problem")
+                                 jobs=options.get("jobs") or min(2, available_cores()), source="derived from the target problem")
         return derived_table(context.task, domain, params, options["goal-size"], primary, fallback,
                              context.budget, context.log)
 

@@ -22,6 +22,7 @@ from fast_downward.translate.sas_tasks import SASTask
 
 from ... import fd_install
 from ...errors import code
+from ...resources import available_cores
 from ..core.budget import MIN_CALL_S, Budget
 from .planner_config import PlannerConfig
 from .render import SASText
@@ -95,7 +96,7 @@ class Oracle:
         self.task = task
         self.planner = planner
         self.budget = budget
-        self.jobs = jobs or os.cpu_count() or 1
+        self.jobs = jobs or available_cores()
         self.call_time_cap = call_time_cap
         self.binary = fd_install.search_binary(build)
         self.text = SASText(task)

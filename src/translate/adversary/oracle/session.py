@@ -19,7 +19,7 @@ from .fd_search import DEFINITIVE, Oracle, PlanResult
 from .planner_config import PlannerConfig
 
 PLANNING_KEYS: tuple[Key, ...] = planner_config.PLANNER_KEYS + (
-    Key("jobs", positive_int, None, "parallel planner calls (default: number of cores)"),
+    Key("jobs", positive_int, None, "parallel planner calls (default: the cores this process may use)"),
     Key("planner-time", positive_float, None, "seconds per planner call (default: what the budget leaves)"),
 )
 
