@@ -80,7 +80,7 @@ def test_build_from_problem_files_with_threshold(tmp_path):
 @pytest.mark.parametrize("args,code,message", [
     (["--problems", "EMPTY"], 31, "no usable training task"),
     (["--derive-from", "missing.pddl"], 31, "missing.pddl"),
-    (["--derive-from", AIR_CARGO / "p02.pddl", "--tasks", "0"], 36, "must be > 0"),
+    (["--derive-from", AIR_CARGO / "p02.pddl", "--tasks", "0"], 36, "must be >= 1"),
     (["--derive-from", "UNSOLVABLE"], 31, "unsolvable"),
 ])
 def test_bad_input_is_one_line_and_writes_nothing(tmp_path, args, code, message):

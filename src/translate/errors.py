@@ -13,9 +13,11 @@ import signal
 import sys
 from functools import lru_cache
 from types import ModuleType
-from typing import NoReturn
+from typing import Callable, NoReturn, TypeVar
 
 from . import fd_install
+
+T = TypeVar("T")
 
 # FD's DRIVER_CRITICAL_ERROR, the one code that cannot be read from FD when FD itself is missing.
 _FD_MISSING_CODE = 35
@@ -83,8 +85,10 @@ class UnsupportedTask(AdversaryError, ValueError):
     exit_code_name = "SEARCH_UNSUPPORTED"
 
 
-class TranslateOutOfMemory(AdversaryError, MemoryError):
-    exit_code_name = "TRANSLATE_OUT_OF_MEMORY"
+class OracleError(AdversaryError, RuntimeError):
+    """FD's search failed on a modified task (crash, input error): the attack cannot go on honestly."""
+
+    exit_code_name = "SEARCH_CRITICAL_ERROR"
 
 
 def exit_code_of(error: BaseException) -> int:
@@ -107,6 +111,18 @@ def exit_on(error: BaseException, prefix: str) -> NoReturn:
     print(f"{prefix}: {message}", file=sys.stderr)
     sys.stdout.flush()
     sys.exit(exit_code_of(error))
+
+
+def option_type(parse: Callable[[str], T]) -> Callable[[str], T]:
+    """An argparse `type=` from one of the SPEC validators, keeping its message (argparse drops a
+    ValueError's text and prints only "invalid <name> value")."""
+    def checked(text: str) -> T:
+        try:
+            return parse(text)
+        except ValueError as error:
+            raise argparse.ArgumentTypeError(f"{error}") from None
+    checked.__name__ = parse.__name__
+    return checked
 
 
 class ArgumentParser(argparse.ArgumentParser):

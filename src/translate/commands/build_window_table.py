@@ -20,9 +20,10 @@ from pathlib import Path
 from tqdm import tqdm
 
 from ..resources import available_cores
-from ..errors import AdversaryError, ArgumentParser, OutputError, TranslateError, UsageError, exit_on
+from ..errors import AdversaryError, ArgumentParser, option_type, OutputError, TranslateError, UsageError, exit_on
 from ..adversary.oracle import planner_config
 from ..adversary.core.budget import Budget
+from ..adversary.core.spec import integer, non_negative_int, positive_float, positive_int
 from ..adversary.core.domain import read_domain
 from ..adversary.windows.search_heuristics import HEURISTICS
 from ..adversary.windows.task_search import ALGORITHMS
@@ -32,15 +33,6 @@ from ..translation import is_trivially_unsolvable, translate
 from ..adversary.windows.table import save
 
 PROG = "build-window-table"
-
-
-def _positive(kind):
-    def parse(text: str):
-        value = kind(text)
-        if value <= 0:
-            raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
-        return value
-    return parse
 
 
 def parser() -> argparse.ArgumentParser:
@@ -53,22 +45,22 @@ def parser() -> argparse.ArgumentParser:
     source.add_argument("--derive-from", type=Path, metavar="PROBLEM",
                         help="derive simple training tasks from this problem (goal subsets, walks)")
     p.add_argument("--out", required=True, type=Path)
-    p.add_argument("--tasks", type=_positive(int), default=40, help="number of training tasks (40)")
-    p.add_argument("--window", type=_positive(int), default=4, help="states per window, n (4)")
-    p.add_argument("--threshold", type=int, default=1, help="minimum count to keep a window (1)")
-    p.add_argument("--keep", type=_positive(int), default=50, help="maximum windows kept (50)")
-    p.add_argument("--jobs", type=_positive(int), default=min(2, available_cores()),
+    p.add_argument("--tasks", type=option_type(positive_int), default=40, help="number of training tasks (40)")
+    p.add_argument("--window", type=option_type(positive_int), default=4, help="states per window, n (4)")
+    p.add_argument("--threshold", type=option_type(non_negative_int), default=1, help="minimum count to keep a window (1)")
+    p.add_argument("--keep", type=option_type(positive_int), default=50, help="maximum windows kept (50)")
+    p.add_argument("--jobs", type=option_type(positive_int), default=min(2, available_cores()),
                    help="parallel planner calls (2)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=option_type(integer), default=0)
     p.add_argument("--planner", default=planner_config.DEFAULT_PLANNER,
                    help=f"adversary's FD planner (search string or alias; {planner_config.DEFAULT_PLANNER})")
     p.add_argument("--fallback", default=planner_config.DEFAULT_FALLBACK,
                    help="planner for tasks the first one cannot solve in --planner-time, or 'none'")
-    p.add_argument("--planner-time", "--call-time", dest="call_time", type=_positive(float), default=2.0,
+    p.add_argument("--planner-time", "--call-time", dest="call_time", type=option_type(positive_float), default=2.0,
                    help="seconds per planner call (2; the SPEC key planner-time; --call-time is its old name)")
-    p.add_argument("--goal-size", type=_positive(int), default=3,
+    p.add_argument("--goal-size", type=option_type(positive_int), default=3,
                    help="largest goal subset of derived tasks (3)")
-    p.add_argument("--time-limit", type=_positive(float), default=None, help="seconds for the whole build")
+    p.add_argument("--time-limit", type=option_type(positive_float), default=None, help="seconds for the whole build")
     p.add_argument("--search", choices=ALGORITHMS, default=None,
                    help="recommended adversary search for attacks with this table")
     p.add_argument("--h", choices=HEURISTICS, default=None, help="recommended adversary heuristic")

@@ -13,7 +13,8 @@ import io
 import json
 from pathlib import Path
 
-from ..errors import AdversaryError, ArgumentParser, OutputError, UsageError, exit_on
+from ..errors import AdversaryError, ArgumentParser, option_type, OutputError, exit_on
+from ..adversary.core.spec import non_negative_int, positive_float
 from ..files import write_atomically
 from ..adversary.oracle import planner_config
 from ..adversary.core.budget import Budget
@@ -33,7 +34,7 @@ def curve(task, max_k: int, planner: planner_config.PlannerConfig, time_limit: f
         for k in range(max_k + 1):
             outcome = solver.best_removal(k)
             rows.append({"k": k, "optimal_cost": outcome.cost, "unsolvable": outcome.unsolvable,
-                         "proved": outcome.proved,
+                         "proved": outcome.proved, "open_because": None if outcome.proved else outcome.failure,
                          "removed": sorted(task.operators[i].name for i in outcome.removed)})
             if outcome.unsolvable and outcome.proved:
                 break
@@ -50,8 +51,13 @@ def curve(task, max_k: int, planner: planner_config.PlannerConfig, time_limit: f
 def markdown(result: dict) -> str:
     lines = ["| k | optimal cost | increase | removed operators | proved |", "|---|---|---|---|---|"]
     for row in result["rows"]:
-        cost = "unsolvable" if row["unsolvable"] else f"{row['optimal_cost']:g}"
-        increase = "inf" if row["unsolvable"] else f"{row['optimal_cost'] - result['base_cost']:+g}"
+        if row["unsolvable"]:
+            cost, increase = "unsolvable", "inf"
+        elif row["optimal_cost"] is None:  # no answer within the limits: say so, claim nothing
+            cost, increase = "unknown", "?"
+        else:
+            cost = f"{row['optimal_cost']:g}"
+            increase = "?" if result["base_cost"] is None else f"{row['optimal_cost'] - result['base_cost']:+g}"
         lines.append(f"| {row['k']} | {cost} | {increase} | {' '.join(row['removed']) or '-'} | {row['proved']} |")
     fewest = result["min_removals_to_unsolvable"]
     lines.append("")
@@ -92,9 +98,9 @@ def main(argv: list[str] | None = None) -> None:
     parser = ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
     parser.add_argument("domain")
     parser.add_argument("problem")
-    parser.add_argument("--max-k", type=int, default=3)
+    parser.add_argument("--max-k", type=option_type(non_negative_int), default=3)
     parser.add_argument("--planner", default=planner_config.DEFAULT_PLANNER, help="an optimal FD search")
-    parser.add_argument("--time-limit", type=float, default=None, help="seconds in all")
+    parser.add_argument("--time-limit", type=option_type(positive_float), default=None, help="seconds in all")
     parser.add_argument("--out", type=Path, default=None,
                         help="directory for curve.json/.csv/.md/.png (created if missing)")
     args = parser.parse_args(argv)
@@ -106,8 +112,6 @@ def main(argv: list[str] | None = None) -> None:
 
 def run(args: argparse.Namespace) -> None:
     """Translate once, answer every budget, print the table and write the files; raises AdversaryError."""
-    if args.max_k < 0:
-        raise UsageError("--max-k must be >= 0")
     planner = planner_config.optimal_planner(args.planner)
     task = translate(args.domain, args.problem)
     require_supported(task, PROG)

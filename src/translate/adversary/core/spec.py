@@ -6,6 +6,8 @@ Values may hold commas inside parentheses, brackets or quotes, so that planner s
 
 from __future__ import annotations
 
+import math
+import re
 from dataclasses import dataclass, field
 from typing import Any, Callable, Sequence
 
@@ -23,11 +25,18 @@ class Key:
     help: str = ""
 
 
+_INTEGER = re.compile(r"[+-]?[0-9]+")  # ASCII digits only: no `2_0`, no other scripts' digits
+
+
+def integer(text: str) -> int:
+    """A whole number written in ASCII digits (Python's int() also takes `2_0` and `٣`)."""
+    if not _INTEGER.fullmatch(text.strip()):
+        raise ValueError(f"expected an integer, got {text!r}")
+    return int(text)
+
+
 def non_negative_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise ValueError(f"expected an integer, got {text!r}") from None
+    value = integer(text)
     if value < 0:
         raise ValueError(f"must be >= 0, got {value}")
     return value
@@ -41,12 +50,13 @@ def positive_int(text: str) -> int:
 
 
 def positive_float(text: str) -> float:
+    """A finite number > 0 (not nan, not inf)."""
     try:
         value = float(text)
     except ValueError:
         raise ValueError(f"expected a number, got {text!r}") from None
-    if value <= 0:
-        raise ValueError(f"must be > 0, got {value}")
+    if not math.isfinite(value) or value <= 0:
+        raise ValueError(f"must be a finite number > 0, got {text!r}")
     return value
 
 
@@ -67,7 +77,7 @@ def text_value(text: str) -> str:
 COMMON_KEYS: tuple[Key, ...] = (
     Key("k", non_negative_int, None, "number of operators to remove (required)"),
     Key("method", str, None, "attack method"),
-    Key("seed", int, 0, "random seed"),
+    Key("seed", integer, 0, "random seed"),
     Key("time-limit", positive_float, None, "seconds for the attack (default: the translate budget)"),
 )
 

@@ -9,14 +9,14 @@ import math
 from typing import Callable
 
 from ..core.method import AttackContext, AttackResult, Method, Removal
-from ..core.spec import Key, text_value
-from ..oracle.fd_search import Oracle
-from ..oracle.planner_config import DEFAULT_PLANNER, optimal_planner
+from ..core.spec import Key
+from ..oracle.fd_search import MEMORY, SKIPPED, TIMEOUT, Oracle
+from ..oracle.planner_config import DEFAULT_PLANNER, optimal_planner, optimal_planner_value
 from ..relaxed.interdiction import InterdictionSolver, Outcome
 from ..relaxed.reachability import require_supported
 
 EXACT_KEYS = (
-    Key("planner", text_value, DEFAULT_PLANNER, "an optimal FD search (A* with an admissible heuristic)"),
+    Key("planner", optimal_planner_value, DEFAULT_PLANNER, "an optimal FD search (A* with an admissible heuristic)"),
 )
 
 
@@ -39,8 +39,20 @@ def outcome_report(outcome: Outcome, solver: InterdictionSolver) -> dict:
         return None if value is None else ("inf" if math.isinf(value) else value)
     return {"optimum": outcome.cost, "unsolvable": outcome.unsolvable, "proved": outcome.proved,
             "lower_bound": number(outcome.lower), "upper_bound": number(outcome.upper),
+            "open_because": None if outcome.proved else outcome.failure,
             "evidence": {"plans_collected": len(solver.pool), "planner_calls": solver.calls,
                          "checks": outcome.evidence}}
+
+
+def base_result(outcome: Outcome, solver: InterdictionSolver) -> AttackResult:
+    """What both exact methods claim: unsolvable only when proved, and why a question stayed open."""
+    result = AttackResult(base_cost=solver.base_cost, timed_out=outcome.failure in (TIMEOUT, SKIPPED),
+                          attacked_unsolvable=True if outcome.unsolvable else (False if outcome.proved else None))
+    if not outcome.proved:
+        why = {MEMORY: "the optimal search ran out of memory"}.get(
+            outcome.failure or "", "the time budget ran out")
+        result.notes.append(f"{why} before the answer was proved; the removals are the best found")
+    return result
 
 
 class ExactMethod(Method):
@@ -50,17 +62,14 @@ class ExactMethod(Method):
 
     def attack(self, context: AttackContext) -> AttackResult:
         solver, outcome = solve(context, self.name, lambda s: s.best_removal(context.k))
-        result = AttackResult(base_cost=solver.base_cost, timed_out=not outcome.proved,
-                              attacked_unsolvable=outcome.unsolvable if outcome.proved or outcome.unsolvable else None)
+        result = base_result(outcome, solver)
         for index in sorted(outcome.removed):
             result.removals.append(Removal(
                 index, context.task.operators[index].name, predicted_cost=outcome.cost,
                 predicted_damage=None if outcome.cost is None or solver.base_cost is None
                 else outcome.cost - solver.base_cost,
                 makes_unsolvable=outcome.unsolvable, reason="optimal removal set"))
-        if not outcome.proved:
-            result.notes.append("time budget ran out before optimality was proved")
-        elif outcome.evidence and outcome.evidence[-1]["by"] == "relaxed landmark":
+        if outcome.proved and outcome.evidence and outcome.evidence[-1]["by"] == "relaxed landmark":
             result.notes.append("proved by a relaxed landmark (h^max infinite after removal); "
                                 "the unattacked task was not searched")
         result.extra.update(outcome_report(outcome, solver))

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..core.method import AttackContext, AttackResult, Method, Removal
-from .exact import EXACT_KEYS, outcome_report, solve
+from .exact import EXACT_KEYS, base_result, outcome_report, solve
 
 
 class MinUnsolvableMethod(Method):
@@ -13,8 +13,7 @@ class MinUnsolvableMethod(Method):
 
     def attack(self, context: AttackContext) -> AttackResult:
         solver, outcome = solve(context, self.name, lambda s: s.fewest_to_unsolvable(context.k))
-        result = AttackResult(base_cost=solver.base_cost, timed_out=not outcome.proved,
-                              attacked_unsolvable=outcome.unsolvable if outcome.proved else None)
+        result = base_result(outcome, solver)
         result.removals = [Removal(i, context.task.operators[i].name, makes_unsolvable=True,
                                    reason="smallest unsolvability set") for i in sorted(outcome.removed)]
         if outcome.proved and not outcome.unsolvable:

@@ -21,7 +21,7 @@ from typing import AbstractSet, Iterable, Sequence
 from fast_downward.translate.sas_tasks import SASTask
 
 from ... import fd_install
-from ...errors import code
+from ...errors import OracleError, code
 from ...resources import available_cores
 from ..core.budget import MIN_CALL_S, Budget
 from .planner_config import PlannerConfig
@@ -32,7 +32,9 @@ SOLVED, UNSOLVABLE, BOUND, GAVE_UP, TIMEOUT, MEMORY, SKIPPED, ERROR = (
     "skipped", "error")
 DEFINITIVE = (SOLVED, UNSOLVABLE, BOUND)
 # FD's search exit codes (by name in its returncodes module) -> our status
-_STATUS_BY_CODE_NAME = {"SUCCESS": SOLVED, "SEARCH_UNSOLVABLE": UNSOLVABLE, "SEARCH_UNSOLVED_INCOMPLETE": GAVE_UP,
+_STATUS_BY_CODE_NAME = {"SUCCESS": SOLVED, "SEARCH_PLAN_FOUND_AND_OUT_OF_MEMORY": SOLVED,
+                        "SEARCH_PLAN_FOUND_AND_OUT_OF_TIME": SOLVED,
+                        "SEARCH_PLAN_FOUND_AND_OUT_OF_MEMORY_AND_TIME": SOLVED, "SEARCH_UNSOLVABLE": UNSOLVABLE, "SEARCH_UNSOLVED_INCOMPLETE": GAVE_UP,
                         "SEARCH_UNSOLVABLE_WITHIN_BOUND": BOUND, "SEARCH_OUT_OF_MEMORY": MEMORY,
                         "SEARCH_OUT_OF_TIME": TIMEOUT, "SEARCH_OUT_OF_MEMORY_AND_TIME": TIMEOUT}
 
@@ -80,7 +82,7 @@ def parse_plan(text: str, index_by_name: dict[str, list[int]],
         if line.startswith("("):
             candidates = [i for i in index_by_name.get(line, []) if i not in removed]
             if not candidates:
-                raise RuntimeError(f"plan uses unknown or removed operator {line}")
+                raise OracleError(f"FD's plan uses an unknown or removed operator {line}")
             plan.append(candidates[0])
         elif line.startswith("; cost ="):
             cost = float(line.split("=", 1)[1].split()[0])
@@ -168,14 +170,30 @@ class Oracle:
         status = _status_by_exit_code().get(exit_code, ERROR)
         if exit_code < 0:
             status = TIMEOUT if -exit_code in (signal.SIGKILL, signal.SIGXCPU) else ERROR
+        if status == ERROR:  # never read as "no plan": the attack stops and says why
+            tail = (completed.stderr or completed.stdout).strip().splitlines()[-1:]
+            raise OracleError(f"FD's search ({self.planner.name}) failed on a modified task: exit code "
+                              f"{exit_code}" + (f": {tail[0]}" if tail else ""))
         if status != SOLVED:
-            tail = (completed.stderr or completed.stdout).strip().splitlines()[-1:] if status == ERROR else []
-            return PlanResult(status, time_s=elapsed, planner=self.planner.name,
-                              message=f"exit code {exit_code}" + (f": {tail[0]}" if tail else ""))
-        plan_text = Path(plan_path).read_text()
-        os.unlink(plan_path)
+            return PlanResult(status, time_s=elapsed, planner=self.planner.name, message=f"exit code {exit_code}")
+        plan_file = _latest_plan(Path(plan_path))
+        plan_text = plan_file.read_text()
+        plan_file.unlink()
         plan, cost = parse_plan(plan_text, self.index_by_name, removed)
         return PlanResult(SOLVED, cost=cost, plan=plan, time_s=elapsed, planner=self.planner.name)
+
+
+def _latest_plan(path: Path) -> Path:
+    """The plan file FD wrote: `path`, or for anytime searches the last of `path.1`, `path.2`, ..."""
+    if path.is_file():
+        return path
+    numbered = sorted((p for p in path.parent.glob(path.name + ".*") if p.suffix[1:].isdigit()),
+                      key=lambda p: int(p.suffix[1:]))
+    if not numbered:
+        raise OracleError(f"FD's search reported a plan but wrote no plan file {path}")
+    for older in numbered[:-1]:
+        older.unlink()
+    return numbered[-1]
 
 
 def _with_bound(config: str, bound: float) -> str:

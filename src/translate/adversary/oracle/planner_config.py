@@ -6,20 +6,38 @@ within its share of the budget, attacks switch to the satisficing fallback and s
 
 from __future__ import annotations
 
+import re
 import shlex
 from dataclasses import dataclass
 
 from ... import fd_install
 from ...errors import SpecError
+from ..core.splitting import split_top_level
+from . import planner_check
 from ..core.spec import Key, text_value
 
 DEFAULT_PLANNER = "astar(lmcut())"
 DEFAULT_FALLBACK = "lama-first"
 
+def planner_value(text: str) -> str:
+    """A SPEC planner value FD accepts (checked when the SPEC is read, before anything runs)."""
+    from_text(text_value(text))
+    return text
+
+
+def fallback_value(text: str) -> str:
+    return text if text == "none" else planner_value(text)
+
+
+def optimal_planner_value(text: str) -> str:
+    optimal_planner(text_value(text))
+    return text
+
+
 PLANNER_KEYS: tuple[Key, ...] = (
-    Key("planner", text_value, None, f"adversary's FD search string (default {DEFAULT_PLANNER})"),
-    Key("planner-alias", text_value, None, "adversary's planner as an FD alias, e.g. lama-first"),
-    Key("fallback", text_value, DEFAULT_FALLBACK,
+    Key("planner", planner_value, None, f"adversary's FD search string (default {DEFAULT_PLANNER})"),
+    Key("planner-alias", planner_value, None, "adversary's planner as an FD alias, e.g. lama-first"),
+    Key("fallback", fallback_value, DEFAULT_FALLBACK,
         "satisficing planner (alias or search string) used when the planner gives up; 'none' to disable"),
 )
 
@@ -33,22 +51,64 @@ class PlannerConfig:
     optimal: bool = False
 
 
-def from_text(text: str) -> PlannerConfig:
-    """An alias name, a bare search string, or full search options (`--evaluator ... --search ...`)."""
+def from_text(text: str, check: bool = True) -> PlannerConfig:
+    """An alias name, a bare search string, or full search options (`--evaluator ... --search ...`).
+
+    With `check`, FD's search binary is asked whether it accepts the options (SpecError if not)."""
     text = text.strip()
     if text.startswith("--"):
-        return PlannerConfig(text, tuple(shlex.split(text)), optimal=_looks_optimal(text))
-    try:
-        return PlannerConfig(text, tuple(fd_install.alias_search_options(text)), optimal=False)
-    except KeyError:
-        pass
-    if "(" not in text:
-        raise SpecError(f"unknown FD alias or search string {text!r}")
-    return PlannerConfig(text, ("--search", text), optimal=_looks_optimal(text))
+        args = tuple(shlex.split(text))
+    else:
+        try:
+            args = tuple(fd_install.alias_search_options(text))
+        except KeyError:
+            if "(" not in text:
+                raise SpecError(f"unknown FD alias or search string {text!r}") from None
+            args = ("--search", text)
+    if check:
+        reason = planner_check.rejection(args)
+        if reason is not None:
+            raise SpecError(f"FD rejects the planner {text!r}: {reason}")
+    return PlannerConfig(text, args, optimal=is_optimal(args))
 
 
-def _looks_optimal(text: str) -> bool:
-    return text.replace(" ", "").startswith(("astar(", "--searchastar(")) or "--search astar(" in text
+# Evaluators whose estimates never exceed the optimal cost: A* with one of them is optimal.
+ADMISSIBLE = frozenset({"blind", "lmcut", "hmax", "hm", "ipdb", "pdb", "cpdbs", "zopdbs", "gapdb", "cegar",
+                        "merge_and_shrink", "operatorcounting", "diverse_potentials", "initial_state_potential",
+                        "all_states_potential", "sample_based_potentials", "landmark_cost_partitioning",
+                        "max"})
+_CALL = re.compile(r"\s*([A-Za-z_]\w*)\s*\(")
+
+
+def is_optimal(search_args: tuple[str, ...]) -> bool:
+    """Is this `astar(h)` with an admissible h (or a max over admissible ones)? Unknown forms: no."""
+    definitions: dict[str, str] = {}
+    search = None
+    for position, arg in enumerate(search_args[:-1]):
+        if arg in ("--evaluator", "--heuristic"):
+            name, _, expression = search_args[position + 1].partition("=")
+            definitions[name.strip()] = expression.strip()
+        elif arg == "--search":
+            search = search_args[position + 1]
+    call = _CALL.match(search or "")
+    if search is None or call is None or call.group(1) != "astar":
+        return False
+    argument = split_top_level(search[call.end():].rstrip().removesuffix(")"))[0].strip()
+    return _admissible(argument, definitions, depth=0)
+
+
+def _admissible(expression: str, definitions: dict[str, str], depth: int) -> bool:
+    if depth > 5:
+        return False
+    if expression in definitions:
+        return _admissible(definitions[expression], definitions, depth + 1)
+    call = _CALL.match(expression)
+    if call is None or call.group(1) not in ADMISSIBLE:
+        return False
+    if call.group(1) != "max":
+        return True
+    inner = expression[call.end():].strip().removesuffix(")").strip().removeprefix("[").removesuffix("]")
+    return all(_admissible(part.strip(), definitions, depth + 1) for part in split_top_level(inner) if part.strip())
 
 
 def from_options(options: dict) -> tuple[PlannerConfig, PlannerConfig | None]:
@@ -67,5 +127,6 @@ def optimal_planner(text: str | None) -> PlannerConfig:
     """The optimal search the exact methods need (default DEFAULT_PLANNER); SpecError otherwise."""
     config = from_text(text or DEFAULT_PLANNER)
     if not config.optimal:
-        raise SpecError(f"planner {text!r} is not an optimal search; exact methods need astar(...)")
+        raise SpecError(f"planner {text!r} is not an optimal search; exact methods need A* with an "
+                        f"admissible heuristic ({', '.join(sorted(ADMISSIBLE - {'max'}))}, or a max of them)")
     return config

@@ -34,15 +34,13 @@ class Outcome:
     """The best removal set found for one question, and whether it was proved."""
 
     removed: frozenset[int]
-    cost: float | None  # optimal cost after removal; None = unsolvable
+    cost: float | None  # optimal cost after removal (best found if not proved); None: unsolvable or unknown
     proved: bool
     lower: float | None = None  # best cost reached (inf = unsolvable)
     upper: float | None = None  # no removal set reaches more (None = unknown)
     evidence: list[dict[str, Any]] = field(default_factory=list)
-
-    @property
-    def unsolvable(self) -> bool:
-        return self.cost is None
+    unsolvable: bool = False  # no plan after removal, proved (FD's optimal search or h^max infinite)
+    failure: str | None = None  # why the question was left open: the oracle's status (timeout, ...)
 
 
 PROBE_TIME_FACTOR, PROBE_TIME_MIN_S = 2.0, 0.2
@@ -129,11 +127,11 @@ class InterdictionSolver:
         landmark = self._relaxed_landmark(k, f"exact k={k}")
         if landmark is not None:
             evidence.append(self._landmark_evidence(landmark))
-            return Outcome(landmark, None, True, math.inf, math.inf, evidence)
+            return Outcome(landmark, None, True, math.inf, math.inf, evidence, unsolvable=True)
         if self.base.unsolvable:
-            return Outcome(frozenset(), None, True, math.inf, math.inf, evidence)
+            return Outcome(frozenset(), None, True, math.inf, math.inf, evidence, unsolvable=True)
         if not self.base.solved:
-            return Outcome(frozenset(), None, False, evidence=evidence)
+            return Outcome(frozenset(), None, False, evidence=evidence, failure=self.base.status)
         best, best_cost = frozenset(), float(self.base.cost)
         self._probing = True
         self._status = lambda: (f"exact k={k}: {self._figures()}, "
@@ -149,9 +147,9 @@ class InterdictionSolver:
             candidate = self._padded(candidate, k, cheaper())
             result = self._solve(candidate, evidence)
             if result.unsolvable:
-                return Outcome(candidate, None, True, math.inf, math.inf, evidence)
+                return Outcome(candidate, None, True, math.inf, math.inf, evidence, unsolvable=True)
             if not result.solved:
-                return Outcome(best, best_cost, False, best_cost, None, evidence)
+                return Outcome(best, best_cost, False, best_cost, None, evidence, failure=result.status)
             if result.cost > best_cost:
                 best, best_cost = candidate, float(result.cost)
             else:
@@ -197,11 +195,11 @@ class InterdictionSolver:
         evidence: list[dict[str, Any]] = []
         landmark = self._relaxed_landmark(limit, f"min-unsolvable k={limit}")
         if landmark is not None and len(landmark) == 0:
-            return Outcome(landmark, None, True, evidence=evidence)
+            return Outcome(landmark, None, True, evidence=evidence, unsolvable=True)
         if self.base.unsolvable:
-            return Outcome(frozenset(), None, True, evidence=evidence)
+            return Outcome(frozenset(), None, True, evidence=evidence, unsolvable=True)
         if not self.base.solved:
-            return Outcome(frozenset(), self.base.cost, False, evidence=evidence)
+            return Outcome(frozenset(), None, False, evidence=evidence, failure=self.base.status)
         # Sizes below the smallest relaxed landmark need the planner; at its size it is the answer.
         searched = limit if landmark is None else len(landmark) - 1
         self._probing = True
@@ -217,12 +215,12 @@ class InterdictionSolver:
                     break
                 result = self._solve(candidate, evidence)
                 if result.unsolvable:
-                    return Outcome(candidate, None, True, evidence=evidence)
+                    return Outcome(candidate, None, True, evidence=evidence, unsolvable=True)
                 if not result.solved:
-                    return Outcome(frozenset(), None, False, evidence=evidence)
+                    return Outcome(frozenset(), None, False, evidence=evidence, failure=result.status)
                 self.refuted += 1
         if landmark is not None:
             evidence.append(self._landmark_evidence(landmark))
-            return Outcome(landmark, None, True, evidence=evidence)
+            return Outcome(landmark, None, True, evidence=evidence, unsolvable=True)
         # Proved: no set of size <= limit hits every plan.
         return Outcome(frozenset(), self.base.cost, True, evidence=evidence)
