@@ -60,9 +60,7 @@ def test_the_schema_names_what_the_code_can_write() -> None:
     assert set(properties["method"]["enum"]) == set(METHODS)
     assert tuple(properties["search"]["enum"]) == ALGORITHMS
     assert tuple(properties["h"]["enum"]) == HEURISTICS
-    statuses = {fd_search.SOLVED, fd_search.UNSOLVABLE, fd_search.BOUND, fd_search.GAVE_UP, fd_search.TIMEOUT,
-                fd_search.MEMORY, fd_search.SKIPPED, fd_search.ERROR}
-    assert set(definitions["planner_status"]["enum"]) == statuses
+    assert set(definitions["planner_status"]["enum"]) == set(fd_search.STATUSES)
 
 
 def test_unknown_top_level_keys_are_allowed_known_ones_are_typed() -> None:

@@ -20,8 +20,10 @@ from .errors import TranslateError
 
 
 def is_trivially_unsolvable(task: SASTask) -> bool:
-    """FD's translator replaces tasks it proves unsolvable by a one-variable task with no operators."""
-    return (not task.operators and len(task.variables.ranges) == 1
+    """FD's translator replaces tasks it proves unsolvable by a one-variable task with no operators
+    and no axioms (an empty goal also gives one variable and no operators, but an axiom that
+    makes the goal true)."""
+    return (not task.operators and not task.axioms and len(task.variables.ranges) == 1
             and any(task.init.values[var] != value for var, value in task.goal.pairs))
 
 

@@ -45,6 +45,9 @@ class BruteforceMethod(PlanningMethod):
             if not base.solved:
                 result.notes.append(f"the adversary's planner found no plan ({base.status})")
                 break
+            if not base.plan:
+                result.notes.append("the adversary's plan is empty (the goal holds initially); nothing to remove")
+                break
             scan = most_damaging(base.plan, removed, base, session.plan_many, session.oracle.jobs,
                                  relaxed=relaxed, optimal=session.oracle.planner.optimal, on_batch=report)
             for key in totals:

@@ -27,16 +27,18 @@ from ..core.budget import MIN_CALL_S, Budget
 from .planner_config import PlannerConfig
 from .render import SASText
 
-SOLVED, UNSOLVABLE, BOUND, GAVE_UP, TIMEOUT, MEMORY, SKIPPED, ERROR = (
+SOLVED, UNSOLVABLE, BOUND, GAVE_UP, TIMEOUT, MEMORY, UNSUPPORTED, SKIPPED, ERROR = (
     "solved", "unsolvable", "no-plan-within-bound", "gave-up", "timeout", "out-of-memory",
-    "skipped", "error")
+    "unsupported", "skipped", "error")
+STATUSES = (SOLVED, UNSOLVABLE, BOUND, GAVE_UP, TIMEOUT, MEMORY, UNSUPPORTED, SKIPPED, ERROR)
 DEFINITIVE = (SOLVED, UNSOLVABLE, BOUND)
 # FD's search exit codes (by name in its returncodes module) -> our status
 _STATUS_BY_CODE_NAME = {"SUCCESS": SOLVED, "SEARCH_PLAN_FOUND_AND_OUT_OF_MEMORY": SOLVED,
                         "SEARCH_PLAN_FOUND_AND_OUT_OF_TIME": SOLVED,
                         "SEARCH_PLAN_FOUND_AND_OUT_OF_MEMORY_AND_TIME": SOLVED, "SEARCH_UNSOLVABLE": UNSOLVABLE, "SEARCH_UNSOLVED_INCOMPLETE": GAVE_UP,
                         "SEARCH_UNSOLVABLE_WITHIN_BOUND": BOUND, "SEARCH_OUT_OF_MEMORY": MEMORY,
-                        "SEARCH_OUT_OF_TIME": TIMEOUT, "SEARCH_OUT_OF_MEMORY_AND_TIME": TIMEOUT}
+                        "SEARCH_OUT_OF_TIME": TIMEOUT, "SEARCH_OUT_OF_MEMORY_AND_TIME": TIMEOUT,
+                        "SEARCH_UNSUPPORTED": UNSUPPORTED}
 
 
 @lru_cache(maxsize=1)

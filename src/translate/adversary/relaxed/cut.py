@@ -12,7 +12,7 @@ from typing import Callable
 
 from ..core.method import AttackContext, AttackResult, Removal
 from .landmarks import RelaxedLandmarks
-from .reachability import RelaxedTask, certificate, unsupported_features
+from .reachability import RelaxedTask, certificate, goal_holds_initially, unsupported_features
 
 
 def remove_landmark(context: AttackContext, result: AttackResult, expired: Callable[[], bool],
@@ -20,6 +20,9 @@ def remove_landmark(context: AttackContext, result: AttackResult, expired: Calla
     """Look for a smallest relaxed landmark of size <= k; if found, remove it into `result`.
 
     Returns (found, proved): proved means the answer (also "none exists") is definitive."""
+    if goal_holds_initially(context.task):  # the empty plan needs no operator: nothing is a landmark
+        result.extra["relaxed_plans"] = 0
+        return False, True
     landmarks = RelaxedLandmarks(RelaxedTask(context.task))
     landmark, proved = landmarks.smallest(context.k, expired)
     result.extra["relaxed_plans"] = len(landmarks.plans)

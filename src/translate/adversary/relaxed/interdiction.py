@@ -25,7 +25,7 @@ from typing import Any, Callable
 from ..core.progress_log import ProgressLog
 from .hitting_sets import hitting_sets
 from ..oracle.fd_search import SOLVED, UNSOLVABLE, Oracle, PlanResult
-from .reachability import RelaxedTask
+from .reachability import RelaxedTask, goal_holds_initially
 from .landmarks import RelaxedLandmarks
 
 
@@ -53,6 +53,7 @@ class InterdictionSolver:
     def __init__(self, oracle: Oracle, log: Callable[[str], None] | None = None) -> None:
         self.oracle = oracle
         self.relaxed = RelaxedTask(oracle.task)
+        self.goal_initially = goal_holds_initially(oracle.task)
         self.landmarks = RelaxedLandmarks(self.relaxed)
         self.pool: dict[frozenset[int], float] = {}
         self.calls = 0
@@ -65,6 +66,8 @@ class InterdictionSolver:
     @property
     def base(self) -> PlanResult:
         """The unattacked task's optimal plan, searched for on first use."""
+        if self._base is None and self.goal_initially:
+            self._base = PlanResult(SOLVED, cost=0.0, plan=(), message="goal holds initially")
         if self._base is None:
             self._base = self._solve(frozenset(), [])
         return self._base
@@ -72,6 +75,8 @@ class InterdictionSolver:
     @property
     def base_cost(self) -> float | None:
         """The unattacked optimal cost if it was needed (and found), without searching for it."""
+        if self.goal_initially:
+            return 0.0
         return None if self._base is None else self._base.cost
 
     def _relaxed_landmark(self, limit: int, label: str) -> frozenset[int] | None:
@@ -121,9 +126,17 @@ class InterdictionSolver:
                          "by": "relaxation" if result.message == "h^max infinite" else "fd"})
         return result
 
+    @staticmethod
+    def _empty_plan_outcome(evidence: list[dict[str, Any]]) -> Outcome:
+        """The goal holds at the start: the empty plan survives every removal (cost 0, proved)."""
+        evidence.append({"removed": [], "status": SOLVED, "cost": 0, "by": "initial state"})
+        return Outcome(frozenset(), 0.0, True, 0.0, 0.0, evidence)
+
     def best_removal(self, k: int) -> Outcome:
         """Maximize the optimal plan cost over removal sets of size <= k."""
         evidence: list[dict[str, Any]] = []
+        if self.goal_initially:
+            return self._empty_plan_outcome(evidence)
         landmark = self._relaxed_landmark(k, f"exact k={k}")
         if landmark is not None:
             evidence.append(self._landmark_evidence(landmark))
@@ -193,6 +206,8 @@ class InterdictionSolver:
     def fewest_to_unsolvable(self, limit: int) -> Outcome:
         """A smallest removal set (size <= limit) after which no plan exists."""
         evidence: list[dict[str, Any]] = []
+        if self.goal_initially:
+            return self._empty_plan_outcome(evidence)
         landmark = self._relaxed_landmark(limit, f"min-unsolvable k={limit}")
         if landmark is not None and len(landmark) == 0:
             return Outcome(landmark, None, True, evidence=evidence, unsolvable=True)

@@ -27,10 +27,21 @@ def unsupported_features(task: SASTask) -> list[str]:
     return features
 
 
+def goal_holds_initially(task: SASTask) -> bool:
+    """Does the initial state satisfy the goal (axioms evaluated)? Then the empty plan is optimal,
+    cost 0, and no removal can change that. FD's translator turns an empty goal into an axiom."""
+    from ..windows.task_view import TaskView  # the axiom evaluator lives with the task view
+
+    view = TaskView(task)
+    return view.is_goal(view.init)
+
+
 def require_supported(task: SASTask, who: str) -> None:
-    """Refuse (FD's "unsupported" code) a task that relaxed reasoning cannot answer soundly."""
+    """Refuse (FD's "unsupported" code) a task that relaxed reasoning cannot answer soundly. A task
+    whose goal holds at the start needs no relaxed reasoning (an empty goal is an axiom in FD's
+    translation), so it passes whatever its features."""
     features = unsupported_features(task)
-    if features:
+    if features and not goal_holds_initially(task):
         raise UnsupportedTask(f"{who} does not support {' and '.join(features)}")
 
 

@@ -26,6 +26,9 @@ HEURISTICS = ("blind", "goalcount", "add", "ff")
 class RelaxedExploration:
     """Facts are integers (variable offset + value); each operator becomes one relaxed action
     per distinct effect condition set, with the operator's preconditions plus those conditions.
+    Axioms become zero-cost actions (rule body -> derived fact) under one extra, never removed
+    operator slot, and every derived variable's default value is free: the relaxation then
+    over-approximates derived facts too, so an infinite estimate is a true dead end.
 
     native: None uses the C++ exploration when its library loads, False never, True requires it
     (RuntimeError if missing). The `native` attribute says which one h_add and h_ff use."""
@@ -58,6 +61,12 @@ class RelaxedExploration:
                     continue
                 facts = sorted({offsets[v] + x for v, x in (*op.pre, *conditions)})
                 self._add(facts, effects, op.cost, index)
+        self.axiom_slot = len(view.operators) if view.axiom_rules else None
+        if self.axiom_slot is not None:
+            for conditions, var, value in view.axiom_rules:
+                self._add(sorted({offsets[v] + x for v, x in conditions}), [offsets[var] + value], 0, self.axiom_slot)
+            for var, default in view.derived_defaults.items():
+                self._add([], [offsets[var] + default], 0, self.axiom_slot)
         self._native = self._native_twin(native)
         self.native = self._native is not None
 
@@ -70,8 +79,12 @@ class RelaxedExploration:
                 raise RuntimeError(f"C++ relaxed exploration unavailable: {native_heuristics.load_error()}")
             return None
         return native_heuristics.NativeExploration(lib, self.offsets, self.num_facts, self.pre, self.eff,
-                                                   self.cost, self.op_of, self.goal, len(self.view.operators),
-                                                   lambda: self.view.alive)
+                                                   self.cost, self.op_of, self.goal, len(self.alive()),
+                                                   self.alive)
+
+    def alive(self) -> list[bool]:
+        """Which operator slots may be used: the view's operators, then the axioms' slot (always)."""
+        return self.view.alive if self.axiom_slot is None else self.view.alive + [True]
 
     def _add(self, pre: list[int], eff: list[int], cost: int, op: int) -> None:
         action = len(self.pre)
@@ -87,7 +100,7 @@ class RelaxedExploration:
     def explore(self, state: Sequence[int]) -> tuple[list[float], list[int]] | None:
         """h_add costs of all facts reached before the goal is, and each fact's best supporter;
         None when the goal is relaxed-unreachable."""
-        alive, op_of = self.view.alive, self.op_of
+        alive, op_of = self.alive(), self.op_of
         pre, eff, pre_of, action_cost = self.pre, self.eff, self.pre_of, self.cost
         cost = [math.inf] * self.num_facts
         supporter = [-1] * self.num_facts

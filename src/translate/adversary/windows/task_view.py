@@ -120,6 +120,16 @@ class TaskView:
         return self.atoms[var][value]
 
     # --- axioms ---------------------------------------------------------------------------
+    @property
+    def axiom_rules(self) -> list[tuple[tuple[tuple[int, int], ...], int, int]]:
+        """Every axiom as (conditions, derived variable, value), all layers."""
+        return [rule for layer in self._axiom_layers for rule in layer]
+
+    @property
+    def derived_defaults(self) -> dict[int, int]:
+        """Derived variable -> its default value (what holds unless an axiom fires)."""
+        return dict(self._defaults)
+
     @staticmethod
     def _group_axioms(task: SASTask) -> list[list[tuple[tuple[tuple[int, int], ...], int, int]]]:
         layers: dict[int, list] = {}

@@ -36,7 +36,10 @@ def _with(task: SASTask, goal: list[tuple[int, int]], init: list[int] | None = N
     derived = copy.copy(task)
     derived.goal = SASGoal(list(goal))
     if init is not None:
-        derived.init = SASInit(list(init))
+        # derived variables (axioms) start at their default value in any SAS task: FD derives the rest
+        layers = task.variables.axiom_layers
+        values = [task.init.values[var] if layers[var] >= 0 else value for var, value in enumerate(init)]
+        derived.init = SASInit(values)
     return derived
 
 
