@@ -19,6 +19,7 @@ from lab.experiment import Experiment, Run
 import derive
 import parsers
 import grid_settings
+from adversarial_translate.errors import UsageError, exit_on
 import reports
 from slurm_env import make_environment
 
@@ -125,4 +126,9 @@ def build_tasks(settings: grid_settings.Settings, root: Path | None = None) -> l
             tasks += suites.build_suite(root, [entry])
         else:
             tasks += suites.build_suite(root, [f"{entry}:{p}" for p in problems])
+    for task in tasks:  # lab builds a task for any name; a missing file would fail deep in its build step
+        if not (task.problem_file and Path(task.problem_file).is_file() and task.domain_file
+                and Path(task.domain_file).is_file()):
+            exit_on(UsageError(f"no benchmark problem {task.domain}:{task.problem} (with its domain file) "
+                               f"under {root}"), "experiments")
     return tasks

@@ -7,9 +7,13 @@ step name only, with those variables exported) build the same experiment.
 from __future__ import annotations
 
 import os
+import shutil
+import sys
 from pathlib import Path
 
 from lab.experiment import ARGPARSER
+
+from adversarial_translate.errors import UsageError, exit_on
 
 import grid_settings
 
@@ -30,18 +34,45 @@ OPTIONS = {  # option -> (variable, help)
     "--name": ("NAME", "experiment name (directory under the data dir)"),
     "--merge": ("MERGE", "comma-separated evaluation dirs of other grids to merge before the reports"),
 }
+FLAGS = {  # option -> (variable, help): set to 1 when given
+    "--overwrite": ("OVERWRITE", "replace existing experiment and evaluation directories without asking"),
+}
 
 
 def parse_options(default_name: str) -> None:
     """Add our options to lab's parser, export the given ones as ADV_EXP_* variables."""
     for option, (var, help_text) in OPTIONS.items():
         ARGPARSER.add_argument(option, dest=var.lower(), default=None, help=f"{help_text} [ADV_EXP_{var}]")
+    for option, (var, help_text) in FLAGS.items():
+        ARGPARSER.add_argument(option, dest=var.lower(), action="store_true", help=f"{help_text} [ADV_EXP_{var}=1]")
     args, _ = ARGPARSER.parse_known_args()
     for option, (var, _) in OPTIONS.items():
         value = getattr(args, var.lower())
         if value is not None:
             os.environ[f"ADV_EXP_{var}"] = str(value)
+    for option, (var, _) in FLAGS.items():
+        if getattr(args, var.lower()):
+            os.environ[f"ADV_EXP_{var}"] = "1"
     os.environ.setdefault("ADV_EXP_NAME", default_name)
+
+
+def clear_or_refuse(exp) -> None:
+    """lab asks before it replaces an existing experiment (build step) or evaluation directory (fetch
+    step); with no terminal to answer, that question ends in EOFError. --overwrite answers yes (the
+    directories are removed first); without it and without a terminal, one line and exit 36."""
+    args, _ = ARGPARSER.parse_known_args()
+    names = {step.name for step in exp.steps} if args.run_all_steps else {
+        exp.steps[int(s) - 1].name if s.isdigit() and 0 < int(s) <= len(exp.steps) else s for s in args.steps}
+    existing = [Path(path) for step, path in (("build", exp.path), ("fetch", exp.eval_dir))
+                if step in names and Path(path).exists()]
+    if not existing:
+        return
+    if os.environ.get("ADV_EXP_OVERWRITE") == "1":
+        for path in existing:
+            shutil.rmtree(path)
+    elif not sys.stdin.isatty():
+        exit_on(UsageError(f"{existing[0]} exists; pass --overwrite to replace it (there is no terminal to ask)"),
+                "experiments")
 
 
 def experiment_path() -> str:

@@ -13,7 +13,10 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+from adversarial_translate.adversary.core.spec import non_negative_int, positive_float, positive_int
 from adversarial_translate.benchmarks import benchmarks_root as find_benchmarks
+from adversarial_translate.errors import UsageError, exit_on
+from adversarial_translate.resources import available_cores
 
 EXPERIMENTS_DIR = Path(__file__).resolve().parent
 REPO = EXPERIMENTS_DIR.parent
@@ -108,24 +111,38 @@ class Settings:
             "suite": PAPER_SUITE, "budgets": list(range(0, 11)), "methods": DEFAULT_METHODS, "agents": ["ffcea"],
             "time_limit": 300, "memory_limit": 3584, "attack_share": 0.5,
             "adversary_planner": DEFAULT_ADVERSARY_PLANNER, "tasks_per_domain": 0, "baseline_time": 0.0,
-            "processes": os.cpu_count() or 1, "environment": "local", "jobs": 1,
+            "processes": available_cores(), "environment": "local", "jobs": 1,
         }
         d.update(defaults)
-        return cls(
-            suite=_env_list("SUITE", d["suite"]),
-            budgets=sorted({int(k) for k in _env_list("BUDGETS", [str(k) for k in d["budgets"]])}),
-            methods=_env_list("METHODS", d["methods"]),
-            agents=_env_list("AGENTS", d["agents"]),
-            time_limit=int(_env("TIME_LIMIT", str(d["time_limit"]))),
-            memory_limit=int(_env("MEMORY_LIMIT", str(d["memory_limit"]))),
-            attack_share=float(_env("ATTACK_SHARE", str(d["attack_share"]))),
-            adversary_planner=_env("ADVERSARY_PLANNER", str(d["adversary_planner"])),
-            tasks_per_domain=int(_env("TASKS_PER_DOMAIN", str(d["tasks_per_domain"]))),
-            baseline_time=float(_env("BASELINE_TIME", str(d["baseline_time"]))),
-            processes=int(_env("PROCESSES", str(d["processes"]))),
-            environment=_env("ENVIRONMENT", str(d["environment"])),
-            jobs=int(_env("JOBS", str(d["jobs"]))),
-        )
+        try:
+            return cls(
+                suite=_env_list("SUITE", d["suite"]),
+                budgets=sorted({non_negative_int(k) for k in _env_list("BUDGETS", [str(k) for k in d["budgets"]])}),
+                methods=_env_list("METHODS", d["methods"]),
+                agents=_env_list("AGENTS", d["agents"]),
+                time_limit=positive_int(_env("TIME_LIMIT", str(d["time_limit"]))),
+                memory_limit=positive_int(_env("MEMORY_LIMIT", str(d["memory_limit"]))),
+                attack_share=_share(_env("ATTACK_SHARE", str(d["attack_share"]))),
+                adversary_planner=_env("ADVERSARY_PLANNER", str(d["adversary_planner"])),
+                tasks_per_domain=non_negative_int(_env("TASKS_PER_DOMAIN", str(d["tasks_per_domain"]))),
+                baseline_time=_non_negative_float(_env("BASELINE_TIME", str(d["baseline_time"]))),
+                processes=positive_int(_env("PROCESSES", str(d["processes"]))),
+                environment=_env("ENVIRONMENT", str(d["environment"])),
+                jobs=positive_int(_env("JOBS", str(d["jobs"]))),
+            )
+        except ValueError as error:  # the validators name the bad value
+            exit_on(UsageError(f"bad experiment setting: {error}"), "experiments")
+
+
+def _share(text: str) -> float:
+    value = positive_float(text)
+    if value > 1:
+        raise ValueError(f"the attack share must be in (0, 1], got {text!r}")
+    return value
+
+
+def _non_negative_float(text: str) -> float:
+    return 0.0 if text.strip() in ("0", "0.0") else positive_float(text)
 
 
 def benchmarks_root() -> Path:

@@ -32,6 +32,7 @@ def main() -> None:
     exp.add_task_runs(build_tasks(settings))
     merge = [d for d in os.environ.get("ADV_EXP_MERGE", "").split(",") if d]  # other grids' eval dirs
     exp.add_standard_steps(merge_from=merge)
+    grid_options.clear_or_refuse(exp)
     exp.run_steps()
 
 

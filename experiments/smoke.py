@@ -18,6 +18,7 @@ from downward.suites import Task  # noqa: E402
 
 import grid_options  # noqa: E402
 import grid_settings  # noqa: E402
+from adversarial_translate.benchmarks import benchmarks_root as find_benchmarks  # noqa: E402
 from grid_experiment import AdversaryExperiment, build_tasks  # noqa: E402
 
 SMOKE_TASKS = ["airport:p01-airport1-p1.pddl", "airport:p02-airport1-p1.pddl"]
@@ -27,12 +28,11 @@ SMOKE_DEFAULTS = {"suite": SMOKE_TASKS, "budgets": [0, 1], "methods": ["random-p
 
 def smoke_tasks(settings: grid_settings.Settings) -> list[Task]:
     """The IPC smoke tasks if the benchmarks are there, else two bundled air-cargo tasks."""
-    try:
-        return build_tasks(settings)
-    except (SystemExit, FileNotFoundError, OSError):
-        cargo = grid_settings.EXAMPLES / "air-cargo"
-        return [Task("air-cargo", p, problem_file=cargo / p, domain_file=cargo / "domain.pddl")
-                for p in ("p02.pddl", "p03-one-plane.pddl")]
+    if find_benchmarks() is not None:
+        return build_tasks(settings)  # a suite entry that does not exist there is an error, said so
+    cargo = grid_settings.EXAMPLES / "air-cargo"
+    return [Task("air-cargo", p, problem_file=cargo / p, domain_file=cargo / "domain.pddl")
+            for p in ("p02.pddl", "p03-one-plane.pddl")]
 
 
 def main() -> None:
@@ -41,6 +41,7 @@ def main() -> None:
     exp = AdversaryExperiment(settings, path=grid_options.experiment_path())
     exp.add_task_runs(smoke_tasks(settings))
     exp.add_standard_steps()
+    grid_options.clear_or_refuse(exp)
     exp.run_steps()
 
 

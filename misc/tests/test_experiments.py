@@ -175,3 +175,19 @@ def test_smoke_experiment_end_to_end(tmp_path):
     summary = json.loads((eval_dir / "summary.json").read_text())
     assert summary["invalid_plans"] == 0 and summary["methods"] == ["random-plan"]
     assert "| airport | 2 | 100.00 |" in (eval_dir / "adversary-tables.md").read_text()
+    # a second run without a terminal: lab would ask "overwrite?" and die of EOFError; we say so in one line
+    again = subprocess.run([sys.executable, str(EXPERIMENTS / "smoke.py"), "--all"], cwd=tmp_path, env=env,
+                           capture_output=True, text=True, timeout=60, stdin=subprocess.DEVNULL)
+    assert again.returncode == 36 and "--overwrite" in again.stderr and "Traceback" not in again.stderr
+    assert props == json.loads((eval_dir / "properties").read_text())  # nothing touched
+
+
+@pytest.mark.parametrize("args,message", [(["--time-limit", "abc"], "integer"), (["--budgets", "a,b"], "integer"),
+                                          (["--processes", "0"], ">= 1"), (["--attack-share", "2"], "share"),
+                                          (["--suite", "nosuch:domain"], "no benchmark problem")])
+def test_experiment_options_are_checked_in_one_line(tmp_path, args, message):
+    env = dict(os.environ, ADV_EXP_DATA_DIR=str(tmp_path))
+    done = subprocess.run([sys.executable, str(EXPERIMENTS / "smoke.py"), *args, "--all"], cwd=tmp_path, env=env,
+                          capture_output=True, text=True, timeout=60, stdin=subprocess.DEVNULL)
+    assert done.returncode == 36 and message in done.stderr, done.stderr[-2000:]
+    assert "Traceback" not in done.stderr + done.stdout

@@ -95,3 +95,49 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, args, code, message)
     assert run.returncode == code and message in run.stderr
     assert len(run.stderr.strip().splitlines()) == 1 and "Traceback" not in run.stderr
     assert not out.exists()
+
+
+def _broken_tables(tmp_path):
+    good = json.loads((REPO / "src" / "translate" / "tables" / "air-cargo.json").read_text())
+    tables = {}
+    for name, change in [("four", lambda t: t["parameters"].update(window="four")),
+                         ("zero", lambda t: t["parameters"].update(window=0)),
+                         ("string-version", lambda t: t.update(schema_version="1")),
+                         ("count", lambda t: t["windows"][0].update(count=0))]:
+        table = json.loads(json.dumps(good))
+        change(table)
+        tables[name] = tmp_path / f"{name}.json"
+        tables[name].write_text(json.dumps(table))
+    tables["binary"] = tmp_path / "binary.json"
+    tables["binary"].write_bytes(bytes(range(256)))
+    return tables
+
+
+def test_a_bad_table_is_refused_even_when_the_cut_answers(fast_downward, tmp_path):
+    for name, path in _broken_tables(tmp_path).items():
+        # k=3 on p06: a relaxed landmark of 3 operators answers before any table would be used
+        run = fast_downward("--adversary", f"k=3,table={path}", DOMAIN, AIR_CARGO / "p06.pddl",
+                            "--search", "astar(lmcut())")
+        assert run.returncode == 36 and "Traceback" not in run.stderr, (name, run.stderr)
+        assert len(run.stderr.strip().splitlines()) == 1, (name, run.stderr)
+    other = REPO / "src" / "translate" / "tables" / "airport.json"
+    run = fast_downward("--adversary", f"k=3,table={other}", DOMAIN, AIR_CARGO / "p06.pddl", "--search", "astar(lmcut())")
+    assert run.returncode == 36 and "is for domain" in run.stderr
+
+
+def test_a_corrupt_cached_table_is_rebuilt_with_a_note(tmp_path, monkeypatch):
+    from adversarial_translate.adversary.core.budget import Budget
+    from adversarial_translate.adversary.oracle.planner_config import from_text
+    from adversarial_translate.adversary.windows.table_builder import BuildParameters
+    from adversarial_translate.adversary.windows.table_lookup import cache_path, derived_table
+    from conftest import translate
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    task, domain = translate(DOMAIN, AIR_CARGO / "p02.pddl"), read_domain(DOMAIN)
+    params = BuildParameters(tasks=3, window=4, call_time=2.0, jobs=1)
+    path = cache_path(domain, params, 2)
+    path.parent.mkdir(parents=True)
+    path.write_text(_broken_tables(tmp_path)["four"].read_text())
+    table, notes = derived_table(task, domain, params, 2, from_text("astar(lmcut())"), None, Budget(60), print)
+    assert any("ignored unusable cached table" in note for note in notes)
+    assert load(path).window_size == 4  # replaced by the rebuilt one

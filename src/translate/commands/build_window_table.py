@@ -23,7 +23,7 @@ from ..resources import available_cores
 from ..errors import AdversaryError, ArgumentParser, option_type, OutputError, TranslateError, UsageError, exit_on
 from ..adversary.oracle import planner_config
 from ..adversary.core.budget import Budget
-from ..adversary.core.spec import integer, non_negative_int, positive_float, positive_int
+from ..adversary.core.spec import integer, non_negative_int, positive_float, positive_int, window_size
 from ..adversary.core.domain import read_domain
 from ..adversary.windows.search_heuristics import HEURISTICS
 from ..adversary.windows.task_search import ALGORITHMS
@@ -46,7 +46,7 @@ def parser() -> argparse.ArgumentParser:
                         help="derive simple training tasks from this problem (goal subsets, walks)")
     p.add_argument("--out", required=True, type=Path)
     p.add_argument("--tasks", type=option_type(positive_int), default=40, help="number of training tasks (40)")
-    p.add_argument("--window", type=option_type(positive_int), default=4, help="states per window, n (4)")
+    p.add_argument("--window", type=option_type(window_size), default=4, help="states per window, n (4)")
     p.add_argument("--threshold", type=option_type(non_negative_int), default=1, help="minimum count to keep a window (1)")
     p.add_argument("--keep", type=option_type(positive_int), default=50, help="maximum windows kept (50)")
     p.add_argument("--jobs", type=option_type(positive_int), default=min(2, available_cores()),

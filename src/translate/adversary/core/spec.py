@@ -49,6 +49,14 @@ def positive_int(text: str) -> int:
     return value
 
 
+def window_size(text: str) -> int:
+    """States per window: at least 2 (a window holds at least one operator)."""
+    value = integer(text)
+    if value < 2:
+        raise ValueError(f"must be >= 2 (states per window, one operator between two), got {value}")
+    return value
+
+
 def positive_float(text: str) -> float:
     """A finite number > 0 (not nan, not inf)."""
     try:

@@ -60,6 +60,8 @@ class ListMethod(Method):
             try:
                 lines = Path(path).read_text().splitlines()
             except OSError as error:
-                raise SpecError(f"cannot read ops-file {path}: {error.strerror}") from None
+                raise SpecError(f"cannot read ops-file {path}: {error.strerror or error}") from None
+            except UnicodeDecodeError:
+                raise SpecError(f"ops-file {path} is not a text file of operator names") from None
             text = " ".join(line for line in lines if not line.strip().startswith(";"))
         return parse_operator_names(text)

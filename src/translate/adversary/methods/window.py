@@ -12,20 +12,20 @@ from __future__ import annotations
 
 import time
 
-from ...errors import SpecError, TableError
+from ...errors import SpecError
 from ...resources import available_cores
 from ..oracle import planner_config
 from ..oracle.session import PLANNING_KEYS
 from ..windows.task_search import ALGORITHMS, EXHAUSTED, GOAL, Search, trace
 from ..windows.damage import RelaxedDamage
 from ..windows.search_heuristics import HEURISTICS, is_native
-from ..core.spec import Key, choice, positive_float, positive_int, text_value
+from ..core.spec import Key, choice, positive_float, positive_int, window_size
 from ..windows.table_builder import BuildParameters
 from ..windows.table_lookup import derived_table, given_table, shipped_table
 from ..windows.task_view import TaskView
 from ..windows.threat import agent_model
 from ...translation import is_trivially_unsolvable
-from ..windows.table import WindowTable
+from ..windows.table import WindowTable, table_file
 from ..windows.canonical import window_from_trace
 from ..core.method import AttackContext, AttackResult, Method, Removal
 from ..relaxed.cut import certified_cut
@@ -42,10 +42,10 @@ class WindowMethod(Method):
     name = "window"
     summary = "the window heuristic: match table windows during the adversary's own search"
     keys = (
-        Key("table", text_value, None, "window table (default: shipped for the domain, else derived+cached)"),
+        Key("table", table_file, None, "window table (default: shipped for the domain, else derived+cached)"),
         Key("search", choice(*ALGORITHMS), None, f"adversary's search (table's choice, else {DEFAULT_SEARCH})"),
         Key("h", choice(*HEURISTICS), None, f"adversary's heuristic (table's choice, else {DEFAULT_H})"),
-        Key("window", positive_int, None, "states per window, n (the table's; 4 when building one)"),
+        Key("window", window_size, None, "states per window, n (the table's; 4 when building one)"),
         Key("select", choice("first", "plan"), "first",
             "first: every match during the search (Algorithm 2); plan: matches on the adversary's own plan "
             "first (stronger on some domains, slower: it searches to the goal)"),
@@ -67,6 +67,7 @@ class WindowMethod(Method):
 
     def attack(self, context: AttackContext) -> AttackResult:
         result = AttackResult()
+        given = self._given_table(context)  # first: a table for another domain is an error even if unused
         if is_trivially_unsolvable(context.task):
             result.attacked_unsolvable = True
             result.notes.append("the translator proved the task unsolvable; nothing to remove")
@@ -79,7 +80,7 @@ class WindowMethod(Method):
             result.extra.update({"cut": "landmark", "table": None, "matches": 0})
             return result
         result.extra["cut"] = "none"
-        table, table_notes = self._table(context)
+        table, table_notes = given or self._table(context)
         result.notes += table_notes
         algorithm, heuristic, threat_note = self._search_choice(context, table)
         if threat_note:
@@ -97,18 +98,23 @@ class WindowMethod(Method):
         return complete(context, result)
 
     # --- the table ------------------------------------------------------------------------
+    @staticmethod
+    def _given_table(context: AttackContext) -> tuple[WindowTable, list[str]] | None:
+        """`table=PATH`, loaded and checked against the domain (TableError, an input error)."""
+        options = context.spec.options
+        if not options.get("table"):
+            return None
+        table, note = given_table(options["table"], context.domain)
+        window = options.get("window")
+        if window is not None and window != table.window_size:
+            raise SpecError(f"window={window} but table {options['table']} has windows of "
+                            f"{table.window_size} states")
+        return table, [note] if note else []
+
     def _table(self, context: AttackContext) -> tuple[WindowTable, list[str]]:
+        """A shipped table for the domain, else one derived from the target problem (cached)."""
         options, domain = context.spec.options, context.domain
         window = options.get("window")
-        if options.get("table"):
-            try:
-                table, note = given_table(options["table"], domain)
-            except TableError as error:
-                raise SpecError(str(error)) from None
-            if window is not None and window != table.window_size:
-                raise SpecError(f"window={window} but table {options['table']} has windows of "
-                                f"{table.window_size} states")
-            return table, [note] if note else []
         if domain is not None:
             table = shipped_table(domain, window)
             if table is not None:

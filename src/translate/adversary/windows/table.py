@@ -105,10 +105,14 @@ def save(table: WindowTable, path: str | Path) -> None:
 
 def load(path: str | Path) -> WindowTable:
     path = Path(path)
+    if path.is_dir():
+        raise TableError(f"cannot read window table {path}: it is a directory")
     try:
         text = path.read_text()
     except OSError as error:
         raise TableError(f"cannot read window table {path}: {error.strerror or error}") from None
+    except UnicodeDecodeError:
+        raise TableError(f"window table {path} is not a text file (not UTF-8 JSON)") from None
     try:
         data = json.loads(text)
     except json.JSONDecodeError as error:
@@ -116,13 +120,20 @@ def load(path: str | Path) -> WindowTable:
     return from_json(data, str(path))
 
 
+def table_file(text: str) -> str:
+    """A SPEC `table=` value: a readable, valid window table, checked when the SPEC is read, whether
+    or not the attack ends up using it (TableError, an input error, otherwise)."""
+    load(text)
+    return text
+
+
 def from_json(data: Any, source: str = "") -> WindowTable:
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise TableError(f"{source} is not a window table (no \"format\": \"{FORMAT}\")")
     version = data.get("schema_version")
-    if version != SCHEMA_VERSION:
-        raise TableError(f"window table {source} has schema version {version}, this program reads "
-                         f"version {SCHEMA_VERSION}: rebuild it with build-window-table")
+    if type(version) is not int or version != SCHEMA_VERSION:
+        raise TableError(f"window table {source} has schema version {version!r}, this program reads "
+                         f"version {SCHEMA_VERSION} (the integer): rebuild it with build-window-table")
     try:
         domain = dict(data["domain"])
         for name in ("name", "schema_hash", "signature_hash"):
@@ -135,7 +146,15 @@ def from_json(data: Any, source: str = "") -> WindowTable:
                    for w in data["windows"]]
         for entry in entries:
             entry.signature  # validates the canonical text
-        table = WindowTable(domain, dict(data.get("parameters", {})), entries,
+            if entry.count < 1:
+                raise ValueError(f"count {entry.count} of window {entry.key}")
+        parameters = dict(data.get("parameters", {}))
+        window = parameters.get("window", 4)
+        if type(window) is not int or window < 2:  # the smallest window: two states, one operator
+            raise ValueError(f"parameters.window = {window!r} (states per window: an integer >= 2)")
+        if not all(isinstance(c, str) for c in domain.get("constants", [])):
+            raise ValueError("domain.constants")
+        table = WindowTable(domain, parameters, entries,
                             dict(data.get("attack") or {}), dict(data.get("stats") or {}), source)
     except (KeyError, TypeError, ValueError, IndexError, AttributeError) as error:
         raise TableError(f"window table {source} is corrupt (bad or missing field {error})") from None
