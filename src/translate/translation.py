@@ -32,6 +32,17 @@ def _first_line(error: BaseException) -> str:
     return text.splitlines()[0] if text else type(error).__name__
 
 
+def _explain(error: Exception) -> str:
+    """FD's translator assumes well-formed PDDL; what its exceptions mean for the PDDL's author."""
+    if isinstance(error, StopIteration):
+        return "a PDDL file is empty or ends too early"
+    if isinstance(error, KeyError):
+        return f"undefined name {_first_line(error)} (a type, object, predicate or constant not declared)"
+    if isinstance(error, (TypeError, AttributeError)):
+        return f"malformed PDDL, a term or list where FD expects a name ({type(error).__name__}: {_first_line(error)})"
+    return f"{type(error).__name__}: {_first_line(error)}"
+
+
 def translate(domain: str | Path, problem: str | Path, quiet: bool = True,
               set_options: bool = True) -> SASTask:
     """FD's pipeline up to the SAS task (parse, normalize, pddl_to_sas); raises TranslateError."""
@@ -55,8 +66,8 @@ def translate(domain: str | Path, problem: str | Path, quiet: bool = True,
             raise TranslateError(f"cannot parse PDDL input: {_first_line(error)}") from None
         except SystemExit as error:  # FD's parser exits on some errors, with the message as code
             raise TranslateError(f"{problem}: {_first_line(Exception(error.code))}") from None
-        except Exception as error:  # FD's normalizer and grounder raise odd exceptions on odd PDDL
-            raise TranslateError(f"{problem}: cannot translate: {_first_line(error)}") from None
+        except Exception as error:  # FD's parser, normalizer and grounder raise odd exceptions on odd PDDL
+            raise TranslateError(f"cannot translate {domain} with {problem}: {_explain(error)}") from None
         if not quiet:
             dump_statistics(sas_task)
     return sas_task
