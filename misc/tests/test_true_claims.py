@@ -122,4 +122,5 @@ def test_robustness_curve_of_an_empty_goal(tmp_path):
     done = subprocess.run([sys.executable, str(REPO / "robustness-curve.py"), str(tmp_path / "d.pddl"),
                            str(tmp_path / "p.pddl"), "--max-k", "1"], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
-    assert "| 1 | 0 | +0 | - | True |" in done.stdout and "unsolvable" not in done.stdout
+    assert "| 0 | 0 | +0 | - | True |" in done.stdout and "unsolvable" not in done.stdout
+    assert "Pareto frontier (budget, optimal cost): (0, 0)\n" in done.stdout  # no operator: nothing to remove

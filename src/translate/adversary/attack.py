@@ -7,17 +7,21 @@ from typing import Any, Callable
 
 from fast_downward.translate.sas_tasks import SASTask
 
+from ..errors import SpecError
+from . import threat_model
+from .core.attack_report import build_report
 from .core.budget import Budget
 from .core.domain import DomainInfo
-from .methods import DEFAULT_METHOD, METHOD_NAMES, method_class, method_keys
 from .core.method import AttackContext
-from .core.attack_report import build_report
 from .core.spec import AdversarySpec, parse_spec
+from .methods import DEFAULT_METHOD, METHOD_NAMES, method_class, method_keys
+from .witness import keep_solvable
 
 
 def parse(text: str) -> AdversarySpec:
     """Parse and validate a SPEC against the known methods (raises SpecError)."""
-    return parse_spec(text, METHOD_NAMES, method_keys, DEFAULT_METHOD)
+    return parse_spec(text, METHOD_NAMES, lambda name: (*threat_model.THREAT_KEYS, *method_keys(name)),
+                      DEFAULT_METHOD)
 
 
 def remove_operators(task: SASTask, indices: list[int]) -> None:
@@ -28,13 +32,23 @@ def remove_operators(task: SASTask, indices: list[int]) -> None:
 
 def attack(task: SASTask, spec: AdversarySpec, budget: Budget, log: Callable[[str], None] = print,
            agent_search: list[str] | None = None, domain: DomainInfo | None = None) -> dict[str, Any]:
-    """Attack `task` in place; returns the report."""
+    """Attack `task` in place (a Stackelberg task first becomes its follower's task); returns the report."""
     start = time.monotonic()
+    model = threat_model.build(task, spec)
     before = len(task.operators)
     method = method_class(spec.method)()
-    context = AttackContext(task, spec, budget, log=log, agent_search=agent_search or [], domain=domain)
+    if not model.is_plain and not method.units:
+        raise SpecError(f"method {spec.method} does not take surface=, units-file=, keep=solvable or "
+                        f"Stackelberg tasks yet; methods that do: "
+                        f"{', '.join(n for n in METHOD_NAMES if method_class(n).units)}")
+    context = AttackContext(task, spec, budget, log=log, agent_search=agent_search or [], domain=domain, model=model)
     result = method.attack(context)
-    if spec.k > before:
+    result.notes[:0] = model.notes
+    if model.is_plain and spec.k > before:
         result.notes.append(f"k={spec.k} exceeds the {before} grounded operators")
+    names = [op.name for op in task.operators]
+    extra = {} if model.is_plain else model.report(result.units or [], names)
+    if model.keep_solvable:
+        extra.update(keep_solvable(context, result))
     remove_operators(task, result.indices)
-    return build_report(spec, result, before, len(task.operators), time.monotonic() - start)
+    return build_report(spec, result, before, len(task.operators), time.monotonic() - start, extra)

@@ -18,7 +18,12 @@ from ..adversary.core.spec import non_negative_int, positive_float
 from ..files import write_atomically
 from ..adversary.oracle import planner_config
 from ..adversary.core.budget import Budget
+from ..adversary import threat_model
+from ..adversary.core.removal import RemovalModel
+from ..adversary.core.spec import AdversarySpec
+from ..adversary.relaxed.frontier import frontier
 from ..adversary.relaxed.interdiction import InterdictionSolver
+from ..adversary.threat_model import THREAT_KEYS
 from ..adversary.oracle.fd_search import Oracle
 from ..adversary.relaxed.reachability import require_supported
 from ..translation import translate
@@ -26,30 +31,30 @@ from ..translation import translate
 PROG = "robustness-curve"
 
 
-def curve(task, max_k: int, planner: planner_config.PlannerConfig, time_limit: float | None) -> dict:
+def curve(task, model: RemovalModel, planner: planner_config.PlannerConfig, time_limit: float | None) -> dict:
+    """The frontier up to the model's budget; the fewest removals to unsolvability come with it."""
     oracle = Oracle(task, planner, Budget(time_limit), jobs=1)
     try:
-        solver = InterdictionSolver(oracle)
-        rows = []
-        for k in range(max_k + 1):
-            outcome = solver.best_removal(k)
-            rows.append({"k": k, "optimal_cost": outcome.cost, "unsolvable": outcome.unsolvable,
-                         "proved": outcome.proved, "open_because": None if outcome.proved else outcome.failure,
-                         "removed": sorted(task.operators[i].name for i in outcome.removed)})
-            if outcome.unsolvable and outcome.proved:
-                break
-        vital = solver.fewest_to_unsolvable(max_k)
+        solver = InterdictionSolver(oracle, model=model)
+        found = frontier(solver, model.budget)
     finally:
         oracle.close()
-    return {"base_cost": solver.base.cost, "rows": rows,
-            "min_removals_to_unsolvable": len(vital.removed) if vital.unsolvable else None,
-            "min_removals_proved": vital.proved,
-            "vital_operators": sorted(task.operators[i].name for i in vital.removed),
-            "planner_calls": solver.calls, "plans_collected": len(solver.pool)}
+    last = found.rows[-1] if found.rows else None
+    vital = last if last is not None and last["unsolvable"] else None
+    return {"base_cost": solver.base.cost, "rows": found.rows, "frontier": found.points,
+            "frontier_complete": found.complete,
+            "min_removals_to_unsolvable": vital["budget_used"] if vital else None,
+            "min_removals_proved": found.complete,
+            "vital_operators": (vital["removed"] if model.is_plain else vital["units"]) if vital else [],
+            "planner_calls": solver.calls, "plans_collected": len(solver.pool),
+            **({} if model.is_plain else {"units": model.kind, "keep": "solvable" if model.keep_solvable else "any",
+                                          "surface_units": len(model.units)})}
 
 
 def markdown(result: dict) -> str:
-    lines = ["| k | optimal cost | increase | removed operators | proved |", "|---|---|---|---|---|"]
+    by_units = "units" in result  # a surface, units or a Stackelberg task: name the units, not operators
+    lines = [f"| {'budget' if by_units else 'k'} | optimal cost | increase | removed {'units' if by_units else 'operators'} "
+             f"| proved |", "|---|---|---|---|---|"]
     for row in result["rows"]:
         if row["unsolvable"]:
             cost, increase = "unsolvable", "inf"
@@ -58,12 +63,17 @@ def markdown(result: dict) -> str:
         else:
             cost = f"{row['optimal_cost']:g}"
             increase = "?" if result["base_cost"] is None else f"{row['optimal_cost'] - result['base_cost']:+g}"
-        lines.append(f"| {row['k']} | {cost} | {increase} | {' '.join(row['removed']) or '-'} | {row['proved']} |")
+        removed = row["units"] if by_units else row["removed"]
+        lines.append(f"| {row['k']} | {cost} | {increase} | {' '.join(removed) or '-'} | {row['proved']} |")
     fewest = result["min_removals_to_unsolvable"]
     lines.append("")
     lines.append(f"Fewest removals to unsolvability: {fewest if fewest is not None else 'more than K'}"
                  + (f" ({' '.join(result['vital_operators'])})" if fewest else "")
                  + ("" if result["min_removals_proved"] else " (not proved: time ran out)"))
+    points = " ".join(f"({p['budget']}, {'unsolvable' if p['optimum'] is None else format(p['optimum'], 'g')})"
+                      for p in result["frontier"])
+    lines.append(f"Pareto frontier (budget, optimal cost): {points}"
+                 + ("" if result["frontier_complete"] else " (incomplete: time ran out)"))
     return "\n".join(lines) + "\n"
 
 
@@ -98,7 +108,10 @@ def main(argv: list[str] | None = None) -> None:
     parser = ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
     parser.add_argument("domain")
     parser.add_argument("problem")
-    parser.add_argument("--max-k", type=option_type(non_negative_int), default=3)
+    parser.add_argument("--max-k", type=option_type(non_negative_int), default=None,
+                        help="largest budget (default 3; with units or a Stackelberg task: to the end)")
+    for key in THREAT_KEYS:
+        parser.add_argument(f"--{key.name}", type=option_type(key.parse), default=key.default, help=key.help)
     parser.add_argument("--planner", default=planner_config.DEFAULT_PLANNER, help="an optimal FD search")
     parser.add_argument("--time-limit", type=option_type(positive_float), default=None, help="seconds in all")
     parser.add_argument("--out", type=Path, default=None,
@@ -114,14 +127,18 @@ def run(args: argparse.Namespace) -> None:
     """Translate once, answer every budget, print the table and write the files; raises AdversaryError."""
     planner = planner_config.optimal_planner(args.planner)
     task = translate(args.domain, args.problem)
+    options = {key.name: getattr(args, key.name.replace("-", "_")) for key in THREAT_KEYS}
+    spec = AdversarySpec("", "exact", args.max_k if args.max_k is not None else 0, 0, args.time_limit, options)
+    model = threat_model.build(task, spec)
+    model.budget = args.max_k if args.max_k is not None else (3 if model.is_plain else sum(model.costs))
     require_supported(task, PROG)
     if args.out:
         try:
             args.out.mkdir(parents=True, exist_ok=True)
         except OSError as error:
             raise OutputError(f"cannot create output directory {args.out}: {error.strerror or error}") from None
-    result = curve(task, args.max_k, planner, args.time_limit)
-    result.update(domain=args.domain, problem=args.problem, max_k=args.max_k)
+    result = curve(task, model, planner, args.time_limit)
+    result.update(domain=args.domain, problem=args.problem, max_k=model.budget)
     text = markdown(result)
     print(text, end="")
     if args.out:
@@ -129,11 +146,13 @@ def run(args: argparse.Namespace) -> None:
             write_outputs(result, text, args.out, f"{Path(args.problem).name}: robustness")
         except OSError as error:
             raise OutputError(f"cannot write to {args.out}: {error.strerror or error}") from None
-        print(f"wrote {args.out}/curve.{{json,csv,md,png}}")
+        print(f"wrote {args.out}/curve.{{json,csv,md,png}} and frontier.json")
 
 
 def write_outputs(result: dict, text: str, out: Path, title: str) -> None:
     write_atomically(out / "curve.json", json.dumps(result, indent=2) + "\n")
+    write_atomically(out / "frontier.json", json.dumps({"frontier": result["frontier"],
+                                                        "complete": result["frontier_complete"]}, indent=2) + "\n")
     stream = io.StringIO()
     writer = csv.writer(stream)
     writer.writerow(["k", "optimal_cost", "unsolvable", "proved", "removed"])

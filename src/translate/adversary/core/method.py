@@ -11,6 +11,7 @@ from fast_downward.translate.sas_tasks import SASTask
 
 from .budget import Budget
 from .domain import DomainInfo
+from .removal import RemovalModel, plain_model
 from .spec import AdversarySpec, Key
 
 
@@ -31,6 +32,19 @@ class Removal:
                 "makes_unsolvable": self.makes_unsolvable, "reason": self.reason}
 
 
+def removals_of_units(context: "AttackContext", units: list[int], reason: str, **figures: Any) -> list[Removal]:
+    """One Removal per operator of the chosen units (in unit order), the unit named in the reason."""
+    model, names = context.model, [op.name for op in context.task.operators]
+    removals, seen = [], set()
+    for unit in units:
+        label = "" if model.is_plain else f" (unit {model.units[unit].name}, cost {model.costs[unit]})"
+        for op in sorted(model.units[unit].operators):
+            if op not in seen:
+                seen.add(op)
+                removals.append(Removal(op, names[op], reason=reason + label, **figures))
+    return removals
+
+
 @dataclass
 class AttackResult:
     removals: list[Removal] = field(default_factory=list)
@@ -39,6 +53,7 @@ class AttackResult:
     base_cost: float | None = None
     notes: list[str] = field(default_factory=list)
     extra: dict[str, Any] = field(default_factory=dict)
+    units: list[int] | None = None  # the removal units chosen (indices into the model), when unit-aware
 
     @property
     def indices(self) -> list[int]:
@@ -55,10 +70,13 @@ class AttackContext:
     log: Callable[[str], None] = print
     agent_search: list[str] = field(default_factory=list)
     domain: DomainInfo | None = None  # name, constants, schema hashes (for window tables)
+    model: RemovalModel | None = None  # what may be removed (default: any k operators, cost 1 each)
     rng: random.Random = field(init=False)
 
     def __post_init__(self) -> None:
         self.rng = random.Random(self.spec.seed)
+        if self.model is None:
+            self.model = plain_model([op.name for op in self.task.operators], self.spec.k)
 
     @property
     def k(self) -> int:
@@ -71,6 +89,7 @@ class Method(ABC):
     name: ClassVar[str]
     keys: ClassVar[tuple[Key, ...]] = ()
     summary: ClassVar[str] = ""
+    units: ClassVar[bool] = False  # honours surfaces, units with costs and keep=solvable (context.model)
 
     @abstractmethod
     def attack(self, context: AttackContext) -> AttackResult:

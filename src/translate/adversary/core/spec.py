@@ -83,7 +83,7 @@ def text_value(text: str) -> str:
 
 
 COMMON_KEYS: tuple[Key, ...] = (
-    Key("k", non_negative_int, None, "number of operators to remove (required)"),
+    Key("k", non_negative_int, None, "budget: operators to remove, or cost units with unit costs (required)"),
     Key("method", str, None, "attack method"),
     Key("seed", integer, 0, "random seed"),
     Key("time-limit", positive_float, None, "seconds for the attack (default: the translate budget)"),

@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from typing import Callable
 
-from ..core.method import AttackContext, AttackResult, Method, Removal
+from ..core.method import AttackContext, AttackResult, Method, removals_of_units
 from ..core.spec import Key
 from ..oracle.fd_search import MEMORY, SKIPPED, TIMEOUT, Oracle
 from ..oracle.planner_config import DEFAULT_PLANNER, optimal_planner, optimal_planner_value
@@ -28,7 +28,7 @@ def solve(context: AttackContext, method: str,
     require_supported(context.task, f"method {method}")
     oracle = Oracle(context.task, optimal_planner(context.spec.options.get("planner")), context.budget, jobs=1)
     try:
-        solver = InterdictionSolver(oracle, log=context.log)
+        solver = InterdictionSolver(oracle, log=context.log, model=context.model)
         return solver, question(solver)
     finally:
         oracle.close()
@@ -59,16 +59,16 @@ class ExactMethod(Method):
     name = "exact"
     summary = "optimal k removals (implicit hitting sets over plans, FD's A* as oracle)"
     keys = EXACT_KEYS
+    units = True
 
     def attack(self, context: AttackContext) -> AttackResult:
         solver, outcome = solve(context, self.name, lambda s: s.best_removal(context.k))
         result = base_result(outcome, solver)
-        for index in sorted(outcome.removed):
-            result.removals.append(Removal(
-                index, context.task.operators[index].name, predicted_cost=outcome.cost,
-                predicted_damage=None if outcome.cost is None or solver.base_cost is None
-                else outcome.cost - solver.base_cost,
-                makes_unsolvable=outcome.unsolvable, reason="optimal removal set"))
+        result.units = sorted(outcome.removed)
+        result.removals = removals_of_units(
+            context, result.units, "optimal removal set", predicted_cost=outcome.cost,
+            predicted_damage=None if outcome.cost is None or solver.base_cost is None
+            else outcome.cost - solver.base_cost, makes_unsolvable=outcome.unsolvable)
         if outcome.proved and outcome.evidence and outcome.evidence[-1]["by"] == "relaxed landmark":
             result.notes.append("proved by a relaxed landmark (h^max infinite after removal); "
                                 "the unattacked task was not searched")

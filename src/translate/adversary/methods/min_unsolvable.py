@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from ..core.method import AttackContext, AttackResult, Method, Removal
+from ...errors import SpecError
+from ..core.method import AttackContext, AttackResult, Method, removals_of_units
 from .exact import EXACT_KEYS, base_result, outcome_report, solve
 
 
@@ -10,14 +11,18 @@ class MinUnsolvableMethod(Method):
     name = "min-unsolvable"
     summary = "a smallest removal set (size <= k) that makes the task unsolvable"
     keys = EXACT_KEYS
+    units = True
 
     def attack(self, context: AttackContext) -> AttackResult:
+        if context.model.keep_solvable:
+            raise SpecError("method min-unsolvable looks for removals that leave no plan: keep=solvable forbids them")
         solver, outcome = solve(context, self.name, lambda s: s.fewest_to_unsolvable(context.k))
         result = base_result(outcome, solver)
-        result.removals = [Removal(i, context.task.operators[i].name, makes_unsolvable=True,
-                                   reason="smallest unsolvability set") for i in sorted(outcome.removed)]
+        result.units = sorted(outcome.removed)
+        result.removals = removals_of_units(context, result.units, "smallest unsolvability set",
+                                            makes_unsolvable=True)
         if outcome.proved and not outcome.unsolvable:
             result.notes.append(f"no set of at most {context.k} operators makes the task unsolvable")
         result.extra.update(outcome_report(outcome, solver))
-        result.extra["min_removals"] = len(outcome.removed) if outcome.unsolvable else None
+        result.extra["min_removals"] = context.model.cost_of(outcome.removed) if outcome.unsolvable else None
         return result

@@ -20,12 +20,13 @@ import math
 from collections import Counter
 from dataclasses import dataclass, field
 from itertools import islice
-from typing import Any, Callable
+from typing import Any, Callable, Iterable
 
 from ..core.progress_log import ProgressLog
 from .hitting_sets import hitting_sets
 from ..oracle.fd_search import SOLVED, UNSOLVABLE, Oracle, PlanResult
 from .reachability import RelaxedTask, goal_holds_initially
+from ..core.removal import RemovalModel, plain_model
 from .landmarks import RelaxedLandmarks
 
 
@@ -50,11 +51,14 @@ PROBE_CANDIDATES = 50  # candidate removal sets refuted together by one probe (s
 class InterdictionSolver:
     """Answers 'best k removals' and 'fewest removals to unsolvability' on one task."""
 
-    def __init__(self, oracle: Oracle, log: Callable[[str], None] | None = None) -> None:
+    def __init__(self, oracle: Oracle, log: Callable[[str], None] | None = None,
+                 model: RemovalModel | None = None) -> None:
         self.oracle = oracle
+        self.model = model or plain_model([op.name for op in oracle.task.operators], 0)
         self.relaxed = RelaxedTask(oracle.task)
         self.goal_initially = goal_holds_initially(oracle.task)
-        self.landmarks = RelaxedLandmarks(self.relaxed)
+        self.landmarks = RelaxedLandmarks(self.relaxed, self.model)
+        self.nogoods: list[frozenset[int]] = []  # keep=solvable: unit sets that leave no plan (and supersets)
         self.pool: dict[frozenset[int], float] = {}
         self.calls = 0
         self.refuted = 0  # candidate removal sets shown to leave a plan no dearer than the target
@@ -103,17 +107,26 @@ class InterdictionSolver:
         with a plan no dearer than `target` (inf: any plan) that avoids their union."""
         while True:
             self.progress.maybe(self._status)  # between planner calls, figures up to date
-            options = list(islice(hitting_sets(plans(), size), PROBE_CANDIDATES))
+            options = list(islice(hitting_sets(plans(), size, self._costs, self.nogoods), PROBE_CANDIDATES))
             if not options:
                 return None
             if self._probing and len(options) > 1:
-                if self._probe(frozenset().union(*options), target, evidence):
+                if self._probe(self.model.operators_of(frozenset().union(*options)), target, evidence):
                     self.refuted += len(options)
                     continue
                 self._probing = False
             return options[0]
 
-    def _solve(self, removed: frozenset[int], evidence: list[dict[str, Any]]) -> PlanResult:
+    @property
+    def _costs(self) -> list[int] | None:
+        return None if all(cost == 1 for cost in self.model.costs) else self.model.costs
+
+    def _unit_sets(self, plans: Iterable[frozenset[int]]) -> list[frozenset[int]]:
+        """Each plan (operators) as the units that break it."""
+        return [self.model.units_meeting(plan) for plan in plans]
+
+    def _solve(self, units: frozenset[int], evidence: list[dict[str, Any]]) -> PlanResult:
+        removed = self.model.operators_of(units)
         if not self.relaxed.goal_reachable(removed):
             result = PlanResult(UNSOLVABLE, message="h^max infinite")
         else:
@@ -122,7 +135,7 @@ class InterdictionSolver:
         if result.status == SOLVED:
             key = frozenset(result.plan)
             self.pool[key] = min(result.cost, self.pool.get(key, math.inf))
-        evidence.append({"removed": sorted(removed), "status": result.status, "cost": result.cost,
+        evidence.append({"removed": sorted(units), "status": result.status, "cost": result.cost,
                          "by": "relaxation" if result.message == "h^max infinite" else "fd"})
         return result
 
@@ -133,11 +146,12 @@ class InterdictionSolver:
         return Outcome(frozenset(), 0.0, True, 0.0, 0.0, evidence)
 
     def best_removal(self, k: int) -> Outcome:
-        """Maximize the optimal plan cost over removal sets of size <= k."""
+        """Maximize the optimal plan cost over unit sets of cost <= k (keep=solvable: finite costs only)."""
         evidence: list[dict[str, Any]] = []
         if self.goal_initially:
             return self._empty_plan_outcome(evidence)
-        landmark = self._relaxed_landmark(k, f"exact k={k}")
+        keep = self.model.keep_solvable
+        landmark = None if keep else self._relaxed_landmark(k, f"exact k={k}")
         if landmark is not None:
             evidence.append(self._landmark_evidence(landmark))
             return Outcome(landmark, None, True, math.inf, math.inf, evidence, unsolvable=True)
@@ -151,14 +165,18 @@ class InterdictionSolver:
                                 f"best cost {best_cost:g} (unattacked {self.base.cost:g})")
 
         def cheaper() -> list[frozenset[int]]:
-            return [plan for plan, cost in self.pool.items() if cost <= best_cost]
+            return self._unit_sets(plan for plan, cost in self.pool.items() if cost <= best_cost)
 
         while True:
             candidate = self._candidate(cheaper, k, best_cost, evidence)
             if candidate is None:
                 return Outcome(best, best_cost, True, best_cost, best_cost, evidence)
-            candidate = self._padded(candidate, k, cheaper())
+            if not keep:  # padding could make the task unsolvable, which keep=solvable forbids
+                candidate = self._padded(candidate, k, cheaper())
             result = self._solve(candidate, evidence)
+            if result.unsolvable and keep:
+                self.nogoods.append(candidate)  # no plan: neither this set nor any superset
+                continue
             if result.unsolvable:
                 return Outcome(candidate, None, True, math.inf, math.inf, evidence, unsolvable=True)
             if not result.solved:
@@ -190,18 +208,20 @@ class InterdictionSolver:
         self.pool[key] = min(result.cost, self.pool.get(key, math.inf))
         return True
 
-    @staticmethod
-    def _padded(candidate: frozenset[int], k: int, plans: list[frozenset[int]]) -> frozenset[int]:
-        """Fill a hitting set up to k operators with those most frequent in the pooled plans.
+    def _padded(self, candidate: frozenset[int], k: int, plans: list[frozenset[int]]) -> frozenset[int]:
+        """Fill a hitting set up to the budget k with the units most frequent in the pooled plans.
 
-        Removing more operators never lowers the optimal cost, so the padded set is at least as good
-        a test as the minimal one, and it often answers in one planner call what would take several.
+        Removing more never lowers the optimal cost, so the padded set is at least as good a test as
+        the minimal one, and it often answers in one planner call what would take several.
         """
-        if len(candidate) >= k:
-            return candidate
-        frequency = Counter(op for plan in plans for op in plan if op not in candidate)
-        extra = [op for op, _ in sorted(frequency.items(), key=lambda item: (-item[1], item[0]))]
-        return candidate | frozenset(extra[: k - len(candidate)])
+        spent = self.model.cost_of(candidate)
+        frequency = Counter(unit for plan in plans for unit in plan if unit not in candidate)
+        padded = set(candidate)
+        for unit, _ in sorted(frequency.items(), key=lambda item: (-item[1], item[0])):
+            if spent + self.model.costs[unit] <= k:
+                padded.add(unit)
+                spent += self.model.costs[unit]
+        return frozenset(padded)
 
     def fewest_to_unsolvable(self, limit: int) -> Outcome:
         """A smallest removal set (size <= limit) after which no plan exists."""
@@ -209,14 +229,14 @@ class InterdictionSolver:
         if self.goal_initially:
             return self._empty_plan_outcome(evidence)
         landmark = self._relaxed_landmark(limit, f"min-unsolvable k={limit}")
-        if landmark is not None and len(landmark) == 0:
+        if landmark is not None and not landmark:
             return Outcome(landmark, None, True, evidence=evidence, unsolvable=True)
         if self.base.unsolvable:
             return Outcome(frozenset(), None, True, evidence=evidence, unsolvable=True)
         if not self.base.solved:
             return Outcome(frozenset(), None, False, evidence=evidence, failure=self.base.status)
-        # Sizes below the smallest relaxed landmark need the planner; at its size it is the answer.
-        searched = limit if landmark is None else len(landmark) - 1
+        # Budgets below the cheapest relaxed landmark need the planner; at its cost it is the answer.
+        searched = limit if landmark is None else self.model.cost_of(landmark) - 1
         self._probing = True
         size = 1
         known = f"a relaxed landmark of size {len(landmark)}" if landmark is not None \
@@ -225,7 +245,7 @@ class InterdictionSolver:
                                 f"searching size {size}, {known}")
         for size in range(1, searched + 1):
             while True:
-                candidate = self._candidate(lambda: list(self.pool), size, math.inf, evidence)
+                candidate = self._candidate(lambda: self._unit_sets(self.pool), size, math.inf, evidence)
                 if candidate is None:
                     break
                 result = self._solve(candidate, evidence)

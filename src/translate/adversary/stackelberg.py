@@ -1,0 +1,69 @@
+"""Stackelberg-planning tasks (Speicher et al. AAAI 2018): leader actions `fix_*`, follower actions `attack_*`.
+
+The leader is our adversary, the follower the agent. When every leader action is applicable at the
+start and changes only facts that no follower action changes (and the goal does not mention), a set
+of leader actions, in any order, only takes follower actions away: those whose preconditions the
+changed facts now contradict. Each grounded leader action is then a removal unit over the follower's
+task, with its cost from the task's metric, and every method works on these units. Leader actions
+that need other leader actions first, change facts the follower changes, or would enable follower
+actions need the leader's own search over its states, which this module does not do: they are
+refused with FD's "unsupported" code, naming the action.
+"""
+
+from __future__ import annotations
+
+from fast_downward.translate.sas_tasks import SASTask
+
+from ..errors import SpecError, UnsupportedTask
+from .core.operators import compile_operators
+from .core.removal import Unit
+from .core.surface import split_name
+
+LEADER_PREFIX, FOLLOWER_PREFIX = "fix_", "attack_"
+
+
+def is_stackelberg(task: SASTask) -> bool:
+    """Leader and follower actions by the planner's naming convention."""
+    schemas = {split_name(op.name)[0] for op in task.operators}
+    return any(s.startswith(LEADER_PREFIX) for s in schemas) and any(s.startswith(FOLLOWER_PREFIX) for s in schemas)
+
+
+def split_task(task: SASTask) -> list[Unit]:
+    """Make `task` the follower's task (in place) and return the leader actions as units over it."""
+    kinds = [split_name(op.name)[0] for op in task.operators]
+    leaders = [i for i, s in enumerate(kinds) if s.startswith(LEADER_PREFIX)]
+    followers = [i for i, s in enumerate(kinds) if s.startswith(FOLLOWER_PREFIX)]
+    others = [task.operators[i].name for i, s in enumerate(kinds)
+              if not s.startswith((LEADER_PREFIX, FOLLOWER_PREFIX))]
+    if others:
+        raise SpecError(f"format=stackelberg: action {others[0]} is neither a leader (fix_*) nor a follower "
+                        f"(attack_*) action")
+    if not leaders or not followers:
+        raise SpecError("format=stackelberg needs leader (fix_*) and follower (attack_*) actions")
+    compiled = compile_operators(task)
+    init = task.init.values
+    follower_writes = {var for i in followers for var, _ in compiled[i].all_effects}
+    goal_vars = {var for var, _ in task.goal.pairs}
+    follower_pre = [(position, dict(compiled[i].pre)) for position, i in enumerate(followers)]
+    units = []
+    for i in leaders:
+        op, name = compiled[i], task.operators[i].name
+        if any(init[var] != value for var, value in op.pre):
+            raise UnsupportedTask(f"leader action {name} is not applicable at the start (it needs other leader "
+                                  f"actions first): that needs a leader search, not supported")
+        if op.conditional:
+            raise UnsupportedTask(f"leader action {name} has conditional effects: not supported")
+        changes = {var: value for var, value in op.effects if init[var] != value}
+        for var in changes:
+            if var in follower_writes or var in goal_vars:
+                raise UnsupportedTask(f"leader action {name} changes a fact that follower actions change or the goal "
+                                      f"names: that needs a leader search, not supported")
+        enabled = [followers[p] for p, pre in follower_pre if any(pre.get(var) == value for var, value in changes.items())]
+        if enabled:
+            raise UnsupportedTask(f"leader action {name} enables follower action {task.operators[enabled[0]].name}: "
+                                  f"that needs a leader search, not supported")
+        killed = frozenset(p for p, pre in follower_pre
+                           if any(var in pre and pre[var] != value for var, value in changes.items()))
+        units.append(Unit(name, killed, op.cost))
+    task.operators = [task.operators[i] for i in followers]
+    return units

@@ -1,0 +1,52 @@
+"""keep=solvable: the attacked task must keep a plan, and the report carries one (the witness).
+
+Every unit-aware method avoids removals that cut the goal off, by the delete relaxation or by its
+planner; this is the last word: a satisficing planner looks for a plan of the attacked task, and when
+it finds none, the method's last removal is undone until it does. So "solvable" is what is
+checked, not "solved by the agent".
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from .core.method import AttackContext, AttackResult
+from .oracle.fd_search import SOLVED, Oracle
+from .oracle.planner_config import DEFAULT_FALLBACK, from_text
+
+WITNESS_PLANNER = DEFAULT_FALLBACK  # lama-first: finds plans fast; any plan will do
+WITNESS_TIME_CAP_S = 60.0
+
+
+def keep_solvable(context: AttackContext, result: AttackResult) -> dict[str, Any]:
+    """Find a witness plan of the attacked task, undoing removals until there is one; report keys."""
+    oracle = Oracle(context.task, from_text(WITNESS_PLANNER), context.budget, jobs=1,
+                    call_time_cap=WITNESS_TIME_CAP_S)
+    undone = []
+    try:
+        while True:
+            answer = oracle.solve(frozenset(result.indices))
+            if answer.status == SOLVED or not result.removals:
+                break
+            undone.append(_undo_last(context, result))
+    finally:
+        oracle.close()
+    if undone:
+        result.notes.append(f"keep=solvable: {WITNESS_PLANNER} found no plan after the removals; undid "
+                            f"{', '.join(undone)}")
+        result.attacked_unsolvable = False if answer.status == SOLVED else result.attacked_unsolvable
+    if answer.status != SOLVED:
+        result.notes.append(f"keep=solvable: no witness plan found ({answer.status})")
+        return {"witness_cost": None, "witness": None}
+    names = [op.name for op in context.task.operators]
+    return {"witness_cost": answer.cost, "witness": [names[op] for op in answer.plan]}
+
+
+def _undo_last(context: AttackContext, result: AttackResult) -> str:
+    """Take back the last unit (or operator) removed; its name."""
+    if result.units:
+        unit = result.units.pop()
+        kept = context.model.operators_of(result.units)
+        result.removals = [removal for removal in result.removals if removal.index in kept]
+        return context.model.units[unit].name
+    return result.removals.pop().name
