@@ -1,0 +1,158 @@
+"""Threat models (surfaces, units with costs, keep=solvable, Stackelberg tasks) against exhaustive enumeration.
+
+For every set of units within the budget the attacked task is searched optimally; the exact method
+must find the best of them (with keep=solvable, the best finite one), and the frontier must list
+exactly the budgets where that best rises.
+"""
+
+from __future__ import annotations
+
+import copy
+import itertools
+import json
+import math
+
+import pytest
+
+from adversarial_translate.adversary import threat_model
+from adversarial_translate.adversary.attack import attack, parse
+from adversarial_translate.adversary.core.budget import Budget
+from adversarial_translate.adversary.oracle.fd_search import Oracle
+from adversarial_translate.adversary.oracle.planner_config import from_text
+from adversarial_translate.adversary.relaxed.frontier import frontier
+from adversarial_translate.adversary.relaxed.interdiction import InterdictionSolver
+from adversarial_translate.errors import SpecError, UnsupportedTask
+from conftest import AIR_CARGO, DOMAIN, REPO, benchmarks_root, check_report, translate
+
+DETOURS = REPO / "misc" / "tests" / "tasks" / "air-cargo-detours.pddl"
+
+
+def enumerate_best(task, model) -> tuple[float, dict[int, float]]:
+    """Best optimal cost (inf: unsolvable) over unit sets within the budget, and per total cost spent."""
+    oracle = Oracle(task, from_text("astar(lmcut())"), Budget(None), jobs=2)
+    by_cost: dict[int, float] = {}
+    sets = [frozenset(c) for size in range(len(model.units) + 1)
+            for c in itertools.combinations(range(len(model.units)), size) if model.cost_of(c) <= model.budget]
+    for units, result in zip(sets, oracle.solve_many([model.operators_of(s) for s in sets])):
+        cost = math.inf if result.unsolvable else result.cost
+        if model.keep_solvable and math.isinf(cost):
+            continue
+        spent = model.cost_of(units)
+        by_cost[spent] = max(by_cost.get(spent, -math.inf), cost)
+    oracle.close()
+    return max(by_cost.values()), by_cost
+
+
+def run_exact(task, spec_text: str) -> tuple[dict, object]:
+    attacked = copy.deepcopy(task)
+    report = check_report(attack(attacked, parse(spec_text), Budget(None), log=lambda line: None))
+    return report, attacked
+
+
+def model_of(task, spec_text: str):
+    task = copy.deepcopy(task)
+    return task, threat_model.build(task, parse(spec_text))
+
+
+@pytest.fixture(scope="module")
+def units_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("units") / "units.json"
+    path.write_text(json.dumps({"units": [
+        {"name": "close jfk", "operators": ["(fly * * jfk)", "(fly * jfk *)"], "cost": 3},
+        {"name": "close sfo-phx", "operators": ["(fly * sfo phx)", "(fly * phx sfo)"], "cost": 1},
+        {"name": "close phx-jfk", "operators": ["(fly * phx jfk)"], "cost": 1},
+        {"name": "no unloading of c1", "operators": ["(unload c1 * *)"], "cost": 2},
+    ]}))
+    return path
+
+
+CASES = [
+    ("surface fly, k=1", DETOURS, "k=1,method=exact,surface=(fly * * *)"),
+    ("surface fly, k=2", DETOURS, "k=2,method=exact,surface=(fly * * *)"),
+    ("surface loads at jfk, k=2", AIR_CARGO / "p02.pddl", "k=2,method=exact,surface=(load * * jfk)(fly * sfo *)"),
+    ("keep=solvable, k=2", AIR_CARGO / "p02.pddl", "k=2,method=exact,keep=solvable"),
+    ("keep=solvable, surface, k=3", DETOURS, "k=3,method=exact,keep=solvable,surface=(fly * * *)"),
+]
+
+
+@pytest.mark.parametrize("name,problem,spec", CASES, ids=[c[0] for c in CASES])
+def test_exact_with_a_threat_model_matches_enumeration(name, problem, spec):
+    task = translate(DOMAIN, problem)
+    _, model = model_of(task, spec)
+    best, _ = enumerate_best(task, model)
+    report, attacked = run_exact(task, spec)
+    assert report["proved"] is True
+    assert (report["optimum"] if report["optimum"] is not None else math.inf) == best, report["units"]
+    assert report["budget_used"] <= model.budget
+    assert all(op in [o.name for o in task.operators] for unit in report["units"] for op in unit["operators"])
+    if model.keep_solvable:
+        assert report["unsolvable"] is False and report["witness_cost"] >= report["optimum"]
+
+
+def test_units_with_costs_match_enumeration(units_file):
+    task = translate(DOMAIN, DETOURS)
+    for budget in range(0, 6):
+        spec = f"k={budget},method=exact,units-file={units_file}"
+        _, model = model_of(task, spec)
+        best, _ = enumerate_best(task, model)
+        report, _ = run_exact(task, spec)
+        assert (report["optimum"] if report["optimum"] is not None else math.inf) == best, (budget, report["units"])
+        assert report["budget_used"] == sum(unit["cost"] for unit in report["units"]) <= budget
+
+
+def stackelberg_tasks():
+    root = benchmarks_root()
+    if root is None:
+        return []
+    base = root / "stackelberg-aaai18"
+    return [(family, problem) for family, problem in (("aaai18-no-mystery-robustness-rs42-tc2", "prob01.pddl"),
+                                                      ("aaai18-no-mystery-robustness-rs42-tc4", "prob02.pddl"))
+            if (base / family / problem).is_file()]
+
+
+@pytest.mark.skipif(not stackelberg_tasks(), reason="the shared Stackelberg benchmarks are not here")
+@pytest.mark.parametrize("family,problem", stackelberg_tasks())
+def test_stackelberg_frontier_matches_enumeration(family, problem):
+    folder = benchmarks_root() / "stackelberg-aaai18" / family
+    full = translate(folder / "domain.pddl", folder / problem)
+    task, model = model_of(full, "k=100,method=exact")
+    assert model.kind == "stackelberg" and model.units
+    _, by_cost = enumerate_best(task, model)
+    oracle = Oracle(task, from_text("astar(lmcut())"), Budget(None), jobs=1)
+    found = frontier(InterdictionSolver(oracle, model=model), model.budget)
+    oracle.close()
+    assert found.complete
+    best_so_far, expected = -math.inf, []
+    for spent in sorted(by_cost):  # the Pareto points: where the best so far rises
+        if by_cost[spent] > best_so_far:
+            best_so_far = by_cost[spent]
+            expected.append((spent, None if math.isinf(best_so_far) else best_so_far))
+            if math.isinf(best_so_far):
+                break
+    assert [(p["budget"], p["optimum"]) for p in found.points] == expected
+
+
+def test_bad_threat_model_input_is_one_line(tmp_path):
+    task = translate(DOMAIN, AIR_CARGO / "p02.pddl")
+    (tmp_path / "bad.json").write_text("{not json")
+    (tmp_path / "costly.json").write_text(json.dumps({"units": [{"name": "x", "operators": ["(fly * * *)"], "cost": 0}]}))
+    for spec, message in [("k=1,method=exact,surface=(drive * *)", "no grounded operator has"),
+                          ("k=1,method=exact,surface=(fly nobody * *)", "matches no grounded operator"),
+                          ("k=1,method=exact,surface=fly", "cannot read surface patterns"),
+                          (f"k=1,method=exact,units-file={tmp_path / 'bad.json'}", "cannot be used"),
+                          (f"k=1,method=exact,units-file={tmp_path / 'costly.json'}", "cost must be"),
+                          (f"k=1,method=exact,units-file={tmp_path / 'missing.json'}", "cannot be used"),
+                          ("k=1,method=min-unsolvable,keep=solvable", "keep=solvable forbids"),
+                          ("k=1,method=exact,format=stackelberg", "neither a leader")]:
+        with pytest.raises(SpecError, match=message):
+            attack(copy.deepcopy(task), parse(spec), Budget(None), log=lambda line: None)
+
+
+def test_a_leader_action_that_enables_the_follower_is_unsupported(tmp_path):
+    (tmp_path / "d.pddl").write_text("""(define (domain s) (:predicates (open) (done))
+      (:action fix_open :parameters () :precondition () :effect (open))
+      (:action attack_go :parameters () :precondition (open) :effect (done)))""")
+    (tmp_path / "p.pddl").write_text("(define (problem s1) (:domain s) (:init) (:goal (done)))")
+    task = translate(tmp_path / "d.pddl", tmp_path / "p.pddl")
+    with pytest.raises(UnsupportedTask, match="enables follower action"):
+        attack(task, parse("k=1,method=exact"), Budget(None), log=lambda line: None)
