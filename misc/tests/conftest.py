@@ -45,7 +45,7 @@ def _stamp(path: Path) -> tuple[int, int] | None:
     """Identifies one write of `path`: the report is replaced atomically, so a new file each time."""
     try:
         status = path.stat()
-    except FileNotFoundError:
+    except (FileNotFoundError, NotADirectoryError):
         return None
     return status.st_ino, status.st_mtime_ns
 

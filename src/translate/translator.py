@@ -21,9 +21,9 @@ from fast_downward.translate import options, timers
 from .adversary import attack
 from .adversary.core.budget import Budget
 from .adversary.core.domain import read_domain
-from .adversary.core.attack_report import log_lines, write_report
+from .adversary.core.attack_report import log_lines, report_text
 from .errors import AdversaryError, DomainError, OutputError, TranslateError, code, exit_code_of
-from .files import write_atomically
+from .files import write_all_atomically
 from .translation import translate
 
 # Share of the translate budget (at most 1 s) kept back for writing output.sas and the report.
@@ -92,10 +92,10 @@ def run(args: argparse.Namespace, translator_argv: list[str]) -> None:
     with timers.timing("Writing output"):
         text = io.StringIO()
         sas_task.output(text)
-        try:
-            write_atomically(Path(options.options.sas_file), text.getvalue())
-            write_report(args.adversary_report, report)
-        except OSError as error:
+        try:  # both or neither: a report that cannot be written leaves the previous output.sas
+            write_all_atomically({Path(options.options.sas_file): text.getvalue(),
+                                  args.adversary_report: report_text(report)})
+        except (OSError, ValueError) as error:
             raise OutputError(f"cannot write output: {error}") from None
     print(f"Adversary report: {args.adversary_report}")
     print("Done! %s" % timer)

@@ -54,8 +54,13 @@ def load_schema() -> dict[str, Any]:
     return json.loads(text)
 
 
+def report_text(report: dict[str, Any]) -> str:
+    """The report file's text (for callers that write it together with other outputs)."""
+    return json.dumps(report, indent=2, allow_nan=False) + "\n"
+
+
 def write_report(path: Path, report: dict[str, Any]) -> None:
-    write_atomically(Path(path), json.dumps(report, indent=2, allow_nan=False) + "\n")
+    write_atomically(Path(path), report_text(report))
 
 
 def log_lines(report: dict[str, Any]) -> list[str]:
