@@ -5,9 +5,9 @@ from __future__ import annotations
 import sys
 
 from adversarial_translate import __version__, fd_install
-from adversarial_translate.errors import AdversaryError, UsageError, exit_on
+from adversarial_translate.errors import AdversaryError, UsageError, exit_on, signal_exit_code
 
-from . import arguments, translate_step
+from . import arguments, stopping, translate_step
 
 PREFIX = "adversary"
 
@@ -41,5 +41,11 @@ def main(argv: list[str] | None = None) -> None:
         fd_arguments = fd_install.driver_module("arguments")
         fd_arguments.parse_args = _require_translate(fd_arguments.parse_args)
         fd_main.arguments = fd_arguments
+        stopping.install()
     sys.argv = [sys.argv[0], *fd_argv]
-    fd_main.main()
+    try:
+        fd_main.main()
+    except stopping.Interrupted as stop:
+        sys.stdout.flush()
+        print(f"{PREFIX}: stopped by {stop}", file=sys.stderr)
+        sys.exit(signal_exit_code(stop.signum))

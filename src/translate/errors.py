@@ -19,8 +19,16 @@ from . import fd_install
 
 # FD's DRIVER_CRITICAL_ERROR, the one code that cannot be read from FD when FD itself is missing.
 _FD_MISSING_CODE = 35
-# A run stopped by Ctrl-C: the shell's convention, 128 + the signal number.
-INTERRUPTED = 128 + signal.SIGINT
+# FD's driver has no exit code for a run stopped by a signal; we use the shell's, 128 + its number.
+_SIGNAL_CODE_BASE = 128
+
+
+def signal_exit_code(signum: int) -> int:
+    """The exit code of a run stopped by signal `signum` (SIGINT 130, SIGTERM 143)."""
+    return _SIGNAL_CODE_BASE + int(signum)
+
+
+INTERRUPTED = signal_exit_code(signal.SIGINT)
 
 
 @lru_cache(maxsize=1)

@@ -2,12 +2,14 @@
 
 Run by our driver in place of `python -m fast_downward.translate`, under the same time and
 memory limits. The stages and their log lines follow FD's translator, with the attack
-inserted between grounding and writing.
+inserted between grounding and writing. SIGINT or SIGTERM (the driver forwards its own) ends the
+oracle's planner calls, removes the temporary files and exits without writing an output.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import io
 import json
 import os
@@ -22,8 +24,9 @@ from .adversary import attack
 from .adversary.core.budget import Budget
 from .adversary.core.domain import read_domain
 from .adversary.core.attack_report import log_lines, report_text
-from .errors import AdversaryError, DomainError, OutputError, TranslateError, code, exit_code_of
-from .files import write_all_atomically
+from .adversary.oracle import fd_search
+from .errors import AdversaryError, DomainError, OutputError, TranslateError, code, exit_code_of, signal_exit_code
+from .files import discard_temporaries, write_all_atomically
 from .translation import translate
 
 # Share of the translate budget (at most 1 s) kept back for writing output.sas and the report.
@@ -49,10 +52,24 @@ def _fail(message: str, exit_code: int) -> NoReturn:
     os._exit(exit_code)
 
 
+def _end_now(line: str, exit_code: int) -> NoReturn:
+    """From a signal handler: end the planner calls, remove temporary files and directories, say
+    one line, exit. os.write, not print: the handler may have interrupted a print."""
+    fd_search.stop_all_calls()
+    discard_temporaries()
+    with contextlib.suppress(Exception):
+        sys.stdout.flush()
+    os.write(sys.stdout.fileno(), f"\n{line}\n".encode())
+    os._exit(exit_code)
+
+
 def _on_time_limit(signum, frame) -> None:
-    print("\nTranslator hit the time limit")
-    sys.stdout.flush()
-    os._exit(code("TRANSLATE_OUT_OF_TIME"))
+    _end_now("Translator hit the time limit", code("TRANSLATE_OUT_OF_TIME"))
+
+
+def _on_stop(signum, frame) -> None:
+    """SIGINT or SIGTERM: stop without writing anything, so the previous outputs stay."""
+    _end_now(f"Translator stopped by {signal.Signals(signum).name}", signal_exit_code(signum))
 
 
 def _domain_info(path: str):
@@ -105,6 +122,8 @@ def run(args: argparse.Namespace, translator_argv: list[str]) -> None:
 def main(argv: list[str] | None = None) -> None:
     args, translator_argv = parse_args(sys.argv[1:] if argv is None else argv)
     signal.signal(signal.SIGXCPU, _on_time_limit)
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, _on_stop)
     try:
         run(args, translator_argv)
     except MemoryError:

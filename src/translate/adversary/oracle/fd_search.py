@@ -6,7 +6,9 @@ runs calls in parallel, and caches definitive answers by removal set.
 
 from __future__ import annotations
 
+import contextlib
 import os
+import shutil
 import signal
 import subprocess
 import tempfile
@@ -35,6 +37,63 @@ DEFINITIVE = (SOLVED, UNSOLVABLE, BOUND)
 _STATUS_BY_CODE_NAME = {"SUCCESS": SOLVED, "SEARCH_UNSOLVABLE": UNSOLVABLE, "SEARCH_UNSOLVED_INCOMPLETE": GAVE_UP,
                         "SEARCH_UNSOLVABLE_WITHIN_BOUND": BOUND, "SEARCH_OUT_OF_MEMORY": MEMORY,
                         "SEARCH_OUT_OF_TIME": TIMEOUT, "SEARCH_OUT_OF_MEMORY_AND_TIME": TIMEOUT}
+
+
+class _LiveCalls:
+    """Every running `downward` process and oracle temp directory of this process, so a signal
+    handler can end them all (`stop_all`) before the translator exits, leaving no orphan behind."""
+
+    def __init__(self) -> None:
+        self.stopping = False
+        self.processes: set[subprocess.Popen] = set()
+        self.workdirs: set[str] = set()
+
+    def start(self, cmd: list[str]) -> subprocess.Popen | None:
+        """Popen for one planner call; None once stopping (no new call starts then)."""
+        if self.stopping:
+            return None
+        process = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                   stderr=subprocess.PIPE, text=True)
+        self.processes.add(process)
+        if self.stopping:  # a signal came while it started: the handler may have missed it
+            process.kill()
+        return process
+
+    def finish(self, process: subprocess.Popen) -> None:
+        """After a call (answered, timed out or failed): the process is gone and its pipes closed."""
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
+        self.processes.discard(process)
+
+    def stop_all(self, wait_s: float = 5.0) -> None:
+        """Kill every call and reap it with waitpid, not Popen.wait: the handler may have interrupted
+        the main thread inside Popen.wait, whose lock it then holds."""
+        self.stopping = True
+        processes = list(self.processes)
+        for process in processes:
+            with contextlib.suppress(OSError):
+                process.kill()
+        deadline = time.monotonic() + wait_s
+        for process in processes:
+            while time.monotonic() < deadline:
+                try:
+                    if os.waitpid(process.pid, os.WNOHANG)[0]:
+                        break
+                except ChildProcessError:
+                    break  # reaped already
+                time.sleep(0.01)
+        for workdir in list(self.workdirs):
+            shutil.rmtree(workdir, ignore_errors=True)
+
+
+_LIVE = _LiveCalls()
+
+
+def stop_all_calls() -> None:
+    """End every planner call and remove every oracle temp directory: for a handler of SIGINT or
+    SIGTERM that then ends the process (no new call starts after this)."""
+    _LIVE.stop_all()
 
 
 @lru_cache(maxsize=1)
@@ -107,9 +166,11 @@ class Oracle:
         self._cache: dict[tuple, PlanResult] = {}
         self._lock = threading.Lock()
         self._workdir = tempfile.TemporaryDirectory(prefix="adversary-oracle-")
+        _LIVE.workdirs.add(self._workdir.name)
 
     def close(self) -> None:
         self._workdir.cleanup()
+        _LIVE.workdirs.discard(self._workdir.name)
 
     def switch_planner(self, planner: PlannerConfig) -> None:
         self.planner = planner
@@ -158,18 +219,22 @@ class Oracle:
         os.unlink(plan_path)
         cmd = [str(self.binary), *self._search_args(bound), "--internal-plan-file", plan_path]
         start = time.monotonic()
+        process = _LIVE.start(cmd)
+        if process is None:
+            return PlanResult(SKIPPED, planner=self.planner.name, message="the run is being stopped")
         try:
-            completed = subprocess.run(cmd, input=text, capture_output=True, text=True,
-                                       timeout=None if limit is None else limit + 0.5)
+            stdout, stderr = process.communicate(text, timeout=None if limit is None else limit + 0.5)
         except subprocess.TimeoutExpired:
             return PlanResult(TIMEOUT, time_s=time.monotonic() - start, planner=self.planner.name)
+        finally:
+            _LIVE.finish(process)
         elapsed = time.monotonic() - start
-        exit_code = completed.returncode
+        exit_code = process.returncode
         status = _status_by_exit_code().get(exit_code, ERROR)
         if exit_code < 0:
             status = TIMEOUT if -exit_code in (signal.SIGKILL, signal.SIGXCPU) else ERROR
         if status != SOLVED:
-            tail = (completed.stderr or completed.stdout).strip().splitlines()[-1:] if status == ERROR else []
+            tail = (stderr or stdout).strip().splitlines()[-1:] if status == ERROR else []
             return PlanResult(status, time_s=elapsed, planner=self.planner.name,
                               message=f"exit code {exit_code}" + (f": {tail[0]}" if tail else ""))
         plan_text = Path(plan_path).read_text()
