@@ -7,18 +7,28 @@ import sys
 from adversarial_translate import __version__, fd_install
 from adversarial_translate.errors import AdversaryError, UsageError, exit_on, signal_exit_code
 
-from . import arguments, stopping, translate_step
+from . import arguments, run_lock, stopping, translate_step
 
 PREFIX = "adversary"
+# The lock on the SAS file this run holds (at most one), released when the run ends.
+_HELD: list[run_lock.RunLock] = []
 
 
 def _require_translate(parse_args):
-    """Wrap FD's parse_args: an attack happens in the translate step, so it must run."""
+    """Wrap FD's parse_args: an attack happens in the translate step, so it must run; and it
+    owns its SAS file for the whole run (another run in the same directory is refused)."""
     def parse() -> object:
         args = parse_args()
         components = getattr(args, "components", None)
         if components is not None and "translate" not in components:
             exit_on(UsageError("--adversary needs the translate component (PDDL input, not a SAS file)"), PREFIX)
+        lock = run_lock.lock_for(args.sas_file) if components is not None else None
+        if lock is not None:
+            try:
+                lock.acquire()
+            except AdversaryError as error:
+                exit_on(error, PREFIX)
+            _HELD.append(lock)
         return args
     return parse
 
@@ -49,3 +59,6 @@ def main(argv: list[str] | None = None) -> None:
         sys.stdout.flush()
         print(f"{PREFIX}: stopped by {stop}", file=sys.stderr)
         sys.exit(signal_exit_code(stop.signum))
+    finally:
+        while _HELD:
+            _HELD.pop().release()

@@ -55,6 +55,11 @@ def processes_of(run_dir: Path, marker: Path) -> dict[int, str]:
     return found
 
 
+def search_running(run_dir: Path, marker: Path) -> bool:
+    """Does one of the run's processes execute FD's `downward` binary (an oracle call)?"""
+    return any(cmdline.split(" ", 1)[0].endswith("/downward") for cmdline in processes_of(run_dir, marker).values())
+
+
 def _wait_for(condition, timeout: float, step: float = 0.05) -> bool:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -85,9 +90,8 @@ def drill(repo: Path, workdir: Path, signum: int, spec: str, problem: str = "p06
     with open(log, "wb") as out, open(errors, "wb") as err:
         driver = subprocess.Popen(cmd, cwd=run_dir, env=env, stdout=out, stderr=err)
     try:
-        # The attack has started when the oracle's `downward` runs (its plan file is under TMPDIR).
-        started = _wait_for(lambda: any("downward" in c and str(tmpdir) in c
-                                        for c in processes_of(run_dir, tmpdir).values()), 120)
+        # The attack has started when the oracle's `downward` runs.
+        started = _wait_for(lambda: search_running(run_dir, tmpdir), 120)
         if not started:
             raise RuntimeError(f"the attack never started: {log.read_text()[-2000:]}")
         driver.send_signal(signum)

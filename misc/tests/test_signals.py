@@ -18,7 +18,7 @@ import pytest
 
 from adversarial_translate.errors import signal_exit_code
 from conftest import AIR_CARGO, DOMAIN, REPO
-from fault_drill import MAIN_THREAD_SPEC, POOL_SPEC, PREVIOUS, drill, processes_of
+from fault_drill import MAIN_THREAD_SPEC, POOL_SPEC, PREVIOUS, drill, processes_of, search_running
 
 pytestmark = pytest.mark.skipif(not Path("/proc/self/cwd").exists(), reason="counts processes through /proc")
 
@@ -47,7 +47,7 @@ def test_a_signal_to_the_translator_alone_ends_its_planner_calls(tmp_path):
                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.monotonic() + 120
-        while not any("downward" in c for c in processes_of(run_dir, tmpdir).values()):
+        while not search_running(run_dir, tmpdir):
             assert time.monotonic() < deadline and translator.poll() is None, "the attack never started"
             time.sleep(0.05)
         assert list(tmpdir.glob("adversary-oracle-*"))
@@ -85,7 +85,7 @@ def test_the_translator_runs_under_fds_limits_in_its_own_process_group(tmp_path)
         while True:
             found = processes_of(run_dir, tmp_path)
             translator = [pid for pid, c in found.items() if "adversarial_translate" in c]
-            if translator and any("downward" in c for c in found.values()):
+            if translator and search_running(run_dir, tmp_path):
                 break
             assert time.monotonic() < deadline and driver.poll() is None, "the attack never started"
             time.sleep(0.05)
