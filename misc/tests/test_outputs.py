@@ -23,6 +23,18 @@ OLD_SAS = "previous output.sas\n"
 LIST_SPEC = "k=1,method=list,ops=(load c1 p1 sfo)"
 
 
+def null_device(directory: Path) -> Path:
+    """A private character device like /dev/null (1, 3): the tests never write to the system's own,
+    whose replacement by a regular file would break everyone's runs on this machine."""
+    path = directory / "null-device"
+    try:
+        os.mknod(path, stat.S_IFCHR | 0o666, os.makedev(1, 3))
+        path.write_text("")
+    except OSError as error:
+        pytest.skip(f"cannot make a device node here: {error}")
+    return path
+
+
 def listing(directory: Path) -> dict[str, bytes]:
     return {path.name: path.read_bytes() for path in sorted(directory.iterdir()) if path.is_file()}
 
@@ -77,15 +89,16 @@ def test_two_outputs_naming_one_file_are_refused_before_writing(tmp_path):
 
 
 def test_devices_and_fifos_are_written_to_never_replaced(tmp_path):
-    fifo = tmp_path / "pipe"
+    device, fifo = null_device(tmp_path), tmp_path / "pipe"
     os.mkfifo(fifo)
     received: list[bytes] = []
     reader = threading.Thread(target=lambda: received.append(fifo.read_bytes()))
     reader.start()
-    files.write_all_atomically({os.devnull: "x\n", fifo: "through the pipe\n", tmp_path / "out": "y\n"})
+    files.write_all_atomically({device: "x\n", fifo: "through the pipe\n", tmp_path / "out": "y\n"})
     reader.join(timeout=30)
     assert received == [b"through the pipe\n"]
-    assert stat.S_ISFIFO(fifo.stat().st_mode) and stat.S_ISCHR(os.stat(os.devnull).st_mode)
+    assert stat.S_ISFIFO(fifo.stat().st_mode) and stat.S_ISCHR(device.stat().st_mode)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["null-device", "out", "pipe"]
     assert (tmp_path / "out").read_text() == "y\n"
 
 
@@ -143,18 +156,20 @@ def test_a_report_below_a_regular_file_touches_nothing(fast_downward, tmp_path):
     assert listing(tmp_path) == before
 
 
-def test_dev_null_targets_stay_character_devices(tmp_path):
-    # Run directly: the fixture's report check reads the report file, and /dev/null has none.
+def test_device_targets_stay_character_devices(tmp_path):
+    # Run directly: the fixture's report check reads the report file, and a device has none.
+    device = null_device(tmp_path)
+
     def run(*args: object) -> subprocess.CompletedProcess:
         return subprocess.run([sys.executable, str(REPO / "fast-downward.py"), *map(str, args)], cwd=tmp_path,
                               capture_output=True, text=True, timeout=300)
 
-    with_search = run("--adversary", LIST_SPEC, "--adversary-report", os.devnull, DOMAIN, AIR_CARGO / "p02.pddl",
+    with_search = run("--adversary", LIST_SPEC, "--adversary-report", device, DOMAIN, AIR_CARGO / "p02.pddl",
                       "--search", "astar(lmcut())")
     assert with_search.returncode == 0, with_search.stderr
-    assert stat.S_ISCHR(os.stat(os.devnull).st_mode)
-    assert not (tmp_path / "adversary.json").exists() and (tmp_path / "sas_plan").is_file()
-    translate_only = run("--translate", "--sas-file", os.devnull, "--adversary", LIST_SPEC, DOMAIN, AIR_CARGO / "p02.pddl")
+    assert stat.S_ISCHR(device.stat().st_mode)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["null-device", "sas_plan"]
+    translate_only = run("--translate", "--sas-file", device, "--adversary", LIST_SPEC, DOMAIN, AIR_CARGO / "p02.pddl")
     assert translate_only.returncode == 0, translate_only.stderr
-    assert stat.S_ISCHR(os.stat(os.devnull).st_mode)
-    assert not (tmp_path / "output.sas").exists() and (tmp_path / "adversary.json").is_file()
+    assert stat.S_ISCHR(device.stat().st_mode)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["adversary.json", "null-device", "sas_plan"]
