@@ -1,4 +1,4 @@
-"""SIGINT and SIGTERM during a run with --adversary: one line and an exit code, no traceback.
+"""SIGINT, SIGTERM (and SIGHUP) during a run with --adversary: one line and an exit code, no traceback.
 
 FD's driver lets Ctrl-C become a KeyboardInterrupt traceback and has no exit code of its own for
 a stopped run, while the translator and its `downward` processes ran on. With --adversary our
@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import signal
 
-STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+# SIGHUP too: the translator runs in its own session, so a closed terminal's hangup reaches only us.
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 
 
 class Interrupted(BaseException):

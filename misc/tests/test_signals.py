@@ -23,8 +23,9 @@ from fault_drill import MAIN_THREAD_SPEC, POOL_SPEC, PREVIOUS, drill, processes_
 pytestmark = pytest.mark.skipif(not Path("/proc/self/cwd").exists(), reason="counts processes through /proc")
 
 
-@pytest.mark.parametrize("signum, spec", [(signal.SIGTERM, POOL_SPEC), (signal.SIGINT, MAIN_THREAD_SPEC)],
-                         ids=["SIGTERM-thread-pool", "SIGINT-main-thread"])
+@pytest.mark.parametrize("signum, spec", [(signal.SIGTERM, POOL_SPEC), (signal.SIGINT, MAIN_THREAD_SPEC),
+                                          (signal.SIGHUP, POOL_SPEC)],
+                         ids=["SIGTERM-thread-pool", "SIGINT-main-thread", "SIGHUP-thread-pool"])
 def test_a_signal_to_the_driver_stops_everything_and_writes_nothing(tmp_path, signum, spec):
     result = drill(REPO, tmp_path, signum, spec)
     assert result.returncode == signal_exit_code(signum), result.stderr

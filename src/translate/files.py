@@ -24,7 +24,7 @@ from typing import Iterator, Mapping
 # Temporary files of writes under way, so a signal handler that ends the process can remove them.
 _temporaries: set[str] = set()
 # Signals held back while the renames run, so a run ends with all its outputs or none of them.
-_HELD_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGXCPU)
+_HELD_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGXCPU)
 
 
 def _umask() -> int:
@@ -85,7 +85,7 @@ def _backup(target: Path) -> str | None:
 
 @contextlib.contextmanager
 def _signals_held() -> Iterator[None]:
-    """Hold SIGINT, SIGTERM and SIGXCPU back (main thread only), then deliver the ones that came."""
+    """Hold SIGINT, SIGTERM, SIGHUP and SIGXCPU back (main thread only), then deliver the ones that came."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return

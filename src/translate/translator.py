@@ -68,7 +68,7 @@ def _on_time_limit(signum, frame) -> None:
 
 
 def _on_stop(signum, frame) -> None:
-    """SIGINT or SIGTERM: stop without writing anything, so the previous outputs stay."""
+    """SIGINT, SIGTERM or SIGHUP: stop without writing anything, so the previous outputs stay."""
     _end_now(f"Translator stopped by {signal.Signals(signum).name}", signal_exit_code(signum))
 
 
@@ -122,7 +122,7 @@ def run(args: argparse.Namespace, translator_argv: list[str]) -> None:
 def main(argv: list[str] | None = None) -> None:
     args, translator_argv = parse_args(sys.argv[1:] if argv is None else argv)
     signal.signal(signal.SIGXCPU, _on_time_limit)
-    for signum in (signal.SIGINT, signal.SIGTERM):
+    for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
         signal.signal(signum, _on_stop)
     try:
         run(args, translator_argv)
