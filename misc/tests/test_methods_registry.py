@@ -22,7 +22,10 @@ def test_a_run_imports_only_its_method():
 import sys
 from adversarial_translate.adversary.attack import parse
 parse("k=1,method=random")
-print(sorted(m.rsplit('.', 1)[1] for m in sys.modules if m.startswith('adversarial_translate.adversary.methods.')))
+from adversarial_translate.adversary.methods import _WHERE
+method_modules = {module for module, _ in _WHERE.values()}
+print(sorted(m.rsplit('.', 1)[1] for m in sys.modules
+             if m.startswith('adversarial_translate.adversary.methods.') and m.rsplit('.', 1)[1] in method_modules))
 """
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stderr

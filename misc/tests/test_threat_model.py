@@ -156,3 +156,38 @@ def test_a_leader_action_that_enables_the_follower_is_unsupported(tmp_path):
     task = translate(tmp_path / "d.pddl", tmp_path / "p.pddl")
     with pytest.raises(UnsupportedTask, match="enables follower action"):
         attack(task, parse("k=1,method=exact"), Budget(None), log=lambda line: None)
+
+
+_ENUMERATED: dict[tuple[str, int], float] = {}  # (threat, k) -> best over all unit sets, shared by the methods
+CONTRACT_SPECS = ["surface=(fly * * *)", "keep=solvable,surface=(fly * * *)", "UNITS"]
+
+
+@pytest.mark.parametrize("method", ["random", "random-plan", "bruteforce", "landmark", "exact"])
+@pytest.mark.parametrize("threat", CONTRACT_SPECS)
+def test_every_method_keeps_the_contract(method, threat, units_file):
+    threat = threat.replace("UNITS", f"units-file={units_file}")
+    if method == "landmark" and "keep" in threat:
+        return  # refused: test_bad_threat_model_input_is_one_line
+    task = translate(DOMAIN, DETOURS)
+    for k in (1, 2):
+        spec = f"k={k},method={method},{threat}"
+        _, model = model_of(task, spec)
+        admitted = set(model.operators_of(range(len(model.units))))
+        names = [op.name for op in task.operators]
+        report, attacked = run_exact(task, spec)
+        assert {names.index(name) for name in report["removed"]} <= admitted, spec
+        assert report["budget_used"] <= k and report["budget_used"] == sum(u["cost"] for u in report["units"])
+        assert {unit["name"] for unit in report["units"]} <= {unit.name for unit in model.units}
+        if model.keep_solvable:
+            oracle = Oracle(attacked, from_text("astar(blind())"), Budget(None), jobs=1)
+            assert oracle.solve().solved, spec  # still a plan, whatever the method did
+            oracle.close()
+            assert report["witness_cost"] is not None
+        key = (threat, k)
+        if key not in _ENUMERATED:
+            _ENUMERATED[key] = enumerate_best(task, model)[0]
+        best = _ENUMERATED[key]
+        if method != "exact" and report.get("attacked_unsolvable") is not True and report.get("witness_cost"):
+            assert report["witness_cost"] >= 0
+        if report.get("attacked_unsolvable") is True:
+            assert math.isinf(best), spec  # claimed unsolvable: enumeration agrees that is reachable

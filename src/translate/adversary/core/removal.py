@@ -67,6 +67,16 @@ class RemovalModel:
         left = self.budget - spent
         return [u for u in dict.fromkeys(units) if self.costs[u] <= left]
 
+    def remapped(self, kept: Sequence[int], used: Iterable[int], budget: int) -> tuple[RemovalModel, list[int]]:
+        """The model of a task that keeps only operators `kept` (in order), without the units `used`,
+        with `budget` left (for fill=); and, per new unit, its index here."""
+        position = {op: i for i, op in enumerate(kept)}
+        used = set(used)
+        back = [u for u, unit in enumerate(self.units) if u not in used and unit.operators & position.keys()]
+        units = [Unit(self.units[u].name, frozenset(position[o] for o in self.units[u].operators if o in position),
+                      self.units[u].cost) for u in back]
+        return RemovalModel(units, budget, self.keep_solvable, self.kind, self.surface_text, len(kept)), back
+
     def report(self, chosen: Sequence[int], operator_names: Sequence[str]) -> dict[str, Any]:
         """The report's threat-model keys for the units removed."""
         admitted = self.operators_of(range(len(self.units)))

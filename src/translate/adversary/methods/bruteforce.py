@@ -14,13 +14,17 @@ from ..oracle.session import PlanningSession
 from .planning_method import PlanningMethod
 from ..relaxed.reachability import RelaxedTask, unsupported_features
 from ..core.method import AttackContext, AttackResult, Removal
+from .bruteforce_units import greedy_units
 
 
 class BruteforceMethod(PlanningMethod):
     name = "bruteforce"
     summary = "re-plan without each plan operator, remove the most damaging; greedy for k > 1"
+    units = True
 
     def attack_with(self, context: AttackContext, session: PlanningSession) -> AttackResult:
+        if not context.model.is_plain:
+            return greedy_units(context, session)
         progress = ProgressLog(context.log)  # elapsed time counted from the attack's start
         result = AttackResult()
         removed: frozenset[int] = frozenset()

@@ -8,6 +8,7 @@ an implicit hitting-set loop over relaxed plans, by increasing size, so it is a 
 
 from __future__ import annotations
 
+from ...errors import SpecError
 from ..core.method import AttackContext, AttackResult, Method
 from ..relaxed.cut import remove_landmark
 from ..relaxed.reachability import require_supported
@@ -18,8 +19,11 @@ class LandmarkMethod(Method):
     name = "landmark"
     summary = "remove a disjunctive action landmark of size <= k (certified unsolvable)"
     keys = (FILL_KEY,)
+    units = True
 
     def attack(self, context: AttackContext) -> AttackResult:
+        if context.model.keep_solvable:
+            raise SpecError("method landmark removes a landmark, which leaves no plan: keep=solvable forbids it")
         require_supported(context.task, f"method {self.name}")
         result = AttackResult()
         found, proved = remove_landmark(context, result, context.budget.expired, "landmark operator")

@@ -5,11 +5,13 @@ from __future__ import annotations
 from ..oracle.session import PlanningSession
 from .planning_method import PlanningMethod
 from ..core.method import AttackContext, AttackResult, Removal
+from .unit_draw import draw
 
 
 class RandomPlanMethod(PlanningMethod):
     name = "random-plan"
     summary = "k random operators of the adversary's plan"
+    units = True
 
     def attack_with(self, context: AttackContext, session: PlanningSession) -> AttackResult:
         result = AttackResult()
@@ -21,6 +23,9 @@ class RandomPlanMethod(PlanningMethod):
         elif not base.solved:
             result.timed_out = context.budget.expired()
             result.notes.append(f"the adversary's planner found no plan ({base.status})")
+        elif not context.model.is_plain:
+            drawn = draw(context, context.model.units_meeting(base.plan), "random unit on the plan")
+            result.removals, result.units, result.notes = drawn.removals, drawn.units, result.notes + drawn.notes
         else:
             operators = list(dict.fromkeys(base.plan))
             chosen = context.rng.sample(operators, min(context.k, len(operators)))

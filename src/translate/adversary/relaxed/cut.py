@@ -10,7 +10,7 @@ from __future__ import annotations
 import time
 from typing import Callable
 
-from ..core.method import AttackContext, AttackResult, Removal
+from ..core.method import AttackContext, AttackResult, removals_of_units
 from .landmarks import RelaxedLandmarks
 from .reachability import RelaxedTask, certificate, goal_holds_initially, unsupported_features
 
@@ -23,17 +23,18 @@ def remove_landmark(context: AttackContext, result: AttackResult, expired: Calla
     if goal_holds_initially(context.task):  # the empty plan needs no operator: nothing is a landmark
         result.extra["relaxed_plans"] = 0
         return False, True
-    landmarks = RelaxedLandmarks(RelaxedTask(context.task))
+    model = context.model
+    landmarks = RelaxedLandmarks(RelaxedTask(context.task), None if model.is_plain else model)
     landmark, proved = landmarks.smallest(context.k, expired)
     result.extra["relaxed_plans"] = len(landmarks.plans)
     if landmark is None:
         return False, proved
-    for index in sorted(landmark):
-        result.removals.append(Removal(index, context.task.operators[index].name,
-                                       makes_unsolvable=True, reason=reason))
-        context.log(f"Adversary landmark operator: {context.task.operators[index].name}")
+    result.units = sorted(landmark)
+    result.removals += removals_of_units(context, result.units, reason, makes_unsolvable=True)
+    for removal in result.removals:
+        context.log(f"Adversary landmark operator: {removal.name}")
     result.attacked_unsolvable = True
-    result.extra["certificate"] = certificate(context.task, landmark)
+    result.extra["certificate"] = certificate(context.task, model.operators_of(result.units))
     return True, True
 
 
@@ -42,7 +43,7 @@ def certified_cut(context: AttackContext, result: AttackResult) -> bool:
 
     No table, no search, and the attacked task is provably unsolvable. Tasks with conditional
     effects or axioms are left to the window search."""
-    if unsupported_features(context.task):
+    if unsupported_features(context.task) or context.model.keep_solvable:
         return False
     deadline = time.monotonic() + context.spec.options.get("cut-time", 1.0)
     found, proved = remove_landmark(context, result, lambda: context.budget.expired() or time.monotonic() > deadline,
