@@ -30,6 +30,7 @@ def method_help() -> str:
     """Our options and every method's keys, printed before FD's own --help."""
     from adversarial_translate.adversary.core.spec import COMMON_KEYS
     from adversarial_translate.adversary.methods import DEFAULT_METHOD, METHODS
+    from adversarial_translate.adversary.threat_model import THREAT_KEYS
 
     lines = [f"""adversary options (adversarial-downward):
   {ADVERSARY} SPEC         remove up to k grounded operators before search. SPEC is
@@ -37,7 +38,8 @@ def method_help() -> str:
                         (default {DEFAULT_METHOD}), seed=INT, time-limit=SECONDS and
                         method keys. Methods: {', '.join(METHODS)}.
   {REPORT} FILE  JSON report (default: adversary.json beside the plan file)
-""", "  common keys: " + ", ".join(f"{key.name} ({key.help})" for key in COMMON_KEYS)]
+""", "  common keys: " + ", ".join(f"{key.name} ({key.help})" for key in COMMON_KEYS),
+             "  threat-model keys: " + ", ".join(f"{key.name} ({key.help})" for key in THREAT_KEYS)]
     for name, cls in METHODS.items():
         keys = ", ".join(key.name for key in cls.keys) or "none"
         lines.append(f"  method {name}: {cls.summary}; keys: {keys}")
