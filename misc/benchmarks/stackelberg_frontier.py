@@ -6,8 +6,8 @@
 
 Each task runs in a child process (translate, leader actions as units, the frontier with FD's
 astar(lmcut()) as oracle) under the time limit; its wall time and the peak memory of it and its FD
-calls are measured. `--peer` reads the results of misc/benchmarks/stackelberg_peer.py (a JSON list of
-{"task", "status", "seconds", "peak_mb", "frontier"}) and adds the peer's time, the ratio ours/peer
+calls are measured. `--peer` reads the results of the peer's sweep ({"tasks": [{"problem", "status",
+"seconds", "peak_mb", "frontier"}, ...]}) and adds the peer's time, the ratio ours/peer
 and whether the frontiers agree.
 """
 
@@ -87,13 +87,14 @@ def main() -> None:
     parser.add_argument("--peer", type=Path, default=None)
     parser.add_argument("--json", type=Path, default=None)
     args = parser.parse_args()
-    peer = {row["task"]: row for row in json.loads(args.peer.read_text())} if args.peer and args.peer.is_file() else {}
+    data = json.loads(args.peer.read_text()) if args.peer and args.peer.is_file() else []
+    peer = {str(Path(row["problem"]).resolve()): row for row in (data["tasks"] if isinstance(data, dict) else data)}
     rows = []
     print("| task | units | ours | s | peer | peer s | ratio | same frontier | frontier (budget, optimum) |")
     print("|---|---|---|---|---|---|---|---|---|")
     for problem in tasks(args.suite):
         row = run(problem, args.time_limit)
-        theirs = peer.get(row["task"], {})
+        theirs = peer.get(str(problem.resolve()), {})
         row.update(peer_status=theirs.get("status"), peer_seconds=theirs.get("seconds"),
                    same_frontier=same(row["frontier"], theirs.get("frontier")))
         ratio = (f"{row['seconds'] / theirs['seconds']:.2f}" if theirs.get("status") == "complete"
