@@ -56,8 +56,10 @@ def processes_of(run_dir: Path, marker: Path) -> dict[int, str]:
 
 
 def search_running(run_dir: Path, marker: Path) -> bool:
-    """Does one of the run's processes execute FD's `downward` binary (an oracle call)?"""
-    return any(cmdline.split(" ", 1)[0].endswith("/downward") for cmdline in processes_of(run_dir, marker).values())
+    """Does one of the run's processes execute FD's `downward` binary for an oracle call? (Not the
+    planner check when the SPEC is read: that call writes its plan under adversary-planner-check-*.)"""
+    return any(cmdline.split(" ", 1)[0].endswith("/downward") and "adversary-oracle-" in cmdline
+               for cmdline in processes_of(run_dir, marker).values())
 
 
 def _wait_for(condition, timeout: float, step: float = 0.05) -> bool:
