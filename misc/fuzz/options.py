@@ -1,0 +1,216 @@
+"""Command-line options of every command: bad numbers, missing values, unknown and dropped options.
+
+A command is described by its base command line (small, so a valid run is short) and, per
+option, values that must work and values that must be refused; the mutated command line says
+which exit code it must end with when an argparse-level mistake or a refused value was planted.
+"""
+
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass, field
+from typing import Callable
+
+from adversarial_translate.errors import code
+
+from .cases import Case, air_cargo
+from .spec_mutators import FLOAT_BAD, INT_BAD, option_value
+
+Items = list[list[str]]  # [flag] or [flag, value], in command-line order
+
+
+@dataclass
+class Opt:
+    """One option: values that must work, values that must be refused, and with which code."""
+
+    valid: list[str]
+    invalid: list[str] = field(default_factory=list)
+    bad_code: str = "DRIVER_INPUT_ERROR"
+    applies: Callable[[dict[str, str]], bool] | None = None  # the refusal matters only if ...
+    flag_only: bool = False  # a switch without a value
+    codes: dict[str, str] = field(default_factory=dict)  # a refused value's own code, by value
+
+    def code_of(self, value: str) -> int:
+        return code(self.codes.get(value, self.bad_code))
+
+
+@dataclass
+class Command:
+    target: str
+    prefix: list[str]  # subcommand or positional arguments, before the options
+    base: Items
+    opts: dict[str, Opt]
+    required: tuple[str, ...] = ()
+    outputs: dict[str, str] = field(default_factory=dict)
+    files: dict[str, bytes] = field(default_factory=dict)
+    timeout: float = 45.0
+
+
+def _last(items: Items) -> dict[str, str]:
+    values: dict[str, str] = {}
+    for item in items:
+        values[item[0]] = item[1] if len(item) > 1 else ""
+    return values
+
+
+def mutate(rng: random.Random, command: Command,
+           positional_junk: bool = True) -> tuple[list[str], list[str], int | None, bool]:
+    """The mutated argv, what was done, the code it must end with (None: any documented one),
+    and whether an argparse-level mistake (unknown, value-less or dropped option) was planted."""
+    items: Items = [list(item) for item in command.base]
+    extra: list[str] = []
+    what: list[str] = []
+    usage = False  # an argparse-level mistake: 36 whatever else is wrong
+    for _ in range(rng.choice([1, 1, 1, 2])):
+        roll = rng.random()
+        if roll < 0.62 or not items:
+            flag = rng.choice(list(command.opts))
+            opt = command.opts[flag]
+            if opt.flag_only:
+                items.append([flag])
+                what.append(f"{flag}")
+                continue
+            value, _ = option_value(rng, opt.valid, opt.invalid)
+            items = [i for i in items if i[0] != flag] + [[flag, value]]
+            what.append(f"{flag} {value!r}")
+        elif roll < 0.72:
+            with_value = [i for i in items if len(i) == 2]
+            if with_value:
+                victim = rng.choice(with_value)
+                items.remove(victim)
+                items.append([victim[0]])
+                what.append(f"{victim[0]} without its value")
+                usage = True
+        elif roll < 0.8:
+            extra.append(rng.choice(["--frobnicate", "--frobnicate=1", "-Q"]))
+            what.append(f"unknown option {extra[-1]}")
+            usage = True
+        elif roll < 0.88 and command.required:
+            flag = rng.choice(command.required)
+            items = [i for i in items if i[0] != flag]
+            what.append(f"{flag} dropped")
+            usage = True
+        elif roll < 0.93 and positional_junk:
+            extra.append("extra-positional")
+            what.append("extra positional argument")
+            usage = True
+        else:
+            flag = rng.choice(list(command.opts))
+            opt = command.opts[flag]
+            if not opt.flag_only:
+                items.insert(0, [flag, rng.choice(opt.valid)])
+                what.append(f"{flag} given twice")
+    final = _last(items)
+    # A switch written without its value is complete, and one given a value stays a usage error.
+    usage = usage or any(len(i) == 1 and i[0] in command.opts and not command.opts[i[0]].flag_only for i in items)
+    codes = set()
+    for flag, value in final.items():
+        opt = command.opts.get(flag)
+        if opt and not opt.flag_only and value in opt.invalid and (opt.applies is None or opt.applies(final)):
+            codes.add(opt.code_of(value))
+    expect = code("DRIVER_INPUT_ERROR") if usage else (codes.pop() if len(codes) == 1 else None)
+    argv = [*command.prefix, *(token for item in items for token in item), *extra]
+    return argv, what, expect, usage
+
+
+def _p02() -> dict[str, bytes]:
+    seed = air_cargo()
+    return {"domain.pddl": seed.domain.encode(), "problem.pddl": seed.problem.encode(), "afile": b"a file\n"}
+
+
+INT_POSITIVE = Opt(["1", "2"], INT_BAD + ["0"])
+# Seconds: inf could mean "no limit", so only NaN, zero, negatives and non-numbers are certainly wrong.
+SECONDS = Opt(["1", "2.5"], [v for v in FLOAT_BAD if "inf" not in v and v != "1e400"] + ["0", "-1"])
+
+
+def build_window_table() -> Command:
+    planners = ["astar(blind())", "astar(lmcut())", "lama-first"]
+    bad_planners = ["astar(foo())", "astar(", "", "no-such-alias"]
+    return Command(
+        "build-window-table", [],
+        [["--domain", "domain.pddl"], ["--derive-from", "problem.pddl"], ["--out", "table.json"], ["--tasks", "2"],
+         ["--planner-time", "1"], ["--time-limit", "5"], ["--jobs", "1"], ["--quiet"]],
+        {"--tasks": INT_POSITIVE, "--window": Opt(["2", "4"], INT_BAD + ["0"]),
+         "--threshold": Opt(["0", "1"], ["abc", "1.5", "", "nan", "2_0", "\u0663"]),
+         "--keep": Opt(["1", "5"], INT_BAD + ["0"]), "--jobs": INT_POSITIVE,
+         "--seed": Opt(["0", "7", "-1"], ["abc", "1.5", "", "nan", "2_0", "\u0663"]),
+         "--planner": Opt(planners, bad_planners), "--fallback": Opt(planners + ["none"], bad_planners),
+         "--planner-time": SECONDS, "--goal-size": INT_POSITIVE, "--time-limit": SECONDS,
+         "--search": Opt(["bfs", "astar", "gbfs"], ["foo", ""]), "--h": Opt(["blind", "ff"], ["foo", ""]),
+         "--domain": Opt(["domain.pddl"], ["missing.pddl", ".", ""], bad_code="TRANSLATE_INPUT_ERROR"),
+         "--derive-from": Opt(["problem.pddl"], ["missing.pddl", "."], bad_code="TRANSLATE_INPUT_ERROR",
+                              applies=lambda v: "--problems" not in v),
+         "--out": Opt(["table.json", "t2.json"], ["no-dir/table.json"]),
+         "--quiet": Opt([], flag_only=True)},
+        required=("--domain", "--out", "--derive-from"),
+        outputs={"table.json": "json"}, files=_p02(), timeout=60.0)
+
+
+def robustness_curve() -> Command:
+    return Command(
+        "robustness-curve", ["domain.pddl", "problem.pddl"],
+        [["--max-k", "1"], ["--time-limit", "5"], ["--out", "curve"]],
+        {"--max-k": Opt(["0", "1", "2"], INT_BAD), "--time-limit": SECONDS,
+         "--planner": Opt(["astar(lmcut())", "astar(blind())"],
+                          ["astar(foo())", "lazy_greedy([ff()])", "", "astar("]),
+         "--out": Opt(["curve", "c2"], ["afile"], bad_code="TRANSLATE_INPUT_ERROR")},
+        outputs={"curve/curve.json": "curve", "curve/curve.csv": "csv", "curve/curve.md": "text",
+                 "curve/curve.png": "png"}, files=_p02(), timeout=60.0)
+
+
+def driver() -> Command:
+    """FD's driver options beside ours; FD answers malformed limits with 36 itself."""
+    limit = Opt(["20s", "1m"], ["abc", "-1", "", "1x", "nan"])
+    memory = Opt(["2G", "3000M"], ["abc", "", "1Q", "-5M"])
+    return Command(
+        "driver", [],
+        [["--overall-time-limit", "20s"], ["--keep-sas-file"], ["--adversary", "k=1"]],
+        {"--overall-time-limit": limit, "--translate-time-limit": limit, "--search-time-limit": limit,
+         "--overall-memory-limit": memory, "--translate-memory-limit": memory,
+         "--adversary": Opt(["k=1", "k=2,method=landmark"], ["", "k=-1", "method=random"]),
+         "--adversary-report": Opt(["report.json", "adversary.json"], ["no-dir/report.json", "afile/r.json"]),
+         "--plan-file": Opt(["plan", "sas_plan"], []),
+         "--keep-sas-file": Opt([], flag_only=True), "--translate": Opt([], flag_only=True)},
+        outputs={"output.sas": "sas", "adversary.json": "report", "sas_plan": "plan"}, files=_p02())
+
+
+def driver_case(rng: random.Random, case_id: str) -> Case:
+    """The driver's options, then the task and the agent's search (sometimes odd on purpose).
+
+    FD reads a value-less option's neighbour as its value and positionals as input files, so
+    argparse-level mistakes have no one right answer here: only refused values set the code."""
+    command = driver()
+    argv, what, expect, usage = mutate(rng, command, positional_junk=False)
+    if usage:
+        expect = None
+    tail = ["domain.pddl", "problem.pddl", "--search", "astar(blind())"]
+    roll = rng.random()
+    if roll < 0.1:
+        tail = ["output.sas", "--search", "astar(blind())"]  # an attack on a SAS input: refused
+        command.files["output.sas"] = b"begin_version\n3\nend_version\n"
+        expect = None if usage or "--translate" in argv else code("DRIVER_INPUT_ERROR")
+        what.append("--adversary with a SAS input")
+    elif roll < 0.2:
+        option = rng.choice(["--foo", "--sas-file", "--invariant-generation-max-time", "--relaxed"])
+        tail += ["--translate-options", option]
+        what.append(f"translator option {option}")
+        if option != "--relaxed" and expect is None and not usage:
+            expect = code("TRANSLATE_INPUT_ERROR")
+    elif roll < 0.25:
+        tail = ["domain.pddl", "problem.pddl"]
+        what.append("no search")
+        expect = None
+    outputs = dict(command.outputs)
+    values = _last([argv[i:i + 2] for i in range(len(argv)) if argv[i].startswith("--")])
+    report = values.get("--adversary-report", "")
+    if report and not report.startswith("-") and "/" not in report:
+        outputs[report] = "report"
+    return Case(case_id, "options", "driver", argv + tail, dict(command.files), outputs, ["driver", *what], expect,
+                subprocess=rng.random() < 0.2, pddl=("domain.pddl", "problem.pddl"))
+
+
+def command_case(rng: random.Random, case_id: str, command: Command) -> Case:
+    argv, what, expect, _ = mutate(rng, command)
+    return Case(case_id, "options", command.target, argv, dict(command.files), dict(command.outputs),
+                [" ".join(command.prefix[:1]) or command.target, *what], expect,
+                subprocess=rng.random() < 0.1, timeout=command.timeout, pddl=("domain.pddl", "problem.pddl"))
