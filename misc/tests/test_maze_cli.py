@@ -72,3 +72,45 @@ def test_bad_input_one_line_error(files, args):
     assert p.returncode != 0
     assert len(p.stderr.strip().splitlines()) == 1, p.stderr
     assert "Traceback" not in p.stderr and p.stderr.startswith("maze-attack: error:")
+
+
+@pytest.fixture
+def odd_files(tmp_path):
+    (tmp_path / "binary.json").write_bytes(bytes(range(256)))
+    (tmp_path / "deep.json").write_text("[" * 100000 + "]" * 100000)
+    (tmp_path / "wide.map").write_text("type octile\nheight 1\nwidth 99999999999\nmap\n..\n")
+    (tmp_path / "extra.map").write_text("type octile\nheight 1\nwidth 2\nmap\n..\n..\n")
+    (tmp_path / "open.txt").write_text("S..\n...\n..G\n")
+    (tmp_path / "afile").write_text("a file\n")
+    return tmp_path
+
+
+# Found by misc/fuzz: each was exit 0, a traceback, or the wrong code. Bad values are 36, files that
+# cannot be read or used 31 (README).
+@pytest.mark.parametrize("code, args", [
+    (36, ["experiment", "--jobs", "-1", "--mazes", "2", "--size", "5", "--out", "{d}/o"]),
+    (36, ["experiment", "--jobs", "0", "--mazes", "2", "--size", "5", "--out", "{d}/o"]),
+    (36, ["generate", "--count", "-1", "--out", "{d}/g"]),
+    (36, ["generate", "--size", "2_0", "--out", "{d}/g"]),
+    (36, ["generate", "--size", "\u0663", "--out", "{d}/g"]),
+    (36, ["generate", "--density", "nan", "--out", "{d}/g"]),
+    (36, ["generate", "--out", ""]),
+    (36, ["build-table", "--algorithm", "foo", "--out", "{d}/t.json"]),
+    (36, ["build-table", "--algorithm", "online", "--threat", "informed,blackbox", "--out", "{d}/t.json"]),
+    (36, ["draw", "--size", "5", "--start", "1,1"]),
+    (36, ["draw", "--size", "5", "--index", "-1"]),
+    (36, ["run", "--map", "{d}/open.txt", "--limit", "-1"]),
+    (36, ["run", "--map", "{d}/open.txt", "--table", "{d}/binary.json"]),
+    (36, ["run", "--map", "{d}/open.txt", "--table", "{d}/deep.json"]),
+    (31, ["run", "--map", "{d}/open.txt", "--table", "{d}/missing.json"]),
+    (31, ["run", "--map", "{d}/wide.map"]),
+    (31, ["run", "--map", "{d}/extra.map"]),
+    (31, ["run", "--map", "{d}/binary.json"]),
+    (31, ["run", "--map", "{d}"]),
+    (31, ["generate", "--out", "{d}/afile"]),
+])
+def test_bad_values_36_bad_files_31(odd_files, code, args):
+    p = run(*[a.format(d=odd_files) for a in args])
+    assert p.returncode == code, p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1 and p.stderr.startswith("maze-attack: error:"), p.stderr
+    assert not (odd_files / "g").exists()

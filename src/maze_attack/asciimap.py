@@ -6,30 +6,30 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .grid import Grid, MazeError
+from .grid import Grid, MazeFileError
 from .movingai import _read, parse_map
 
 
 def parse_ascii(text: str, name: str = "maze") -> Grid:
     rows = [r.rstrip("\n") for r in text.splitlines() if r.strip()]
     if not rows:
-        raise MazeError(f"{name}: empty maze")
+        raise MazeFileError(f"{name}: empty maze")
     width = len(rows[0])
     walls = bytearray(width * len(rows))
     start = goal = -1
     for y, row in enumerate(rows):
         if len(row) != width:
-            raise MazeError(f"{name}: row {y} has {len(row)} cells, expected {width}")
+            raise MazeFileError(f"{name}: row {y} has {len(row)} cells, expected {width}")
         for x, ch in enumerate(row):
             c = y * width + x
             if ch == "#":
                 walls[c] = 1
             elif ch in "SG":
                 if (start if ch == "S" else goal) >= 0:
-                    raise MazeError(f"{name}: more than one {ch}")
+                    raise MazeFileError(f"{name}: more than one {ch}")
                 start, goal = (c, goal) if ch == "S" else (start, c)
             elif ch != ".":
-                raise MazeError(f"{name}: unknown character {ch!r} at ({x},{y})")
+                raise MazeFileError(f"{name}: unknown character {ch!r} at ({x},{y})")
     return Grid(width, len(rows), walls, start, goal)
 
 

@@ -16,7 +16,12 @@ DIRECTIONS: tuple[tuple[int, int], ...] = ((0, -1), (1, 0), (0, 1), (-1, 0))
 
 
 class MazeError(ValueError):
-    """Bad maze input or parameters; the CLI prints it as a one-line error."""
+    """Bad maze parameters or option values; the CLI prints one line, FD's driver input error (36)."""
+
+
+class MazeFileError(MazeError):
+    """A map, scenario or table file that cannot be read, or a map or scenario that cannot be used:
+    an input error, which the CLI reports as FD's translator input error (31), as for PDDL."""
 
 
 @lru_cache(maxsize=32)

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from adversarial_translate.files import write_atomically
 
-from .grid import MazeError
+from .grid import MazeError, MazeFileError
 from .windows import Ring, anchored_ring_at, ring_at, ring_code, rotations, rows_to_ring
 
 FORMAT = "maze-attack-window-table"
@@ -53,17 +53,33 @@ class WindowTable:
 
     @classmethod
     def from_json(cls, data: object) -> "WindowTable":
+        """A table from parsed JSON; MazeError names the first field that is not as saved."""
         if not isinstance(data, dict) or data.get("format") != FORMAT:
             raise MazeError(f"not a {FORMAT} file")
-        if data.get("version") != VERSION:
-            raise MazeError(f"unsupported table version {data.get('version')!r} (expected {VERSION})")
+        version = data.get("version")
+        if type(version) is not int or version != VERSION:
+            raise MazeError(f"unsupported table version {version!r} (expected {VERSION})")
+        windows, params = data.get("windows"), data.get("params", {})
+        if not isinstance(windows, list) or not all(isinstance(w, dict) for w in windows):
+            raise MazeError("malformed window table: 'windows' is not a list of objects")
+        if not isinstance(params, dict):
+            raise MazeError("malformed window table: 'params' is not an object")
+        flags = {name: data.get(name, False) for name in ("reflect", "anchored")}
+        for name, value in flags.items():
+            if not isinstance(value, bool):
+                raise MazeError(f"malformed window table: {name!r} is {value!r}, not true or false")
+        counts, stats = {}, {}
+        for w in windows:
+            window, count = w.get("window"), w.get("count")
+            if not isinstance(window, str) or type(count) is not int or count < 0:
+                raise MazeError(f"malformed window table: entry {w!r:.80} needs a window string and a count >= 0")
+            counts[window] = count
+            extra = {k: v for k, v in w.items() if k not in ("window", "count")}
+            if extra:
+                stats[window] = extra
         try:
-            counts = {str(w["window"]): int(w["count"]) for w in data["windows"]}
-            stats = {str(w["window"]): {k: v for k, v in w.items() if k not in ("window", "count")}
-                     for w in data["windows"]}
-            return cls(counts, bool(data.get("reflect", False)), dict(data.get("params", {})),
-                       bool(data.get("anchored", False)), {k: v for k, v in stats.items() if v})
-        except (KeyError, TypeError, ValueError) as exc:
+            return cls(counts, flags["reflect"], dict(params), flags["anchored"], stats)
+        except ValueError as exc:  # a window that is not 3x3 rows
             raise MazeError(f"malformed window table: {exc}") from None
 
 
@@ -75,13 +91,20 @@ def save_table(table: WindowTable, path: str | Path) -> None:
 
 
 def load_table(path: str | Path) -> WindowTable:
+    """A table file: one that cannot be read is an input error (MazeFileError), one that reads but
+    is not a table a bad value (MazeError), like the planner's window tables."""
     try:
-        with open(path) as fh:
-            data = json.load(fh)
+        raw = Path(path).read_bytes()
     except OSError as exc:
-        raise MazeError(f"cannot read table {path}: {exc.strerror}") from None
+        raise MazeFileError(f"cannot read table {path}: {exc.strerror or exc}") from None
+    try:
+        data = json.loads(raw.decode("utf-8"))
+    except UnicodeDecodeError:
+        raise MazeError(f"table {path} is not a text file") from None
     except json.JSONDecodeError as exc:
         raise MazeError(f"table {path} is not valid JSON: {exc}") from None
+    except RecursionError:
+        raise MazeError(f"table {path} is nested too deeply to be a window table") from None
     return WindowTable.from_json(data)
 
 
