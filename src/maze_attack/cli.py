@@ -133,6 +133,7 @@ def _experiment(a: argparse.Namespace) -> None:
         raise MazeError(f"--attack must be one of {', '.join(ATTACKS)}")
     sizes, walls = _ints(a.size, "--size", 2), _ints(a.walls, "--walls", 0)
     threats, jobs = tuple(parse_threats(a.threats)), a.jobs or min(2, available_cores())
+    Path(a.out).mkdir(parents=True, exist_ok=True)  # an unwritable --out fails now, not after the run
     outcomes, t0 = [], time.monotonic()
     for size in sizes:
         cfg = Config(size, a.density, a.mazes, walls, threats, a.seed, a.heuristic, refs, a.attack)
@@ -157,6 +158,7 @@ def _build_table(a: argparse.Namespace) -> None:
         jobs = [(None, "paper", a.preset)]
     else:
         jobs = [(None, "online", a.threat)]
+    (Path(a.out) if a.shipped else Path(a.out).parent).mkdir(parents=True, exist_ok=True)  # fail early
     for name, algorithm, key in jobs:
         out = Path(a.out) / f"{name}.json" if a.shipped else Path(a.out)
         with _bar(a.mazes, str(out.name)) as bar:
@@ -356,8 +358,9 @@ def main(argv: list[str] | None = None) -> None:
         exit_on(TranslateError(str(exc)), f"{PROG}: error")
     except MazeError as exc:
         exit_on(UsageError(str(exc)), f"{PROG}: error")
-    except OSError as exc:
-        exit_on(OutputError(str(exc)), f"{PROG}: error")
+    except OSError as exc:  # inputs are read as MazeFileError, so this is an output
+        where = f"cannot write {exc.filename}: {exc.strerror}" if exc.filename and exc.strerror else str(exc)
+        exit_on(OutputError(where), f"{PROG}: error")
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted", file=sys.stderr)
         sys.exit(INTERRUPTED)
