@@ -127,7 +127,8 @@ def _read(path: Path) -> str:
         return ""
 
 
-def run_inprocess(target: str, argv: list[str], cwd: Path, timeout: float, env: dict[str, str] | None = None) -> Result:
+def run_inprocess(target: str, argv: list[str], cwd: Path, timeout: float,
+                  env: dict[str, str] | None = None) -> Result:
     """`main(argv)` of the target in a fork, in `cwd`; stdout and stderr captured."""
     sys.stdout.flush()
     sys.stderr.flush()
@@ -168,7 +169,8 @@ def _wait(pid: int, timeout: float) -> int | None:
         os.close(handle)
 
 
-def run_subprocess(target: str, argv: list[str], cwd: Path, timeout: float, env: dict[str, str] | None = None) -> Result:
+def run_subprocess(target: str, argv: list[str], cwd: Path, timeout: float,
+                   env: dict[str, str] | None = None) -> Result:
     """The target's script (or `python -m`) in a new session, in `cwd`."""
     start = time.monotonic()
     command = [sys.executable, *SCRIPT[target], *argv]

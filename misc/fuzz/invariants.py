@@ -35,8 +35,10 @@ KINDS = ("exit-code", "traceback", "error-lines", "clobbered", "partial-file", "
          "false-unsolvable", "accepted-invalid", "wrong-code", "hang")
 TRACEBACK = "Traceback (most recent call last)"
 # FD's own log lines on stderr: its driver's logging format, and its PDDL parser's warnings
-# (fast_downward.translate.pddl_parser.warning).
-FD_LOG = re.compile(r"^((INFO|WARNING|ERROR|CRITICAL|DEBUG) {2,}|Warning: )")
+# (fast_downward.translate.pddl_parser.warning; one of them goes on for a second line).
+FD_LOG = re.compile(r"^((INFO|WARNING|ERROR|CRITICAL|DEBUG) {2,}|Warning: |Interpreting as predicate in conditions\.$)")
+# FD's driver names an empty limit so: its own message, which our driver passes on unchanged.
+FD_EMPTY_VALUE = re.compile(r"malformed (time|memory) limit parameter: $")
 TEMPORARY = re.compile(r"^\..+\.tmp$")  # adversarial_translate.files.write_atomically's names
 SENTINEL = "fuzz sentinel {id} {path}\n"
 
@@ -120,7 +122,7 @@ def check(case: Case, result: Result, run_dir: Path, before: dict[str, bytes | N
         lines = error_lines(result)
         if len(lines) != 1:
             verdict.add("error-lines", f"{len(lines)} lines on stderr: " + " | ".join(l[:120] for l in lines[:4]))
-        elif len(lines[0].strip()) < 12 or lines[0].rstrip().endswith(":"):
+        elif (len(lines[0].strip()) < 12 or lines[0].rstrip().endswith(":")) and not FD_EMPTY_VALUE.search(lines[0]):
             verdict.add("error-lines", f"unclear: {lines[0]!r}")
     _check_files(case, result, run_dir, before, verdict)
     if case.expect is not None and result.code != case.expect:

@@ -126,7 +126,8 @@ def commands() -> list[Command]:
         {"--algorithm": Opt(["paper", "online"], ["foo", "", "Paper"]),
          "--preset": Opt(["euclidean-t0-k231", "manhattan-t10-k45"], ["foo", ""]),
          "--threat": Opt(["informed", "blackbox"], ["oracle", ""]),
-         "--heuristic": HEURISTIC, "--threshold": Opt(["0", "1"], ["-1"] + NOT_INT), "--keep": Opt(["0", "1", "10"], INT_BAD),
+         "--heuristic": HEURISTIC, "--threshold": Opt(["0", "1"], ["-1"] + NOT_INT),
+         "--keep": Opt(["0", "1", "10"], INT_BAD),
          "--mazes": POSITIVE, "--validation": Opt(["0", "1", "2"], INT_BAD), "--size": SIZE,
          "--density": DENSITY, "--seed": SEED, "--reflect": Opt([], flag_only=True),
          "--out": Opt(["t-out.json"], ["afile/t.json", ""], codes=OUT_CODES),
@@ -162,4 +163,4 @@ def commands() -> list[Command]:
 
 
 def options_case(rng: random.Random, case_id: str) -> Case:
-    return command_case(rng, case_id, rng.choice(commands()))
+    return command_case(rng, case_id, rng.choice(commands()), "maze-options")

@@ -58,9 +58,8 @@ def mutate(rng: random.Random, command: Command,
     """The mutated argv, what was done, the code it must end with (None: any documented one),
     and whether an argparse-level mistake (unknown, value-less or dropped option) was planted."""
     items: Items = [list(item) for item in command.base]
-    extra: list[str] = []
+    extra: list[str] = []  # unknown options and stray words, right after the prefix
     what: list[str] = []
-    usage = False  # an argparse-level mistake: 36 whatever else is wrong
     for _ in range(rng.choice([1, 1, 1, 2])):
         roll = rng.random()
         if roll < 0.62 or not items:
@@ -78,22 +77,18 @@ def mutate(rng: random.Random, command: Command,
             if with_value:
                 victim = rng.choice(with_value)
                 items.remove(victim)
-                items.append([victim[0]])
+                items.append([victim[0]])  # last, so nothing after it can pass for its value
                 what.append(f"{victim[0]} without its value")
-                usage = True
         elif roll < 0.8:
             extra.append(rng.choice(["--frobnicate", "--frobnicate=1", "-Q"]))
             what.append(f"unknown option {extra[-1]}")
-            usage = True
         elif roll < 0.88 and command.required:
             flag = rng.choice(command.required)
             items = [i for i in items if i[0] != flag]
             what.append(f"{flag} dropped")
-            usage = True
         elif roll < 0.93 and positional_junk:
             extra.append("extra-positional")
             what.append("extra positional argument")
-            usage = True
         else:
             flag = rng.choice(list(command.opts))
             opt = command.opts[flag]
@@ -101,15 +96,16 @@ def mutate(rng: random.Random, command: Command,
                 items.insert(0, [flag, rng.choice(opt.valid)])
                 what.append(f"{flag} given twice")
     final = _last(items)
-    # A switch written without its value is complete, and one given a value stays a usage error.
-    usage = usage or any(len(i) == 1 and i[0] in command.opts and not command.opts[i[0]].flag_only for i in items)
+    # From the final command line: a value-less option (the last item) or a dropped required one.
+    valueless = [i for i in items if len(i) == 1 and i[0] in command.opts and not command.opts[i[0]].flag_only]
+    usage = bool(extra or valueless or any(flag not in final for flag in command.required))
     codes = set()
     for flag, value in final.items():
         opt = command.opts.get(flag)
         if opt and not opt.flag_only and value in opt.invalid and (opt.applies is None or opt.applies(final)):
             codes.add(opt.code_of(value))
     expect = code("DRIVER_INPUT_ERROR") if usage else (codes.pop() if len(codes) == 1 else None)
-    argv = [*command.prefix, *(token for item in items for token in item), *extra]
+    argv = [*command.prefix, *extra, *(token for item in items for token in item)]
     return argv, what, expect, usage
 
 
@@ -194,7 +190,9 @@ def driver_case(rng: random.Random, case_id: str) -> Case:
         option = rng.choice(["--foo", "--sas-file", "--invariant-generation-max-time", "--relaxed"])
         tail += ["--translate-options", option]
         what.append(f"translator option {option}")
-        if option != "--relaxed" and expect is None and not usage:
+        if option == "--sas-file" and not usage:  # FD's driver wants it as its own option
+            expect = code("DRIVER_INPUT_ERROR")
+        elif option != "--relaxed" and expect is None and not usage:
             expect = code("TRANSLATE_INPUT_ERROR")
     elif roll < 0.25:
         tail = ["domain.pddl", "problem.pddl"]
@@ -209,8 +207,8 @@ def driver_case(rng: random.Random, case_id: str) -> Case:
                 subprocess=rng.random() < 0.2, pddl=("domain.pddl", "problem.pddl"))
 
 
-def command_case(rng: random.Random, case_id: str, command: Command) -> Case:
+def command_case(rng: random.Random, case_id: str, command: Command, family: str = "options") -> Case:
     argv, what, expect, _ = mutate(rng, command)
-    return Case(case_id, "options", command.target, argv, dict(command.files), dict(command.outputs),
+    return Case(case_id, family, command.target, argv, dict(command.files), dict(command.outputs),
                 [" ".join(command.prefix[:1]) or command.target, *what], expect,
                 subprocess=rng.random() < 0.1, timeout=command.timeout, pddl=("domain.pddl", "problem.pddl"))

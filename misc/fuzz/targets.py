@@ -119,6 +119,7 @@ def driver_case(rng: random.Random, case_id: str) -> Case:
     argv = [*DRIVER_LIMITS, "--keep-sas-file", *extra, "--adversary", spec, "domain.pddl", "problem.pddl"]
     if "--translate" not in extra:
         argv += ["--search", search]
-    outputs = {"output.sas": "sas", "adversary.json": "report", "plan" if "--plan-file" in extra else "sas_plan": "plan"}
+    plan = "plan" if "--plan-file" in extra else "sas_plan"
+    outputs = {"output.sas": "sas", "adversary.json": "report", plan: "plan"}
     return Case(case_id, "driver", "driver", argv, files, outputs, what + [f"spec {spec}", f"agent {search}", *extra],
                 None, subprocess=rng.random() < 0.3, claims_checked=seed.small, pddl=("domain.pddl", "problem.pddl"))
