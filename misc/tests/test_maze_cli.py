@@ -99,6 +99,8 @@ def odd_files(tmp_path):
     (36, ["build-table", "--algorithm", "online", "--threat", "informed,blackbox", "--out", "{d}/t.json"]),
     (36, ["draw", "--size", "5", "--start", "1,1"]),
     (36, ["draw", "--size", "5", "--index", "-1"]),
+    (36, ["draw", "--size", "5", "--map", ""]),
+    (36, ["run", "--map", "{d}/open.txt", "--scen", ""]),
     (36, ["run", "--map", "{d}/open.txt", "--limit", "-1"]),
     (36, ["run", "--map", "{d}/open.txt", "--table", "{d}/binary.json"]),
     (36, ["run", "--map", "{d}/open.txt", "--table", "{d}/deep.json"]),

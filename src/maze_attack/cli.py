@@ -80,7 +80,8 @@ def _fraction(text: str) -> float:
 
 
 def _text(text: str) -> str:
-    """An argparse type: a non-empty value (an empty --out would mean the current directory)."""
+    """An argparse type: a non-empty value (an empty --out would mean the current directory, an
+    empty --map or --scen would be taken for no file at all)."""
     if not text.strip():
         raise argparse.ArgumentTypeError("must not be empty")
     return text
@@ -317,7 +318,7 @@ def build_parser() -> argparse.ArgumentParser:
     for name, func, text in (("draw", _draw, "attack one maze, print it and optionally draw a PNG"),
                              ("run", _run, "attack a .map/.txt maze for each scenario of a .scen file")):
         d = sub.add_parser(name, help=text)
-        d.add_argument("--map", required=name == "run", help="Moving AI .map or ASCII maze file")
+        d.add_argument("--map", type=_text, required=name == "run", help="Moving AI .map or ASCII maze file")
         d.add_argument("--start", help="x,y (overrides the file)")
         d.add_argument("--goal", help="x,y (overrides the file)")
         if name == "draw":
@@ -327,7 +328,7 @@ def build_parser() -> argparse.ArgumentParser:
         d.add_argument("--walls", type=index, default=2)
         d.add_argument("--heuristic", default="euclidean", choices=HEURISTICS)
         d.add_argument("--attack", default="improved", choices=("improved", "paper"))
-        d.add_argument("--table", help="window table JSON (instead of the shipped one)")
+        d.add_argument("--table", type=_text, help="window table JSON (instead of the shipped one)")
         if name == "draw":
             d.add_argument("--size", type=size, default=15)
             d.add_argument("--density", type=_fraction, default=0.25)
@@ -335,7 +336,7 @@ def build_parser() -> argparse.ArgumentParser:
             d.add_argument("--index", type=index, default=0, help="maze number within the seed")
             d.add_argument("--out", type=_text, help="PNG file")
         else:
-            d.add_argument("--scen", help="Moving AI .scen file")
+            d.add_argument("--scen", type=_text, help="Moving AI .scen file")
             d.add_argument("--limit", type=count, default=None, help="first N scenarios only")
         d.set_defaults(func=func)
 
