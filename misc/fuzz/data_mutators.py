@@ -74,15 +74,27 @@ def text_damage(rng: random.Random, text: str) -> tuple[FileInput, str, bool]:
     return (text[:at] + "\0" + text[at:]).encode(), "NUL byte", False
 
 
-def json_table(rng: random.Random, text: str, required: dict[tuple, Any]) -> tuple[FileInput, str, bool]:
+def json_table(rng: random.Random, text: str, required: dict[tuple, Any],
+               hot: tuple[tuple, ...] = ()) -> tuple[FileInput, str, bool]:
     """A mutated JSON table. `required`: paths whose change to any other value must be refused
-    (the format marker, the schema version, the domain name)."""
+    (the format marker, the schema version); `hot`: paths worth a wrong value more often than
+    a random one (the window size, a count, a canonical form)."""
     if rng.random() < 0.25:
         return text_damage(rng, text)
     data = json.loads(text)
     what: list[str] = []
     refused = False
     for _ in range(rng.choice([1, 1, 2, 3])):
+        roll = rng.random()
+        if roll < 0.15 and hot and isinstance(data, dict):
+            path = rng.choice(hot)
+            value = rng.choice(_WRONG)
+            try:
+                data = _set(data, path, value)
+            except (KeyError, IndexError, TypeError):
+                continue
+            what.append(f"{'.'.join(map(str, path))} = {value!r}")
+            continue
         roll = rng.random()
         if roll < 0.2 and required and isinstance(data, dict):
             path = rng.choice(list(required))

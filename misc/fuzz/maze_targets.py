@@ -27,6 +27,7 @@ SEED = Opt(["0", "1", "-3", "99999999999999999999"], NOT_INT)
 WALLS = Opt(["0", "1", "2", "99999999999999999999"], ["-1"] + NOT_INT)
 POSITIVE = Opt(["1", "2"], INT_BAD + ["0"])
 HEURISTIC = Opt(["euclidean", "manhattan"], ["foo", ""])
+EMPTY = {"": "DRIVER_INPUT_ERROR"}  # an empty path is a bad value, not a missing file
 # An output path that cannot be written is an output error (31); an empty one, a bad value (36).
 OUT_CODES = {"afile": "TRANSLATE_INPUT_ERROR", "afile/t.json": "TRANSLATE_INPUT_ERROR",
              "no-dir/d.png": "TRANSLATE_INPUT_ERROR"}
@@ -72,8 +73,10 @@ def file_case(rng: random.Random, case_id: str) -> Case:
         data, what, refused = data_mutators.maze_ascii(rng, seed[".txt"])
         name, bad = "m.txt", "TRANSLATE_INPUT_ERROR"
     else:
-        data, what, refused = data_mutators.json_table(rng, seed[".json"], {("format",): "maze-attack-window-table",
-                                                                           ("version",): 1})
+        required = {("format",): "maze-attack-window-table", ("version",): 1}
+        hot = (("windows", 0, "window"), ("windows", 0, "count"), ("reflect",), ("anchored",), ("params",),
+               ("windows",))
+        data, what, refused = data_mutators.json_table(rng, seed[".json"], required, hot)
         # A table that cannot be read is an input error; one that reads but is corrupt, a bad value.
         name, bad = "t.json", "TRANSLATE_INPUT_ERROR" if data in (DIRECTORY, MISSING) else "DRIVER_INPUT_ERROR"
     files[name] = data
@@ -139,19 +142,20 @@ def commands() -> list[Command]:
                                                                                ["-1"] + NOT_INT),
          "--walls": WALLS, "--threat": Opt(["informed", "blackbox"], ["oracle", ""]), "--heuristic": HEURISTIC,
          "--attack": Opt(["improved", "paper"], ["foo"]), "--start": points, "--goal": points,
-         "--map": Opt(["m.txt"], ["missing.txt", ".", ""], bad_code="TRANSLATE_INPUT_ERROR"),
-         "--table": Opt(["t.json"], ["missing.json", "."], bad_code="TRANSLATE_INPUT_ERROR"),
+         "--map": Opt(["m.txt"], ["missing.txt", ".", ""], bad_code="TRANSLATE_INPUT_ERROR", codes=EMPTY),
+         "--table": Opt(["t.json"], ["missing.json", ".", ""], bad_code="TRANSLATE_INPUT_ERROR", codes=EMPTY),
          "--out": Opt(["d.png"], ["no-dir/d.png", ""], codes=OUT_CODES)},
-        outputs={"d.png": "png"}, files=files, timeout=30.0)
+        outputs={"d.png": "png"}, files=files, timeout=30.0,
+        rules=(lambda v: "DRIVER_INPUT_ERROR" if ("--start" in v or "--goal" in v) and not v.get("--map") else None,))
     run = Command(
         "maze-attack", ["run"], [["--map", "m.map"], ["--scen", "m.scen"], ["--walls", "1"], ["--limit", "1"]],
-        {"--map": Opt(["m.map", "m.txt"], ["missing.map", ".", ""], bad_code="TRANSLATE_INPUT_ERROR"),
-         "--scen": Opt(["m.scen"], ["missing.scen", ".", "m.map"], bad_code="TRANSLATE_INPUT_ERROR",
-                       applies=lambda v: v.get("--map") in ("m.map", "m.txt")),
+        {"--map": Opt(["m.map", "m.txt"], ["missing.map", ".", ""], bad_code="TRANSLATE_INPUT_ERROR", codes=EMPTY),
+         "--scen": Opt(["m.scen"], ["missing.scen", ".", "m.map", ""], bad_code="TRANSLATE_INPUT_ERROR", codes=EMPTY,
+                       applies=lambda v: v.get("--map") in ("m.map", "m.txt") or v.get("--scen") == ""),
          "--walls": WALLS, "--limit": Opt(["1", "2"], ["-1", "0"] + NOT_INT),
          "--threat": Opt(["informed", "informed,blackbox"], ["oracle", "", ",,"]), "--heuristic": HEURISTIC,
          "--attack": Opt(["improved", "paper"], ["foo"]),
-         "--table": Opt(["t.json"], ["missing.json", "."], bad_code="TRANSLATE_INPUT_ERROR")},
+         "--table": Opt(["t.json"], ["missing.json", ".", ""], bad_code="TRANSLATE_INPUT_ERROR", codes=EMPTY)},
         required=("--map",), files=files, timeout=30.0)
     generate = Command(
         "maze-attack", ["generate"], [["--size", "5"], ["--count", "1"], ["--out", "mazes"]],

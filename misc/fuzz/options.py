@@ -44,6 +44,8 @@ class Command:
     outputs: dict[str, str] = field(default_factory=dict)
     files: dict[str, bytes] = field(default_factory=dict)
     timeout: float = 45.0
+    # Rules across options: the final values -> the name of the code they must give, or None.
+    rules: tuple[Callable[[dict[str, str]], str | None], ...] = ()
 
 
 def _last(items: Items) -> dict[str, str]:
@@ -104,6 +106,7 @@ def mutate(rng: random.Random, command: Command,
         opt = command.opts.get(flag)
         if opt and not opt.flag_only and value in opt.invalid and (opt.applies is None or opt.applies(final)):
             codes.add(opt.code_of(value))
+    codes |= {code(name) for name in (rule(final) for rule in command.rules) if name}
     expect = code("DRIVER_INPUT_ERROR") if usage else (codes.pop() if len(codes) == 1 else None)
     argv = [*command.prefix, *extra, *(token for item in items for token in item)]
     return argv, what, expect, usage

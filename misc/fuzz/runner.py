@@ -121,6 +121,7 @@ def save_reproducer(case: Case, outcome: Outcome, result: execute.Result, out: P
 # Fuzz case {case.id} ({case.family}, {case.target}, {'subprocess' if case.subprocess else 'in-process'}):
 #   {'; '.join(case.what)[:300]}
 # Violations: {'; '.join(v['kind'] + ': ' + v['detail'] for v in outcome.violations)[:300]}
+# Sentinels the fuzzer put in output files: {', '.join(o for o in case.outputs if o not in case.files) or 'none'}.
 # Runs in a copy of run/, so the saved inputs stay as they were. Rerun in the fuzzer:
 #   {REPO}/misc/fuzz/run.py --case {case.id}
 set -e

@@ -81,15 +81,27 @@ def pddl_case(rng: random.Random, case_id: str) -> Case:
     mutation = _pair(seed, rng)
     spec = rng.choice(CHEAP_SPECS)
     files = {"domain.pddl": mutation.domain, "problem.pddl": mutation.problem}
-    return _attack_case(rng, case_id, "pddl", spec, files, [f"seed {seed.name}", *mutation.what, f"spec {spec}"],
-                        mutation.expect, small=seed.small)
+    what = [f"seed {seed.name}", *mutation.what]
+    if rng.random() < 0.1:  # our own commands read PDDL too, and must refuse it the same way
+        if rng.random() < 0.5:
+            argv = ["domain.pddl", "problem.pddl", "--max-k", "1", "--time-limit", "3", "--out", "curve"]
+            return Case(case_id, "pddl", "robustness-curve", argv, files, {"curve/curve.json": "curve"}, what,
+                        mutation.expect, claims_checked=seed.small, pddl=("domain.pddl", "problem.pddl"))
+        argv = ["--domain", "domain.pddl", "--derive-from", "problem.pddl", "--out", "table.json", "--tasks", "2",
+                "--planner-time", "1", "--time-limit", "3", "--jobs", "1", "--quiet"]
+        return Case(case_id, "pddl", "build-window-table", argv, files, {"table.json": "json"}, what, mutation.expect)
+    return _attack_case(rng, case_id, "pddl", spec, files, [*what, f"spec {spec}"], mutation.expect,
+                        small=seed.small)
 
 
 def table_case(rng: random.Random, case_id: str) -> Case:
     """The window method on p02 with a mutated copy of the shipped air-cargo table."""
     text = WINDOW_TABLE.read_text()
     required = {("format",): json.loads(text)["format"], ("schema_version",): 1}
-    data, what, refused = data_mutators.json_table(rng, text, required)
+    hot = (("parameters", "window"), ("windows", 0, "count"), ("windows", 0, "canonical", "ops"),
+           ("windows", 0, "canonical", "states"), ("windows", 0, "canonical", "ops", 0), ("domain", "schema_hash"),
+           ("attack", "search"), ("attack", "h"), ("windows",), ("domain", "constants"), ("windows", 0, "key"))
+    data, what, refused = data_mutators.json_table(rng, text, required, hot)
     spec = "k=1,method=window,cut=none,table=table.json" + rng.choice(["", ",search=bfs,h=blind", ",select=plan"])
     files = _p02_files() | {"table.json": data}
     expect = code("DRIVER_INPUT_ERROR") if refused else None
