@@ -29,6 +29,7 @@ class Opt:
     applies: Callable[[dict[str, str]], bool] | None = None  # the refusal matters only if ...
     flag_only: bool = False  # a switch without a value
     codes: dict[str, str] = field(default_factory=dict)  # a refused value's own code, by value
+    odd: list[str] = field(default_factory=list)  # values to try whose fate is not documented
 
     def code_of(self, value: str) -> int:
         return code(self.codes.get(value, self.bad_code))
@@ -71,7 +72,7 @@ def mutate(rng: random.Random, command: Command,
                 items.append([flag])
                 what.append(f"{flag}")
                 continue
-            value, _ = option_value(rng, opt.valid, opt.invalid)
+            value, _ = option_value(rng, opt.valid + opt.odd, opt.invalid)
             items = [i for i in items if i[0] != flag] + [[flag, value]]
             what.append(f"{flag} {value!r}")
         elif roll < 0.72:
@@ -160,7 +161,9 @@ def robustness_curve() -> Command:
 def driver() -> Command:
     """FD's driver options beside ours; FD answers malformed limits with 36 itself."""
     limit = Opt(["20s", "1m"], ["abc", "-1", "", "1x", "nan"])
-    memory = Opt(["2G", "3000M"], ["abc", "", "1Q", "-5M"])
+    # FD's own argparse refuses a malformed memory limit with its usage and 2: the exit-code check's
+    # business, so these values set no expected code.
+    memory = Opt(["2G", "3000M"], odd=["abc", "", "1Q", "-5M"])
     return Command(
         "driver", [],
         [["--overall-time-limit", "20s"], ["--keep-sas-file"], ["--adversary", "k=1"]],
@@ -182,12 +185,16 @@ def driver_case(rng: random.Random, case_id: str) -> Case:
     argv, what, expect, usage = mutate(rng, command, positional_junk=False)
     if usage:
         expect = None
+    ours = [a.split("=", 1)[0] for a in argv if a.split("=", 1)[0] in ("--adversary", "--adversary-report")]
+    twice = len(ours) != len(set(ours))  # our options are split off first: given twice is 36 before all else
+    if twice:
+        expect = code("DRIVER_INPUT_ERROR")
     tail = ["domain.pddl", "problem.pddl", "--search", "astar(blind())"]
     roll = rng.random()
     if roll < 0.1:
         tail = ["output.sas", "--search", "astar(blind())"]  # an attack on a SAS input: refused
         command.files["output.sas"] = b"begin_version\n3\nend_version\n"
-        expect = None if usage or "--translate" in argv else code("DRIVER_INPUT_ERROR")
+        expect = expect if twice else None if usage or "--translate" in argv else code("DRIVER_INPUT_ERROR")
         what.append("--adversary with a SAS input")
     elif roll < 0.2:
         option = rng.choice(["--foo", "--sas-file", "--invariant-generation-max-time", "--relaxed"])
@@ -195,12 +202,12 @@ def driver_case(rng: random.Random, case_id: str) -> Case:
         what.append(f"translator option {option}")
         if option == "--sas-file" and not usage:  # FD's driver wants it as its own option
             expect = code("DRIVER_INPUT_ERROR")
-        elif option != "--relaxed" and expect is None and not usage:
+        elif option != "--relaxed" and expect is None and not usage and not twice:
             expect = code("TRANSLATE_INPUT_ERROR")
     elif roll < 0.25:
         tail = ["domain.pddl", "problem.pddl"]
         what.append("no search")
-        expect = None
+        expect = expect if twice else None
     outputs = dict(command.outputs)
     values = _last([argv[i:i + 2] for i in range(len(argv)) if argv[i].startswith("--")])
     report = values.get("--adversary-report", "")

@@ -308,16 +308,15 @@ def mutate(rng: random.Random, domain: str, problem: str, input_error: int) -> P
     """One to three mutations of the pair; `input_error` is the code unreadable PDDL must give."""
     texts = {"domain": domain, "problem": problem}
     what: list[str] = []
-    expect: int | None = None
     replaced: dict[str, FileInput] = {}
+    refused: dict[str, bool] = {}  # per replaced file: certainly not PDDL
     for _ in range(rng.choice([1, 1, 1, 2, 3])):
         roll = rng.random()
         if roll < 0.12:
             which = rng.choice(["domain", "problem"])
-            data, kind, refused = whole_file(rng, texts[which])
-            replaced[which] = data
+            data, kind, unusable = whole_file(rng, texts[which])
+            replaced[which], refused[which] = data, unusable
             what.append(f"{which}: {kind}")
-            expect = input_error if refused else expect
             continue
         if roll < 0.17:
             texts["domain"], texts["problem"] = texts["problem"], texts["domain"]
@@ -345,4 +344,5 @@ def mutate(rng: random.Random, domain: str, problem: str, input_error: int) -> P
         what.append(f"{which}: {STRUCTURAL[name](rng, tree)}")
         texts[which] = render(tree)
     return PddlMutation(replaced.get("domain", texts["domain"].encode()),
-                        replaced.get("problem", texts["problem"].encode()), what, expect)
+                        replaced.get("problem", texts["problem"].encode()), what,
+                        input_error if any(refused.values()) else None)
