@@ -59,7 +59,8 @@ def _last(items: Items) -> dict[str, str]:
 def mutate(rng: random.Random, command: Command,
            positional_junk: bool = True) -> tuple[list[str], list[str], int | None, bool]:
     """The mutated argv, what was done, the code it must end with (None: any documented one),
-    and whether an argparse-level mistake (unknown, value-less or dropped option) was planted."""
+    and whether the code is open: an argparse-level mistake (unknown, value-less or dropped option)
+    or a value whose fate is not documented was planted."""
     items: Items = [list(item) for item in command.base]
     extra: list[str] = []  # unknown options and stray words, right after the prefix
     what: list[str] = []
@@ -109,8 +110,11 @@ def mutate(rng: random.Random, command: Command,
             codes.add(opt.code_of(value))
     codes |= {code(name) for name in (rule(final) for rule in command.rules) if name}
     expect = code("DRIVER_INPUT_ERROR") if usage else (codes.pop() if len(codes) == 1 else None)
+    odd = any(value in command.opts[flag].odd for flag, value in final.items() if flag in command.opts)
+    if odd and not usage:  # an undocumented value may decide the code first
+        expect = None
     argv = [*command.prefix, *extra, *(token for item in items for token in item)]
-    return argv, what, expect, usage
+    return argv, what, expect, usage or odd
 
 
 def _p02() -> dict[str, bytes]:
@@ -182,7 +186,7 @@ def driver_case(rng: random.Random, case_id: str) -> Case:
     FD reads a value-less option's neighbour as its value and positionals as input files, so
     argparse-level mistakes have no one right answer here: only refused values set the code."""
     command = driver()
-    argv, what, expect, usage = mutate(rng, command, positional_junk=False)
+    argv, what, expect, usage = mutate(rng, command, positional_junk=False)  # usage: the code is open
     if usage:
         expect = None
     ours = [a.split("=", 1)[0] for a in argv if a.split("=", 1)[0] in ("--adversary", "--adversary-report")]
