@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import sys
 
 from adversarial_translate import __version__, fd_install
@@ -46,6 +47,8 @@ def main(argv: list[str] | None = None) -> None:
     except (AdversaryError, fd_install.FastDownwardNotFound) as error:
         exit_on(error, PREFIX)
     if options is not None:
+        # FD's own option errors: one line and its driver input error code, like ours (plain FD: untouched)
+        argparse.ArgumentParser.error = lambda parser, message: exit_on(UsageError(message), f"{parser.prog}: error")
         run_components = fd_install.driver_module("run_components")
         run_components.run_translate = translate_step.make_run_translate(options)
         fd_arguments = fd_install.driver_module("arguments")
