@@ -22,13 +22,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parents[2]
-DERIVED_DOMAIN = """(define (domain derived)
-  (:requirements :strips :derived-predicates)
-  (:predicates (a) (b) (ready) (done))
-  (:derived (ready) (and (a) (b)))
-  (:action first :parameters () :precondition () :effect (a))
-  (:action second :parameters () :precondition (a) :effect (b))
-  (:action finish :parameters () :precondition (ready) :effect (done)))"""
 
 
 @dataclass
@@ -50,7 +43,7 @@ def inputs(work: Path, repo: Path, benchmarks: Path | None) -> dict[str, str]:
         "undef.pddl": problem.replace("(:objects ", "(:objects zz - nosuchtype ", 1),
         "nested.pddl": problem[:goal] + problem[goal:].replace("(at c1 ", "(at (c1) ", 1),
         "nestedparam.pddl": (cargo / "domain.pddl").read_text().replace("?from", "(?from)", 1),
-        "derived.pddl": DERIVED_DOMAIN,
+        "derived.pddl": (HERE / "misc" / "tests" / "tasks" / "derived-domain.pddl").read_text(),
         "derived-p.pddl": "(define (problem d1) (:domain derived) (:init) (:goal (done)))",
         "empty-goal.pddl": "(define (problem e) (:domain derived) (:init) (:goal (and)))",
     }

@@ -16,13 +16,7 @@ import pytest
 from conftest import AIR_CARGO, DOMAIN, REPO
 
 SEARCH = ["--search", "astar(lmcut())"]
-DERIVED_DOMAIN = """(define (domain derived)
-  (:requirements :strips :derived-predicates)
-  (:predicates (a) (b) (ready) (done))
-  (:derived (ready) (and (a) (b)))
-  (:action first :parameters () :precondition () :effect (a))
-  (:action second :parameters () :precondition (a) :effect (b))
-  (:action finish :parameters () :precondition (ready) :effect (done)))"""
+DERIVED_DOMAIN = (REPO / "misc" / "tests" / "tasks" / "derived-domain.pddl").read_text()  # ready = a and b
 DERIVED_PROBLEM = "(define (problem derived-1) (:domain derived) (:init) (:goal (done)))"
 EMPTY_GOAL = "(define (problem nothing-to-do) (:domain derived) (:init) (:goal (and)))"
 

@@ -1,0 +1,7 @@
+(define (domain derived)
+  (:requirements :strips :derived-predicates)
+  (:predicates (a) (b) (ready) (done))
+  (:derived (ready) (and (a) (b)))
+  (:action first :parameters () :precondition () :effect (a))
+  (:action second :parameters () :precondition (a) :effect (b))
+  (:action finish :parameters () :precondition (ready) :effect (done)))
