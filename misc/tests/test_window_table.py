@@ -141,3 +141,15 @@ def test_a_corrupt_cached_table_is_rebuilt_with_a_note(tmp_path, monkeypatch):
     table, notes = derived_table(task, domain, params, 2, from_text("astar(lmcut())"), None, Budget(60), print)
     assert any("ignored unusable cached table" in note for note in notes)
     assert load(path).window_size == 4  # replaced by the rebuilt one
+
+
+def test_tables_nested_too_deeply_or_with_odd_attack_settings_are_corrupt(tmp_path):
+    deep = tmp_path / "deep.json"
+    deep.write_text("[" * 5000 + "]" * 5000)
+    with pytest.raises(TableError, match="nested too deeply"):
+        load(deep)
+    good = json.loads((REPO / "src" / "translate" / "tables" / "air-cargo.json").read_text())
+    for attack in ({"search": -1}, {"h": {"a": 1}}, {"search": "nosuch"}, []):
+        good["attack"] = attack
+        with pytest.raises(TableError, match="attack"):
+            from_json(good, "odd")

@@ -26,6 +26,7 @@ class Key:
 
 
 _INTEGER = re.compile(r"[+-]?[0-9]+")  # ASCII digits only: no `2_0`, no other scripts' digits
+_NUMBER = re.compile(r"[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?|[+-]?(inf|infinity|nan)", re.IGNORECASE)
 
 
 def integer(text: str) -> int:
@@ -58,11 +59,10 @@ def window_size(text: str) -> int:
 
 
 def positive_float(text: str) -> float:
-    """A finite number > 0 (not nan, not inf)."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise ValueError(f"expected a number, got {text!r}") from None
+    """A finite number > 0 (not nan, not inf), in ASCII digits (float() also takes `2_0` and `１`)."""
+    if not _NUMBER.fullmatch(text.strip()):
+        raise ValueError(f"expected a number, got {text!r}")
+    value = float(text)
     if not math.isfinite(value) or value <= 0:
         raise ValueError(f"must be a finite number > 0, got {text!r}")
     return value

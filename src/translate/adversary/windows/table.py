@@ -18,6 +18,8 @@ from ...errors import TableError
 from ...files import write_atomically
 from ..core.domain import DomainInfo
 from .canonical import Window, canonical_key, quick_signature
+from .search_heuristics import HEURISTICS
+from .task_search import ALGORITHMS
 
 FORMAT = "adversarial-downward window table"
 SCHEMA_VERSION = 1
@@ -117,6 +119,8 @@ def load(path: str | Path) -> WindowTable:
         data = json.loads(text)
     except json.JSONDecodeError as error:
         raise TableError(f"window table {path} is corrupt (not JSON: {error.msg} at line {error.lineno})") from None
+    except RecursionError:
+        raise TableError(f"window table {path} is corrupt (nested too deeply)") from None
     return from_json(data, str(path))
 
 
@@ -152,8 +156,14 @@ def from_json(data: Any, source: str = "") -> WindowTable:
         window = parameters.get("window", 4)
         if type(window) is not int or window < 2:  # the smallest window: two states, one operator
             raise ValueError(f"parameters.window = {window!r} (states per window: an integer >= 2)")
-        if not all(isinstance(c, str) for c in domain.get("constants", [])):
+        if not isinstance(domain.get("constants", []), list) or not all(
+                isinstance(c, str) for c in domain.get("constants", [])):
             raise ValueError("domain.constants")
+        attack = data.get("attack") or {}
+        if not isinstance(attack, dict) or not all(isinstance(attack.get(key, ""), str) for key in ("search", "h")):
+            raise ValueError("attack (the recommended search and h are names)")
+        if attack.get("search") not in (None, *ALGORITHMS) or attack.get("h") not in (None, *HEURISTICS):
+            raise ValueError(f"attack = {attack!r} (unknown search or heuristic)")
         table = WindowTable(domain, parameters, entries,
                             dict(data.get("attack") or {}), dict(data.get("stats") or {}), source)
     except (KeyError, TypeError, ValueError, IndexError, AttributeError) as error:
