@@ -149,7 +149,7 @@ def test_tables_nested_too_deeply_or_with_odd_attack_settings_are_corrupt(tmp_pa
     with pytest.raises(TableError, match="nested too deeply"):
         load(deep)
     good = json.loads((REPO / "src" / "translate" / "tables" / "air-cargo.json").read_text())
-    for attack in ({"search": -1}, {"h": {"a": 1}}, {"search": "nosuch"}, []):
+    for attack in ({"search": -1}, {"h": {"a": 1}}, {"search": "nosuch"}, ["astar"]):
         good["attack"] = attack
         with pytest.raises(TableError, match="attack"):
             from_json(good, "odd")
