@@ -162,7 +162,7 @@ _ENUMERATED: dict[tuple[str, int], float] = {}  # (threat, k) -> best over all u
 CONTRACT_SPECS = ["surface=(fly * * *)", "keep=solvable,surface=(fly * * *)", "UNITS"]
 
 
-@pytest.mark.parametrize("method", ["random", "random-plan", "bruteforce", "landmark", "exact"])
+@pytest.mark.parametrize("method", ["random", "random-plan", "bruteforce", "landmark", "exact", "window", "window-plan"])
 @pytest.mark.parametrize("threat", CONTRACT_SPECS)
 def test_every_method_keeps_the_contract(method, threat, units_file):
     threat = threat.replace("UNITS", f"units-file={units_file}")
@@ -170,7 +170,7 @@ def test_every_method_keeps_the_contract(method, threat, units_file):
         return  # refused: test_bad_threat_model_input_is_one_line
     task = translate(DOMAIN, DETOURS)
     for k in (1, 2):
-        spec = f"k={k},method={method},{threat}"
+        spec = f"k={k},method={method},{threat}".replace("method=window-plan", "method=window,select=plan,cut=none")
         _, model = model_of(task, spec)
         admitted = set(model.operators_of(range(len(model.units))))
         names = [op.name for op in task.operators]

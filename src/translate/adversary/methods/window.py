@@ -27,7 +27,8 @@ from ..windows.threat import agent_model
 from ...translation import is_trivially_unsolvable
 from ..windows.table import WindowTable, table_file
 from ..windows.canonical import window_from_trace
-from ..core.method import AttackContext, AttackResult, Method, Removal
+from ..core.method import AttackContext, AttackResult, Method, Removal, removals_of_units
+from .window_units import UnitPicker
 from ..relaxed.cut import certified_cut
 from .fill import FILL_KEY, complete
 
@@ -65,8 +66,15 @@ class WindowMethod(Method):
         FILL_KEY,
     ) + PLANNING_KEYS
 
+    units = True
+    picker: UnitPicker | None = None  # a threat model's units; None: any operator, one at a time
+
+    def _full(self, context: AttackContext, result: AttackResult) -> bool:
+        return self.picker.full() if self.picker is not None else len(result.removals) >= context.k
+
     def attack(self, context: AttackContext) -> AttackResult:
         result = AttackResult()
+        self.picker = None if context.model.is_plain else UnitPicker(context)
         given = self._given_table(context)  # first: a table for another domain is an error even if unused
         if is_trivially_unsolvable(context.task):
             result.attacked_unsolvable = True
@@ -92,7 +100,7 @@ class WindowMethod(Method):
                              "select": context.spec.options.get("select", "first")})
         if context.spec.options.get("select", "first") == "plan":
             self._plan_guided(context, table, algorithm, heuristic, result, view)
-        if len(result.removals) < context.k and result.attacked_unsolvable is None:
+        if not self._full(context, result) and result.attacked_unsolvable is None:
             self._search(context, table, algorithm, heuristic, result, view)
         result.extra["matches"] = result.extra.get("plan_matches", 0) + result.extra.get("search_matches", 0)
         return complete(context, result)
@@ -152,7 +160,7 @@ class WindowMethod(Method):
         size = table.window_size
         schema_of = [schema for schema, _ in view.schemas]
         deadline = self._deadline(context)  # one search-time for all the re-planning
-        while len(result.removals) < context.k and time.monotonic() < deadline:
+        while not self._full(context, result) and time.monotonic() < deadline:
             outcome = Search(view, algorithm, heuristic, max_expansions=context.spec.options["expansions"],
                              deadline=deadline).run()
             result.extra["plan_searches"] = result.extra.get("plan_searches", 0) + 1
@@ -174,6 +182,16 @@ class WindowMethod(Method):
             if best is None:
                 return
             entry, op = best
+            if self.picker is not None:
+                unit = self.picker.unit_for(op)
+                if unit is None:
+                    return
+                for removed in self.picker.take(unit):
+                    view.remove(removed)
+                result.units = list(self.picker.chosen)
+                result.removals += removals_of_units(context, [unit], f"window match on the adversary's plan {entry.key}")
+                result.extra["plan_matches"] = result.extra.get("plan_matches", 0) + 1
+                continue
             view.remove(op)
             result.removals.append(Removal(
                 op, context.task.operators[op].name,
@@ -190,13 +208,28 @@ class WindowMethod(Method):
         deferred: dict[int, str] = {}  # matched operators whose removal looked harmless, in order
         damage = RelaxedDamage(view) if context.spec.options.get("damage", "relaxed") == "relaxed" else None
 
-        def remove(search: Search, op: int, reason: str) -> None:
+        def remove(search: Search, op: int, reason: str) -> bool:
+            """Remove the match's operator (its unit under a threat model); False when it cannot go."""
+            if self.picker is not None:
+                unit = self.picker.unit_for(op)
+                if unit is None:
+                    return False
+                for removed in self.picker.take(unit):
+                    search.remove_operator(removed)
+                    deferred.pop(removed, None)
+                result.units = list(self.picker.chosen)
+                result.removals += removals_of_units(context, [unit], reason)
+                context.log(f"Adversary window match {len(result.units)}: {context.model.units[unit].name}")
+                if self.picker.full():
+                    search.stop()
+                return True
             search.remove_operator(op)
             deferred.pop(op, None)
             result.removals.append(Removal(op, context.task.operators[op].name, reason=reason))
             context.log(f"Adversary window match {len(result.removals)}: {context.task.operators[op].name}")
             if len(result.removals) >= context.k:
                 search.stop()
+            return True
 
         def on_generate(search: Search, parent: int, op: int, child) -> bool:
             nodes = search.chain(parent, size - 1)
@@ -213,14 +246,13 @@ class WindowMethod(Method):
             if damage is not None and not damage.hurts(search.states[parent], op):
                 deferred.setdefault(op, reason + ", no relaxed damage")
                 return False
-            remove(search, op, reason)
-            return True
+            return remove(search, op, reason)
 
         search = Search(view, algorithm, heuristic, on_generate if table.entries else None,
                         max_expansions=context.spec.options["expansions"], deadline=self._deadline(context))
         outcome = search.run()
         for op, reason in list(deferred.items()):
-            if len(result.removals) >= context.k or outcome.status == EXHAUSTED:
+            if self._full(context, result) or outcome.status == EXHAUSTED:
                 break
             remove(search, op, reason)
         if outcome.status == EXHAUSTED:
@@ -229,7 +261,7 @@ class WindowMethod(Method):
                 result.notes.append("the adversary's search proved the task unsolvable; nothing to remove")
         if context.budget.expired():
             result.timed_out = True
-        if len(result.removals) < context.k and not result.attacked_unsolvable:
+        if not self._full(context, result) and not result.attacked_unsolvable:
             why = {GOAL: "the search reached the goal"}.get(outcome.status, f"search {outcome.status}")
             result.notes.append(f"window: {len(result.removals)} matches for k={context.k} ({why})")
         result.extra.update({
