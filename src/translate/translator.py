@@ -90,13 +90,16 @@ def _budget(spec_limit: float | None, translate_limit: float | None) -> Budget:
 def run(args: argparse.Namespace, translator_argv: list[str]) -> None:
     """Translate, attack, write output.sas and the report; raises AdversaryError on bad input."""
     spec = attack.parse(args.adversary)
+    said = io.StringIO()
     try:
-        options.set_options(translator_argv)
+        with contextlib.redirect_stderr(said):
+            options.set_options(translator_argv)
     except SystemExit as error:
         if not error.code:  # --help: argparse printed it
             sys.stdout.flush()
             os._exit(0)
-        raise TranslateError("bad translator options (argparse's message is above)") from None
+        last = [line for line in said.getvalue().splitlines() if line.strip()][-1:]
+        raise TranslateError(f"bad translator options: {last[0] if last else error.code}") from None
     timer = timers.Timer()
     sas_task = translate(options.options.domain, options.options.problem, quiet=False, set_options=False)
     budget = _budget(spec.time_limit, args.adversary_time_limit)

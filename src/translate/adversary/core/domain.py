@@ -61,14 +61,19 @@ def _untyped(items: list) -> list[str]:
     return names
 
 
+def _first_line(what: object) -> str:
+    lines = str(what).strip().splitlines()
+    return lines[0] if lines else f"{type(what).__name__} (the file is empty or cut short)"
+
+
 def read_domain(path: str | Path) -> DomainInfo:
     try:
         with contextlib.redirect_stdout(io.StringIO()):
             nested = pddl_file.parse_pddl_file("domain", str(path))
     except SystemExit as error:
-        raise DomainError(str(error.code).strip().splitlines()[0]) from None
+        raise DomainError(f"cannot parse domain {path}: {_first_line(error.code)}") from None
     except Exception as error:  # the parser's own ParseError and malformed lists
-        raise DomainError(f"cannot parse domain {path}: {str(error).splitlines()[0]}") from None
+        raise DomainError(f"cannot parse domain {path}: {_first_line(error)}") from None
     if not isinstance(nested, list) or len(nested) < 2 or nested[0] != "define":
         raise DomainError(f"{path} is not a PDDL domain (no define)")
     header = nested[1]
