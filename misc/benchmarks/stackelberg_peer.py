@@ -152,7 +152,8 @@ def _reap(pid: int, group: int, block: bool = False) -> tuple[int, resource.stru
     return status, usage
 
 
-def run_command(command: Sequence[str], cwd: Path, time_limit: float, memory_mb: int) -> tuple[str, int | None, float, float]:
+def run_command(command: Sequence[str], cwd: Path, time_limit: float,
+                memory_mb: int) -> tuple[str, int | None, float, float]:
     """Run `command` in its own process group under both limits.
 
     Returns (how it ended: exited / timeout / memory, exit code, seconds, peak MB). Memory is enforced
@@ -199,16 +200,17 @@ def _log_tail(cwd: Path, lines: int = 5) -> str:
     return "\n".join(text.strip().splitlines()[-lines:])
 
 
-def classify(ended: str, returncode: int | None, log_text: str, frontier_text: str | None) -> tuple[str, Frontier | None, str]:
+def classify(ended: str, returncode: int | None, log_text: str,
+             written: str | None) -> tuple[str, Frontier | None, str]:
     """The status, frontier and a note for one finished run (pure: from what the run left behind)."""
     if ended in ("timeout", "memory"):
         return ended, None, f"killed at the {ended} limit"
     if returncode == PEER_OUT_OF_MEMORY or any(word in log_text.lower() for word in MEMORY_WORDS):
         return "memory", None, f"exit code {returncode}, out of memory"
-    if frontier_text is None:
+    if written is None:
         return "error", None, f"exit code {returncode}, no pareto_frontier.json"
     try:
-        frontier = parse_frontier(frontier_text)
+        frontier = parse_frontier(written)
     except ValueError as error:
         return "error", None, f"exit code {returncode}, unreadable frontier: {error}"
     if returncode != 0:
@@ -231,8 +233,8 @@ def run_peer(domain: Path, problem: Path, time_limit: float = 300, memory_mb: in
         ended, returncode, seconds, peak_mb = run_command(command, cwd, time_limit, memory_mb)
         log_text = (cwd / "peer.log").read_text(errors="replace")
         written = cwd / "pareto_frontier.json"
-        frontier_text = written.read_text() if written.is_file() else None
-        status, frontier, note = classify(ended, returncode, log_text, frontier_text)
+        written_text = written.read_text() if written.is_file() else None
+        status, frontier, note = classify(ended, returncode, log_text, written_text)
         if status == "error":
             note = f"{note}\n{_log_tail(cwd)}".strip()
     return PeerRun(status, round(seconds, 2), round(peak_mb, 1), frontier, returncode, note)

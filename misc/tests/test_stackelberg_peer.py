@@ -15,20 +15,24 @@ from conftest import REPO
 sys.path.insert(0, str(REPO / "misc" / "benchmarks"))
 import stackelberg_peer as peer  # noqa: E402
 
-# Shaped like the peer's pareto_frontier.json on nomystery tc1 prob25 (costs as it wrote them, plans shortened):
-# the leader's empty fix sequence leaves follower cost 9; one road removal, 11; two, no follower plan.
-SAMPLE = """[{"attacker cost": 9, "defender cost": 0, "sequences": [  []], "attacker plan":  ["attack_load p0 t0 l1", "attack_drive t0 l1 l2"]},
-{"attacker cost": 11, "defender cost": 1, "sequences": [  ["fix_remove_road l1 l2"]], "attacker plan":  ["attack_drive t0 l1 l0"]},
-{"attacker cost": 2147483647, "defender cost": 2, "sequences": [  ["fix_remove_road l1 l2", "fix_remove_road l0 l1"]], "attacker plan":  []}]"""
+# The peer's pareto_frontier.json for nomystery tc2 prob25, retyped with the follower plans shortened: follower
+# cost 4 with no removal, 5 after one, and after two no follower plan (the peer writes C's INT_MAX, plan []).
+SAMPLE = """[{"attacker cost": 4, "defender cost": 0, "sequences": [  []], "attacker plan":  ["attack_drive droschke \
+muellheim wittlingen fuel-4 fuel-5", "attack_unload neujahrsbrezel droschke schallstadt capacity-2 capacity-3"]},
+{"attacker cost": 5, "defender cost": 1, "sequences": [  ["fix_remove_road schallstadt wittlingen"]], "attacker plan":  \
+["attack_drive droschke muellheim wittlingen fuel-4 fuel-5"]},
+{"attacker cost": 2147483647, "defender cost": 2, "sequences": [  ["fix_remove_road schallstadt wittlingen", \
+"fix_remove_road muellheim schallstadt"]], "attacker plan":  []}]"""
 
 
 def test_parse_frontier_reads_the_sample():
-    assert peer.parse_frontier(SAMPLE) == [{"budget": 0, "optimum": 9}, {"budget": 1, "optimum": 11},
+    assert peer.parse_frontier(SAMPLE) == [{"budget": 0, "optimum": 4}, {"budget": 1, "optimum": 5},
                                            {"budget": 2, "optimum": None}]
 
 
 def test_parse_frontier_sorts_by_budget():
-    nodes = json.loads(SAMPLE)[::-1]
+    nodes = json.loads(SAMPLE)
+    nodes = [nodes[1], nodes[2], nodes[0]]
     assert [p["budget"] for p in peer.parse_frontier(json.dumps(nodes))] == [0, 1, 2]
 
 
@@ -89,11 +93,12 @@ def test_suite_tasks(tmp_path):
 def test_markdown_table():
     rows = [{"task": "nomystery-tc1:prob25", "status": "complete", "seconds": 1.234, "peak_mb": 80.4,
              "frontier": peer.parse_frontier(SAMPLE)},
-            {"task": "transport-tc4:prob09", "status": "timeout", "seconds": 302.0, "peak_mb": 900.0, "frontier": None}]
+            {"task": "transport-tc4:p09", "status": "timeout", "seconds": 302.0, "peak_mb": 900.0,
+             "frontier": None}]
     lines = peer.markdown_table(rows).splitlines()
     assert len(lines) == 4
-    assert lines[2] == "| nomystery-tc1:prob25 | complete | 1.2 | 80 | 3 | 0:9 1:11 2:- |"
-    assert lines[3] == "| transport-tc4:prob09 | timeout | 302.0 | 900 |  |  |"
+    assert lines[2] == "| nomystery-tc1:prob25 | complete | 1.2 | 80 | 3 | 0:4 1:5 2:- |"
+    assert lines[3] == "| transport-tc4:p09 | timeout | 302.0 | 900 |  |  |"
 
 
 def fake_peer(tmp_path: Path, body: str) -> Path:
@@ -166,3 +171,17 @@ def test_run_peer_stops_at_the_memory_limit(tmp_path):
 def test_run_peer_reports_a_failed_allocation_as_memory(tmp_path):
     run = run_fake(tmp_path, "block = bytearray(400 * 2**20)\n", memory_mb=200)
     assert run.status == "memory", run.message
+
+
+def test_the_real_peer_on_the_smallest_tasks():
+    """When the peer is built and the shared suites are here: the frontiers it gives on two small tasks."""
+    root = peer.benchmarks_root()
+    if not peer.peer_script().is_file() or root is None or not (root / peer.STACKELBERG_FOLDER).is_dir():
+        pytest.skip("no Stackelberg peer build or no Stackelberg benchmarks on this machine")
+    expected_frontiers = {"nomystery-tc1:prob25": [(0, 4), (1, 5)], "nomystery-tc2:prob25": [(0, 4), (1, 5), (2, None)]}
+    for spec, expected in expected_frontiers.items():
+        [(_, domain, problem)] = peer.suite_tasks([spec], root)
+        run = peer.run_peer(domain, problem, time_limit=120)
+        assert run.status == "complete", run.message
+        assert [(p["budget"], p["optimum"]) for p in run.frontier] == expected
+        assert run.peak_mb > 1
