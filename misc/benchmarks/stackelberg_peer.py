@@ -28,7 +28,7 @@ import tempfile
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Iterable, Sequence
+from typing import Any, Callable, Iterable, Sequence
 
 from adversarial_translate.benchmarks import benchmarks_root
 
@@ -126,13 +126,15 @@ def _group_rss_kb(group: int) -> int:
 
 
 def _kill_group(group: int, sig: int = signal.SIGKILL) -> None:
+    """Send `sig` to the process group we started, if any of it is left."""
     try:
         os.killpg(group, sig)
     except (ProcessLookupError, PermissionError):
         pass
 
 
-def _limit_address_space(megabytes: int):
+def _limit_address_space(megabytes: int) -> Callable[[], None]:
+    """For the child before it starts: at most `megabytes` of address space per process."""
     def apply() -> None:
         limit = megabytes * 1024 * 1024
         resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
@@ -195,6 +197,7 @@ def run_command(command: Sequence[str], cwd: Path, time_limit: float,
 
 
 def _log_tail(cwd: Path, lines: int = 5) -> str:
+    """The last lines of the run's output."""
     log = cwd / "peer.log"
     text = log.read_text(errors="replace") if log.exists() else ""
     return "\n".join(text.strip().splitlines()[-lines:])
@@ -282,12 +285,14 @@ def markdown_table(results: Sequence[dict[str, Any]]) -> str:
 
 
 def _save(path: Path, results: list[dict[str, Any]], settings: dict[str, Any]) -> None:
+    """Write the results so far, replacing the file whole."""
     temporary = path.with_name(path.name + ".tmp")
     temporary.write_text(json.dumps({"settings": settings, "tasks": results}, indent=1) + "\n")
     temporary.replace(path)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run the peer on every task of --suite and print the Markdown table."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--suite", nargs="+", metavar="FAMILY[:PROBLEM]", default=list(SHARED_SUITES),
                         help="tasks to run (default: every task of the shared suites)")

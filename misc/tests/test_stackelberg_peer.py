@@ -185,3 +185,28 @@ def test_the_real_peer_on_the_smallest_tasks():
         assert run.status == "complete", run.message
         assert [(p["budget"], p["optimum"]) for p in run.frontier] == expected
         assert run.peak_mb > 1
+
+
+def test_cli_writes_json_and_resumes(tmp_path, monkeypatch, capsys):
+    """The table on stdout, the JSON after every task; --resume runs only the tasks not yet recorded."""
+    make_family(tmp_path, "aaai18-no-mystery-robustness-rs42-tc1", ["prob01.pddl", "prob02.pddl"])
+    runs = tmp_path / "runs.txt"
+    script = fake_peer(tmp_path, f"""
+        open({str(runs)!r}, "a").write(os.path.basename(sys.argv[4]) + " " + sys.argv[6] + "\\n")
+        open("pareto_frontier.json", "w").write('[{{"attacker cost": 7, "defender cost": 0}}]')
+    """)
+    search = tmp_path / "SEARCH"
+    search.write_text("config_from_file()\n")
+    monkeypatch.setenv("DOWNWARD_BENCHMARKS", str(tmp_path))
+    monkeypatch.setenv("STACKELBERG_PEER", str(script))
+    monkeypatch.setenv("STACKELBERG_SEARCH", str(search))
+    results = tmp_path / "results.json"
+    assert peer.main(["--suite", "nomystery-tc1:prob02", "--json", str(results)]) == 0
+    assert "| nomystery-tc1:prob02 | complete |" in capsys.readouterr().out
+    assert peer.main(["--suite", "nomystery-tc1", "--json", str(results), "--resume"]) == 0
+    assert runs.read_text().splitlines() == ["prob02.pddl config_from_file()", "prob01.pddl config_from_file()"]
+    saved = json.loads(results.read_text())
+    assert saved["settings"]["search"] == "config_from_file()"
+    assert [(t["task"], t["status"], t["frontier"]) for t in saved["tasks"]] == [
+        ("nomystery-tc1:prob02", "complete", [{"budget": 0, "optimum": 7}]),
+        ("nomystery-tc1:prob01", "complete", [{"budget": 0, "optimum": 7}])]
