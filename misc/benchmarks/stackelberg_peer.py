@@ -169,26 +169,34 @@ def run_command(command: Sequence[str], cwd: Path, time_limit: float,
                                    stdin=subprocess.DEVNULL, start_new_session=True,
                                    preexec_fn=_limit_address_space(memory_mb))
     group, ended, peak_kb = process.pid, "exited", 0
-    while True:
-        reaped = _reap(process.pid, group)
-        if reaped:
-            break
-        peak_kb = max(peak_kb, _group_rss_kb(group))
-        if time.monotonic() - started > time_limit:
-            ended = "timeout"
-        elif peak_kb > memory_mb * 1024:
-            ended = "memory"
-        if ended != "exited":
-            _kill_group(group, signal.SIGTERM)
-            grace = time.monotonic() + 2
-            while not reaped and time.monotonic() < grace:
-                time.sleep(POLL_SECONDS)
-                reaped = _reap(process.pid, group)
-            if not reaped:
-                _kill_group(group)
-                reaped = _reap(process.pid, group, block=True)
-            break
-        time.sleep(POLL_SECONDS)
+    try:
+        while True:
+            reaped = _reap(process.pid, group)
+            if reaped:
+                break
+            peak_kb = max(peak_kb, _group_rss_kb(group))
+            if time.monotonic() - started > time_limit:
+                ended = "timeout"
+            elif peak_kb > memory_mb * 1024:
+                ended = "memory"
+            if ended != "exited":
+                _kill_group(group, signal.SIGTERM)
+                grace = time.monotonic() + 2
+                while not reaped and time.monotonic() < grace:
+                    time.sleep(POLL_SECONDS)
+                    reaped = _reap(process.pid, group)
+                if not reaped:
+                    _kill_group(group)
+                    reaped = _reap(process.pid, group, block=True)
+                break
+            time.sleep(POLL_SECONDS)
+    except BaseException:  # interrupted (Ctrl-C, SIGTERM): the peer runs in its own session, so stop it here
+        _kill_group(group)
+        try:
+            os.waitpid(process.pid, 0)
+        except ChildProcessError:
+            pass  # already reaped
+        raise
     status, usage = reaped
     seconds = time.monotonic() - started
     process.returncode = os.waitstatus_to_exitcode(status)
@@ -291,6 +299,11 @@ def _save(path: Path, results: list[dict[str, Any]], settings: dict[str, Any]) -
     temporary.replace(path)
 
 
+def _exit_on_sigterm(signum: int, frame: object) -> None:
+    """SIGTERM as an exception, so the running peer is stopped and its temporary directory removed."""
+    raise SystemExit(128 + signum)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the peer on every task of --suite and print the Markdown table."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -336,4 +349,5 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
+    signal.signal(signal.SIGTERM, _exit_on_sigterm)
     sys.exit(main())

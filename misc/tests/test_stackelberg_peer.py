@@ -210,3 +210,39 @@ def test_cli_writes_json_and_resumes(tmp_path, monkeypatch, capsys):
     assert [(t["task"], t["status"], t["frontier"]) for t in saved["tasks"]] == [
         ("nomystery-tc1:prob02", "complete", [{"budget": 0, "optimum": 7}]),
         ("nomystery-tc1:prob01", "complete", [{"budget": 0, "optimum": 7}])]
+
+
+@pytest.mark.parametrize("sig", ["SIGTERM", "SIGINT"])
+def test_stopping_the_cli_stops_the_peer(tmp_path, sig):
+    """The peer runs in its own session, out of reach of a Ctrl-C or SIGTERM sent to the script: the script
+    stops it, and removes its temporary directory."""
+    import os
+    import signal
+    import subprocess
+    import time
+
+    make_family(tmp_path, "aaai18-no-mystery-robustness-rs42-tc1", ["prob01.pddl"])
+    pid_file = tmp_path / "peer.pid"
+    script = fake_peer(tmp_path, f"""
+        open({str(pid_file)!r}, "w").write(f"{{os.getpid()}} {{os.getcwd()}}")
+        time.sleep(60)
+    """)
+    environment = {**os.environ, "DOWNWARD_BENCHMARKS": str(tmp_path), "STACKELBERG_PEER": str(script)}
+    cli = subprocess.Popen([sys.executable, str(REPO / "misc" / "benchmarks" / "stackelberg_peer.py"),
+                            "--suite", "nomystery-tc1", "--search", "fake()"], env=environment,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 30
+    while not (pid_file.exists() and " " in pid_file.read_text()) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    pid, folder = pid_file.read_text().split(" ", 1)
+    cli.send_signal(getattr(signal, sig))
+    cli.communicate(timeout=30)
+    time.sleep(0.2)
+    try:
+        os.kill(int(pid), signal.SIGKILL)  # a fake peer the script left running fails the test, and is stopped
+        left_running = True
+    except ProcessLookupError:
+        left_running = False
+    assert cli.returncode != 0
+    assert not left_running
+    assert not Path(folder).exists()
