@@ -14,7 +14,7 @@ import json
 from pathlib import Path
 
 from ..errors import AdversaryError, ArgumentParser, option_type, OutputError, exit_on
-from ..adversary.core.spec import non_negative_int, positive_float
+from ..adversary.core.spec import non_negative_int, positive_float, text_value
 from ..files import write_atomically
 from ..adversary.oracle import planner_config
 from ..adversary.core.budget import Budget
@@ -112,7 +112,8 @@ def main(argv: list[str] | None = None) -> None:
                         help="largest budget (default 3; with units or a Stackelberg task: to the end)")
     for key in THREAT_KEYS:
         parser.add_argument(f"--{key.name}", type=option_type(key.parse), default=key.default, help=key.help)
-    parser.add_argument("--planner", default=planner_config.DEFAULT_PLANNER, help="an optimal FD search")
+    parser.add_argument("--planner", type=option_type(text_value), default=planner_config.DEFAULT_PLANNER,
+                        help="an optimal FD search")
     parser.add_argument("--time-limit", type=option_type(positive_float), default=None, help="seconds in all")
     parser.add_argument("--out", type=Path, default=None,
                         help="directory for curve.json/.csv/.md/.png (created if missing)")
