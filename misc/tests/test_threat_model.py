@@ -191,3 +191,11 @@ def test_every_method_keeps_the_contract(method, threat, units_file):
             assert report["witness_cost"] >= 0
         if report.get("attacked_unsolvable") is True:
             assert math.isinf(best), spec  # claimed unsolvable: enumeration agrees that is reachable
+
+
+def test_list_under_a_threat_model(units_file):
+    task = translate(DOMAIN, DETOURS)
+    report, _ = run_exact(task, f"k=3,method=list,ops=(fly p1 sfo jfk)(fly p1 phx jfk),units-file={units_file}")
+    assert [unit["name"] for unit in report["units"]] == ["close jfk"] and report["budget_used"] == 3
+    with pytest.raises(SpecError, match="outside the surface"):
+        run_exact(task, "k=1,method=list,ops=(load c1 p1 sfo),surface=(fly * * *)")

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from ...errors import SpecError
 from ..core.spec import Key, text_value
-from ..core.method import AttackContext, AttackResult, Method, Removal
+from ..core.method import AttackContext, AttackResult, Method, Removal, removals_of_units
 
 _OPERATOR = re.compile(r"\(([^()]*)\)")
 
@@ -29,6 +29,7 @@ def parse_operator_names(text: str) -> list[str]:
 class ListMethod(Method):
     name = "list"
     summary = "remove the named operators"
+    units = True
     keys = (
         Key("ops", text_value, None, "operators in PDDL form, e.g. (load c1 p1 sfo)(fly p1 sfo jfk)"),
         Key("ops-file", text_value, None, "file with one operator per line (a sas_plan works)"),
@@ -41,6 +42,8 @@ class ListMethod(Method):
         if unknown:
             raise SpecError(f"unknown operator {unknown[0]} (not among the "
                             f"{len(index_by_name)} grounded operators)")
+        if not context.model.is_plain:
+            return self._listed_units(context, [index_by_name[name] for name in dict.fromkeys(names)])
         result = AttackResult()
         for name in dict.fromkeys(names):
             if len(result.removals) == context.k:
@@ -48,6 +51,26 @@ class ListMethod(Method):
                 break
             index = index_by_name[name]
             result.removals.append(Removal(index, context.task.operators[index].name, reason="listed"))
+        return result
+
+    @staticmethod
+    def _listed_units(context: AttackContext, operators: list[int]) -> AttackResult:
+        """Under a threat model: each named operator goes with its cheapest unit, in the order named,
+        while the budget lasts; an operator outside the surface is an input error."""
+        model, names = context.model, [op.name for op in context.task.operators]
+        chosen: list[int] = []
+        for op in operators:
+            units = sorted(model.by_operator.get(op, ()), key=lambda u: (model.costs[u], u))
+            if not units:
+                raise SpecError(f"operator {names[op]} is outside the surface")
+            if any(u in chosen for u in units):
+                continue
+            if model.cost_of(chosen) + model.costs[units[0]] > model.budget:
+                break
+            chosen.append(units[0])
+        result = AttackResult(removals=removals_of_units(context, chosen, "listed"), units=chosen)
+        if len(chosen) < len(operators):
+            result.notes.append(f"{len(operators)} operators named, {len(chosen)} units removed within the budget")
         return result
 
     @staticmethod
