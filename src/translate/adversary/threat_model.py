@@ -15,7 +15,7 @@ from fast_downward.translate.sas_tasks import SASTask
 
 from ..errors import SpecError
 from . import stackelberg
-from .core.removal import RemovalModel, Unit
+from .core.removal import RemovalModel, Unit, plain_model
 from .core.spec import AdversarySpec, Key, choice, text_value
 from .core.surface import admitted, parse_patterns, read_patterns
 
@@ -46,9 +46,7 @@ def build(task: SASTask, spec: AdversarySpec) -> RemovalModel:
         model = RemovalModel(_read_units(options["units-file"], names), spec.k, keep, "named",
                              options["units-file"], len(names))
         return _restricted(model, task, options)
-    model = RemovalModel([Unit(name, frozenset({i})) for i, name in enumerate(names)], spec.k, keep,
-                         operator_count=len(names))
-    return _restricted(model, task, options)
+    return _restricted(plain_model(names, spec.k, keep), task, options)
 
 
 def _restricted(model: RemovalModel, task: SASTask, options: dict) -> RemovalModel:

@@ -46,6 +46,11 @@ class RemovalModel:
         self.costs = [unit.cost for unit in self.units]
 
     @property
+    def weights(self) -> list[int] | None:
+        """The unit costs for a weighted hitting set, or None when every unit costs 1 (sizes suffice)."""
+        return None if all(cost == 1 for cost in self.costs) else self.costs
+
+    @property
     def is_plain(self) -> bool:
         """Any operator, one at a time, cost 1: unit i is operator i (the model of every method before)."""
         return (self.kind == "operator" and self.surface_text is None and not self.keep_solvable
@@ -87,7 +92,7 @@ class RemovalModel:
                 "units": [self.units[u].as_json(operator_names) for u in chosen]}
 
 
-def plain_model(operator_names: Sequence[str], k: int) -> RemovalModel:
-    """Every operator its own unit of cost 1: the default."""
-    return RemovalModel([Unit(name, frozenset({i})) for i, name in enumerate(operator_names)], k,
+def plain_model(operator_names: Sequence[str], k: int, keep_solvable: bool = False) -> RemovalModel:
+    """Every operator its own unit of cost 1: the default (with keep=solvable, no longer plain)."""
+    return RemovalModel([Unit(name, frozenset({i})) for i, name in enumerate(operator_names)], k, keep_solvable,
                         operator_count=len(operator_names))

@@ -58,7 +58,8 @@ class InterdictionSolver:
         self.relaxed = RelaxedTask(oracle.task)
         self.goal_initially = goal_holds_initially(oracle.task)
         self.landmarks = RelaxedLandmarks(self.relaxed, self.model)
-        self.nogoods: list[frozenset[int]] = []  # keep=solvable: unit sets that leave no plan (and supersets)
+        self.nogoods: list[frozenset[int]] = []
+        self._units_of: dict[frozenset[int], frozenset[int]] = {}  # pooled plan -> the units meeting it  # keep=solvable: unit sets that leave no plan (and supersets)
         self.pool: dict[frozenset[int], float] = {}
         self.calls = 0
         self.refuted = 0  # candidate removal sets shown to leave a plan no dearer than the target
@@ -107,7 +108,7 @@ class InterdictionSolver:
         with a plan no dearer than `target` (inf: any plan) that avoids their union."""
         while True:
             self.progress.maybe(self._status)  # between planner calls, figures up to date
-            options = list(islice(hitting_sets(plans(), size, self._costs, self.nogoods), PROBE_CANDIDATES))
+            options = list(islice(hitting_sets(plans(), size, self.model.weights, self.nogoods), PROBE_CANDIDATES))
             if not options:
                 return None
             if self._probing and len(options) > 1:
@@ -117,13 +118,14 @@ class InterdictionSolver:
                 self._probing = False
             return options[0]
 
-    @property
-    def _costs(self) -> list[int] | None:
-        return None if all(cost == 1 for cost in self.model.costs) else self.model.costs
-
     def _unit_sets(self, plans: Iterable[frozenset[int]]) -> list[frozenset[int]]:
-        """Each plan (operators) as the units that break it."""
-        return [self.model.units_meeting(plan) for plan in plans]
+        """Each plan (operators) as the units that break it, worked out once per plan."""
+        found = []
+        for plan in plans:
+            if plan not in self._units_of:
+                self._units_of[plan] = self.model.units_meeting(plan)
+            found.append(self._units_of[plan])
+        return found
 
     def _solve(self, units: frozenset[int], evidence: list[dict[str, Any]]) -> PlanResult:
         removed = self.model.operators_of(units)

@@ -28,7 +28,7 @@ class RelaxedLandmarks:
 
     def smallest(self, limit: int, expired: Callable[[], bool]) -> tuple[frozenset[int] | None, bool]:
         """(a cheapest landmark (units) of cost <= limit or None, whether that answer is proved)."""
-        costs = None if self.model is None or all(c == 1 for c in self.model.costs) else self.model.costs
+        costs = None if self.model is None else self.model.weights
         if self._found is not None:
             cost = len(self._found) if costs is None else sum(costs[u] for u in self._found)
             return (self._found, True) if cost <= limit else (None, True)

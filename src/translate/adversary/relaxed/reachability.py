@@ -30,6 +30,8 @@ def unsupported_features(task: SASTask) -> list[str]:
 def goal_holds_initially(task: SASTask) -> bool:
     """Does the initial state satisfy the goal (axioms evaluated)? Then the empty plan is optimal,
     cost 0, and no removal can change that. FD's translator turns an empty goal into an axiom."""
+    if not task.axioms:  # the common case: no task view to build
+        return all(task.init.values[var] == value for var, value in task.goal.pairs)
     from ..windows.task_view import TaskView  # the axiom evaluator lives with the task view
 
     view = TaskView(task)
