@@ -1,115 +1,165 @@
 #! /usr/bin/env python3
-"""Our Pareto frontier on the shared Stackelberg suites, beside the Stackelberg planner's where it ran.
+"""Our Pareto frontier and the Stackelberg planner's, side by side, task by task, in one run.
 
-  .venv/bin/python misc/benchmarks/stackelberg_frontier.py [--suite FAMILY[:PROBLEM] ...] [--time-limit 300]
-      [--peer RESULTS.json] [--json OUT.json]
+  .venv/bin/python misc/benchmarks/stackelberg_frontier.py [--suite FAMILY[:PROBLEM] ...]
+      [--time-limit 300] [--memory-limit 4096] [--no-peer] [--json OUT.json [--resume]]
 
-Each task runs in a child process (translate, leader actions as units, the frontier with FD's
-astar(lmcut()) as oracle) under the time limit; its wall time and the peak memory of it and its FD
-calls are measured. `--peer` reads the results of the peer's sweep ({"tasks": [{"problem", "status",
-"seconds", "peak_mb", "frontier"}, ...]}) and adds the peer's time, the ratio ours/peer
-and whether the frontiers agree.
+For each task, ours runs first, then the peer (Torralba et al. AAAI'21, built by
+../shared/peers/stackelberg/build.sh; see stackelberg_peer.py), so both see the same machine state.
+Ours is the user's command, `./robustness-curve.py DOMAIN PROBLEM --out DIR` (the Stackelberg task
+detected, its leader actions the units, the frontier to the end); the peer runs its recommended
+search. Both run in their own process group under the same wall-clock and memory limits, measured
+the same way (wall time; peak resident memory of the whole process tree, FD's children included).
+A frontier counts as complete only if the run says so (ours: `"complete": true` in frontier.json).
+The table gives the time ratio ours/peer where both completed and whether the frontiers agree;
+`--resume` skips tasks already in --json, so a long sweep can be continued.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import resource
-import subprocess
+import signal
+import statistics
 import sys
-import time
+import tempfile
+from dataclasses import asdict
 from pathlib import Path
+from typing import Any, Sequence
 
-from tasks import benchmarks_root
+from adversarial_translate.benchmarks import benchmarks_root
+from stackelberg_peer import (SHARED_SUITES, _exit_on_sigterm, _save, peer_script, run_command, run_peer,
+                              search_config, suite_tasks)
 
-FAMILIES = ("aaai18-no-mystery-robustness-rs42-tc1", "aaai18-no-mystery-robustness-rs42-tc2",
-            "aaai18-no-mystery-robustness-rs42-tc4", "aaai18-no-mystery-robustness-rs42-tc8",
-            "aaai18-transport-opt14-strips-robustness-rs42-tc1", "aaai18-transport-opt14-strips-robustness-rs42-tc4")
-CHILD = """
-import json, sys
-from adversarial_translate.translation import translate
-from adversarial_translate.adversary import threat_model
-from adversarial_translate.adversary.attack import parse
-from adversarial_translate.adversary.core.budget import Budget
-from adversarial_translate.adversary.oracle.fd_search import Oracle
-from adversarial_translate.adversary.oracle.planner_config import from_text
-from adversarial_translate.adversary.relaxed.frontier import frontier
-from adversarial_translate.adversary.relaxed.interdiction import InterdictionSolver
-task = translate(sys.argv[1], sys.argv[2])
-model = threat_model.build(task, parse("k=0,method=exact"))
-model.budget = sum(model.costs)
-oracle = Oracle(task, from_text("astar(lmcut())"), Budget(float(sys.argv[3])), jobs=1)
-found = frontier(InterdictionSolver(oracle, model=model), model.budget)
-oracle.close()
-print(json.dumps({"complete": found.complete, "units": len(model.units),
-                  "frontier": [{"budget": p["budget"], "optimum": p["optimum"]} for p in found.points]}))
-"""
+REPO = Path(__file__).resolve().parents[2]
 
 
-def tasks(suite: list[str]) -> list[Path]:
-    base = benchmarks_root() / "stackelberg-aaai18"
-    found = []
-    for entry in suite:
-        family, _, problem = entry.partition(":")
-        folder = base / family
-        found += [folder / problem] if problem else sorted(p for p in folder.glob("*.pddl") if p.name != "domain.pddl")
-    return found
+def run_ours(domain: Path, problem: Path, time_limit: float, memory_mb: int) -> dict[str, Any]:
+    """`./robustness-curve.py` on one task under the limits: status, seconds, peak MB, frontier."""
+    with tempfile.TemporaryDirectory(prefix="stackelberg-ours-") as folder:
+        cwd = Path(folder)
+        # Our own time limit a little below the hard one, so an unfinished frontier is reported, not killed.
+        command = [sys.executable, str(REPO / "robustness-curve.py"), str(domain.resolve()), str(problem.resolve()),
+                   "--time-limit", str(max(1.0, time_limit - 5)), "--out", str(cwd / "out")]
+        ended, returncode, seconds, peak_mb = run_command(command, cwd, time_limit, memory_mb)
+        written = cwd / "out" / "frontier.json"
+        frontier, status, message = None, ended, ""
+        if ended == "exited":
+            if returncode == 0 and written.is_file():
+                data = json.loads(written.read_text())
+                frontier = [{"budget": p["budget"], "optimum": p["optimum"]} for p in data["frontier"]]
+                status = "complete" if data["complete"] else "timeout"
+            else:
+                log = (cwd / "peer.log").read_text(errors="replace").strip().splitlines()
+                status, message = "error", f"exit code {returncode}: {log[-1] if log else ''}"
+    return {"status": status, "seconds": round(seconds, 2), "peak_mb": round(peak_mb, 1),
+            "frontier": frontier, "returncode": returncode, "message": message}
 
 
-def run(problem: Path, limit: float) -> dict:
-    start = time.monotonic()
-    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    try:
-        done = subprocess.run([sys.executable, "-c", CHILD, str(problem.parent / "domain.pddl"), str(problem),
-                               str(limit)], capture_output=True, text=True, timeout=limit + 30)
-        out = json.loads(done.stdout.strip().splitlines()[-1]) if done.returncode == 0 else None
-        status = ("complete" if out["complete"] else "timeout") if out else f"error {done.returncode}"
-    except subprocess.TimeoutExpired:
-        out, status = None, "timeout"
-    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    return {"task": f"{problem.parent.name}:{problem.name}", "status": status,
-            "seconds": round(time.monotonic() - start, 2),
-            "peak_mb": round(max(peak, before) / 1024, 1),  # the largest child so far (a bound, not per task)
-            "frontier": out["frontier"] if out else None, "units": out["units"] if out else None}
+def points(frontier: list[dict] | None) -> list[tuple[int, int | None]] | None:
+    return None if frontier is None else [(p["budget"], p["optimum"]) for p in frontier]
 
 
-def same(ours: list[dict] | None, theirs: list[dict] | None) -> bool | None:
-    if ours is None or theirs is None:
+def same_frontier(ours: dict, peer: dict | None) -> bool | None:
+    """Whether two complete frontiers agree point by point (None: one of them is not complete)."""
+    if not peer or ours["status"] != "complete" or peer["status"] != "complete":
         return None
-    return [(p["budget"], p["optimum"]) for p in ours] == [(p["budget"], p["optimum"]) for p in theirs]
+    return points(ours["frontier"]) == points(peer["frontier"])
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--suite", nargs="*", default=list(FAMILIES))
-    parser.add_argument("--time-limit", type=float, default=300.0)
-    parser.add_argument("--peer", type=Path, default=None)
-    parser.add_argument("--json", type=Path, default=None)
-    args = parser.parse_args()
-    data = json.loads(args.peer.read_text()) if args.peer and args.peer.is_file() else []
-    peer = {str(Path(row["problem"]).resolve()): row for row in (data["tasks"] if isinstance(data, dict) else data)}
-    rows = []
-    print("| task | units | ours | s | peer | peer s | ratio | same frontier | frontier (budget, optimum) |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    for problem in tasks(args.suite):
-        row = run(problem, args.time_limit)
-        theirs = peer.get(str(problem.resolve()), {})
-        row.update(peer_status=theirs.get("status"), peer_seconds=theirs.get("seconds"),
-                   same_frontier=same(row["frontier"], theirs.get("frontier")))
-        ratio = (f"{row['seconds'] / theirs['seconds']:.2f}" if theirs.get("status") == "complete"
-                 and row["status"] == "complete" and theirs.get("seconds") else "-")
-        points = " ".join(f"({p['budget']},{'inf' if p['optimum'] is None else format(p['optimum'], 'g')})"
-                          for p in row["frontier"] or [])
-        print(f"| {row['task']} | {row['units']} | {row['status']} | {row['seconds']} | {row['peer_status'] or '-'} | "
-              f"{row['peer_seconds'] or '-'} | {ratio} | {row['same_frontier']} | {points} |", flush=True)
+def cell(frontier: list[dict] | None) -> str:
+    return " ".join(f"({b},{'inf' if c is None else c})" for b, c in points(frontier) or [])
+
+
+def ratio(row: dict) -> float | None:
+    peer = row.get("peer")
+    if not peer or row["ours"]["status"] != "complete" or peer["status"] != "complete" or not peer["seconds"]:
+        return None
+    return row["ours"]["seconds"] / peer["seconds"]
+
+
+def markdown(rows: Sequence[dict]) -> str:
+    """One row per task, then coverage, ratios and memory in a summary."""
+    lines = ["| task | ours | s | MB | peer | s | MB | ratio | same | frontier (budget, optimum) |",
+             "|---|---|---:|---:|---|---:|---:|---:|---|---|"]
+    for row in rows:
+        ours, peer = row["ours"], row.get("peer") or {}
+        value = ratio(row)
+        lines.append(f"| {row['task']} | {ours['status']} | {ours['seconds']:.1f} | {ours['peak_mb']:.0f} | "
+                     f"{peer.get('status', '-')} | {peer.get('seconds', '-')} | {peer.get('peak_mb', '-')} | "
+                     f"{'-' if value is None else format(value, '.2f')} | {row['same_frontier']} | "
+                     f"{cell(ours['frontier'] or peer.get('frontier'))} |")
+    return "\n".join(lines) + "\n\n" + summary(rows)
+
+
+def summary(rows: Sequence[dict]) -> str:
+    """Coverage of both per family and overall, ratio statistics, disagreements, memory ratios."""
+    families = sorted({row["task"].split(":")[0] for row in rows})
+    lines = []
+    for family in families + ["all"]:
+        mine = [r for r in rows if family == "all" or r["task"].split(":")[0] == family]
+        ours = sum(r["ours"]["status"] == "complete" for r in mine)
+        peer = sum((r.get("peer") or {}).get("status") == "complete" for r in mine)
+        lines.append(f"coverage {family}: ours {ours}/{len(mine)}, peer {peer}/{len(mine)}")
+    ratios = [value for value in map(ratio, rows) if value is not None]
+    if ratios:
+        lines.append(f"time ratio ours/peer over {len(ratios)} tasks both completed: median "
+                     f"{statistics.median(ratios):.2f}, max {max(ratios):.2f}, <= 1.0 on "
+                     f"{sum(v <= 1.0 for v in ratios)}")
+        memory = [r["ours"]["peak_mb"] / r["peer"]["peak_mb"] for r in rows if ratio(r) is not None]
+        lines.append(f"peak memory ratio ours/peer: median {statistics.median(memory):.2f}, max {max(memory):.2f}")
+    disagree = [r["task"] for r in rows if r["same_frontier"] is False]
+    lines.append(f"frontiers compared: {sum(r['same_frontier'] is not None for r in rows)}, "
+                 f"disagreeing: {len(disagree)} {' '.join(disagree)}".rstrip())
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--suite", nargs="+", metavar="FAMILY[:PROBLEM]", default=list(SHARED_SUITES))
+    parser.add_argument("--time-limit", type=float, default=300, help="seconds of wall time per task and planner")
+    parser.add_argument("--memory-limit", type=int, default=4096, help="MB per task and planner (4096)")
+    parser.add_argument("--no-peer", action="store_true", help="run ours only")
+    parser.add_argument("--json", type=Path, help="write results here, updated after every task")
+    parser.add_argument("--resume", action="store_true", help="keep the tasks already in --json and skip them")
+    args = parser.parse_args(argv)
+    if args.resume and not args.json:
+        parser.error("--resume needs --json")
+    root = benchmarks_root()
+    if root is None:
+        parser.error("benchmarks not found: set DOWNWARD_BENCHMARKS")
+    try:
+        tasks = suite_tasks(args.suite, root)
+    except ValueError as error:
+        parser.error(str(error))
+    if not args.no_peer and not peer_script().is_file():
+        parser.error(f"no Stackelberg peer at {peer_script()} (set STACKELBERG_PEER, or --no-peer)")
+    settings = {"time_limit": args.time_limit, "memory_limit_mb": args.memory_limit, "benchmarks": str(root),
+                "peer": None if args.no_peer else str(peer_script()),
+                "search": None if args.no_peer else search_config()}
+    rows: list[dict[str, Any]] = []
+    if args.resume and args.json.is_file():
+        rows = json.loads(args.json.read_text())["tasks"]
+    done = {row["task"] for row in rows}
+    for name, domain, problem in tasks:
+        if name in done:
+            continue
+        row: dict[str, Any] = {"task": name, "problem": str(problem),
+                               "ours": run_ours(domain, problem, args.time_limit, args.memory_limit)}
+        if not args.no_peer:
+            row["peer"] = asdict(run_peer(domain, problem, args.time_limit, args.memory_limit))
+        row["same_frontier"] = same_frontier(row["ours"], row.get("peer"))
         rows.append(row)
-    done = sum(r["status"] == "complete" for r in rows)
-    print(f"\ncoverage: ours {done}/{len(rows)}"
-          + (f", peer {sum(r['peer_status'] == 'complete' for r in rows)}/{len(rows)}" if peer else ""))
-    if args.json:
-        args.json.write_text(json.dumps(rows, indent=1) + "\n")
+        peer = row.get("peer") or {}
+        print(f"{name}: ours {row['ours']['status']} {row['ours']['seconds']:.1f} s; peer "
+              f"{peer.get('status', '-')} {peer.get('seconds', '-')} s; same {row['same_frontier']}",
+              file=sys.stderr, flush=True)
+        if args.json:
+            _save(args.json, rows, settings)
+    print(markdown(rows))
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    signal.signal(signal.SIGTERM, _exit_on_sigterm)
+    sys.exit(main())
