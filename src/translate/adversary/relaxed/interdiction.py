@@ -58,8 +58,8 @@ class InterdictionSolver:
         self.relaxed = RelaxedTask(oracle.task)
         self.goal_initially = goal_holds_initially(oracle.task)
         self.landmarks = RelaxedLandmarks(self.relaxed, self.model)
-        self.nogoods: list[frozenset[int]] = []
-        self._units_of: dict[frozenset[int], frozenset[int]] = {}  # pooled plan -> the units meeting it  # keep=solvable: unit sets that leave no plan (and supersets)
+        self.nogoods: list[frozenset[int]] = []  # keep=solvable: unit sets that leave no plan (and supersets)
+        self._units_of: dict[frozenset[int], frozenset[int]] = {}  # pooled plan -> the units meeting it
         self.pool: dict[frozenset[int], float] = {}
         self.calls = 0
         self.refuted = 0  # candidate removal sets shown to leave a plan no dearer than the target
