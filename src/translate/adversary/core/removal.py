@@ -15,15 +15,18 @@ from typing import Any, Iterable, Sequence
 
 @dataclass(frozen=True)
 class Unit:
-    """One removable thing: its name (as the user wrote or FD named it), the operators it removes, its cost."""
+    """One removable thing: its name (as the user wrote or FD named it), the operators it removes, its
+    cost, and the static facts of the initial state it deletes (whose operators are the ones removed)."""
 
     name: str
     operators: frozenset[int]
     cost: int = 1
+    facts: tuple[str, ...] = ()
 
     def as_json(self, operator_names: Sequence[str]) -> dict[str, Any]:
         return {"name": self.name, "cost": self.cost,
-                "operators": sorted(operator_names[i] for i in self.operators)}
+                "operators": sorted(operator_names[i] for i in self.operators),
+                **({"facts": list(self.facts)} if self.facts else {})}
 
 
 @dataclass
@@ -79,7 +82,7 @@ class RemovalModel:
         used = set(used)
         back = [u for u, unit in enumerate(self.units) if u not in used and unit.operators & position.keys()]
         units = [Unit(self.units[u].name, frozenset(position[o] for o in self.units[u].operators if o in position),
-                      self.units[u].cost) for u in back]
+                      self.units[u].cost, self.units[u].facts) for u in back]
         return RemovalModel(units, budget, self.keep_solvable, self.kind, self.surface_text, len(kept)), back
 
     def report(self, chosen: Sequence[int], operator_names: Sequence[str]) -> dict[str, Any]:

@@ -46,18 +46,18 @@ def matches(pattern: Pattern, name: Pattern) -> bool:
         a == "*" or a == b for a, b in zip(args, name[1]))
 
 
-def admitted(patterns: Sequence[Pattern], names: Sequence[str]) -> list[int]:
-    """Indices of the named things (operators or facts) some pattern admits; SpecError for a pattern
-    whose schema nothing has or that matches nothing (a typo would otherwise silently admit nothing)."""
+def admitted(patterns: Sequence[Pattern], names: Sequence[str], noun: str = "grounded operator") -> list[int]:
+    """Indices of the named things (operators or facts, `noun` in errors) some pattern admits; SpecError
+    for a pattern whose schema nothing has or that matches nothing (a typo would otherwise admit nothing)."""
     split = [split_name(name) for name in names]
     schemas = {schema for schema, _ in split}
     chosen: set[int] = set()
     for pattern in patterns:
         if pattern[0] not in schemas:
             raise SpecError(f"surface pattern ({' '.join((pattern[0], *pattern[1]))}) names {pattern[0]!r}, "
-                            f"which no grounded operator has; known: {', '.join(sorted(schemas))}")
+                            f"which no {noun} has; known: {', '.join(sorted(schemas))}")
         hits = {i for i, name in enumerate(split) if matches(pattern, name)}
         if not hits:
-            raise SpecError(f"surface pattern ({' '.join((pattern[0], *pattern[1]))}) matches no grounded operator")
+            raise SpecError(f"surface pattern ({' '.join((pattern[0], *pattern[1]))}) matches no {noun}")
         chosen |= hits
     return sorted(chosen)
