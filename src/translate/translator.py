@@ -106,7 +106,8 @@ def run(args: argparse.Namespace, translator_argv: list[str]) -> None:
     with timers.timing("Attacking task", block=True):
         report = attack.attack(sas_task, spec, budget, log=lambda line: print(line, flush=True),
                                agent_search=json.loads(args.agent_search),
-                               domain=_domain_info(options.options.domain))
+                               domain=_domain_info(options.options.domain),
+                               pddl=(options.options.domain, options.options.problem))
     for line in log_lines(report):
         print(line)
     with timers.timing("Writing output"):

@@ -14,6 +14,7 @@ from .core.budget import Budget
 from .core.domain import DomainInfo
 from .core.method import AttackContext
 from .core.spec import AdversarySpec, parse_spec
+from .static_facts import PddlFiles
 from .methods import DEFAULT_METHOD, METHOD_NAMES, method_class, method_keys
 from .witness import keep_solvable
 
@@ -31,10 +32,12 @@ def remove_operators(task: SASTask, indices: list[int]) -> None:
 
 
 def attack(task: SASTask, spec: AdversarySpec, budget: Budget, log: Callable[[str], None] = print,
-           agent_search: list[str] | None = None, domain: DomainInfo | None = None) -> dict[str, Any]:
-    """Attack `task` in place (a Stackelberg task first becomes its follower's task); returns the report."""
+           agent_search: list[str] | None = None, domain: DomainInfo | None = None,
+           pddl: PddlFiles | None = None) -> dict[str, Any]:
+    """Attack `task` in place (a Stackelberg task first becomes its follower's task); returns the report.
+    `pddl` (domain and problem files) is where unit=fact finds the static facts FD compiled away."""
     start = time.monotonic()
-    model = threat_model.build(task, spec)
+    model = threat_model.build(task, spec, pddl)
     before = len(task.operators)
     method = method_class(spec.method)()
     if not model.is_plain and not method.units:

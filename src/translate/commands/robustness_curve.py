@@ -130,7 +130,7 @@ def run(args: argparse.Namespace) -> None:
     task = translate(args.domain, args.problem)
     options = {key.name: getattr(args, key.name.replace("-", "_")) for key in THREAT_KEYS}
     spec = AdversarySpec("", "exact", args.max_k if args.max_k is not None else 0, 0, args.time_limit, options)
-    model = threat_model.build(task, spec)
+    model = threat_model.build(task, spec, (args.domain, args.problem))
     model.budget = args.max_k if args.max_k is not None else (3 if model.is_plain else sum(model.costs))
     require_supported(task, PROG)
     if args.out:
