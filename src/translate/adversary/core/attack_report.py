@@ -68,6 +68,8 @@ def log_lines(report: dict[str, Any]) -> list[str]:
     lines = [f"{LOG_PREFIX} method: {report['method']}", f"{LOG_PREFIX} k: {report['k']}"]
     for position, name in enumerate(report["removed"], 1):
         lines.append(f"{LOG_PREFIX} removed operator {position}: {name}")
+    facts = [fact for unit in report.get("units", []) for fact in unit.get("facts", [])]
+    lines += [f"{LOG_PREFIX} removed fact {position}: {fact}" for position, fact in enumerate(facts, 1)]
     lines += [f"{LOG_PREFIX} removed operators: {len(report['removed'])}",
               f"{LOG_PREFIX} operators: {report['operators_before']} -> {report['operators_after']}",
               f"{LOG_PREFIX} attacked task unsolvable: {report['attacked_unsolvable']}",
