@@ -43,15 +43,16 @@ def enumerate_best(task, model) -> tuple[float, dict[int, float]]:
     return max(by_cost.values()), by_cost
 
 
-def run_exact(task, spec_text: str) -> tuple[dict, object]:
+def run_exact(task, spec_text: str, pddl=None) -> tuple[dict, object]:
+    """Attack a copy of `task` in process (`pddl`: the domain and problem files, for fact units)."""
     attacked = copy.deepcopy(task)
-    report = check_report(attack(attacked, parse(spec_text), Budget(None), log=lambda line: None))
+    report = check_report(attack(attacked, parse(spec_text), Budget(None), log=lambda line: None, pddl=pddl))
     return report, attacked
 
 
-def model_of(task, spec_text: str):
+def model_of(task, spec_text: str, pddl=None):
     task = copy.deepcopy(task)
-    return task, threat_model.build(task, parse(spec_text))
+    return task, threat_model.build(task, parse(spec_text), pddl)
 
 
 @pytest.fixture(scope="module")
@@ -158,7 +159,7 @@ def test_a_leader_action_that_enables_the_follower_is_unsupported(tmp_path):
         attack(task, parse("k=1,method=exact"), Budget(None), log=lambda line: None)
 
 
-_ENUMERATED: dict[tuple[str, int], float] = {}  # (threat, k) -> best over all unit sets, shared by the methods
+_ENUMERATED: dict[tuple[str, int], dict] = {}  # (threat, k) -> {"best": best over all unit sets}, shared by methods
 CONTRACT_SPECS = ["surface=(fly * * *)", "keep=solvable,surface=(fly * * *)", "UNITS"]
 
 
@@ -171,26 +172,30 @@ def test_every_method_keeps_the_contract(method, threat, units_file):
     task = translate(DOMAIN, DETOURS)
     for k in (1, 2):
         spec = f"k={k},method={method},{threat}".replace("method=window-plan", "method=window,select=plan,cut=none")
-        _, model = model_of(task, spec)
-        admitted = set(model.operators_of(range(len(model.units))))
-        names = [op.name for op in task.operators]
-        report, attacked = run_exact(task, spec)
-        assert {names.index(name) for name in report["removed"]} <= admitted, spec
-        assert report["budget_used"] <= k and report["budget_used"] == sum(u["cost"] for u in report["units"])
-        assert {unit["name"] for unit in report["units"]} <= {unit.name for unit in model.units}
-        if model.keep_solvable:
-            oracle = Oracle(attacked, from_text("astar(blind())"), Budget(None), jobs=1)
-            assert oracle.solve().solved, spec  # still a plan, whatever the method did
-            oracle.close()
-            assert report["witness_cost"] is not None
-        key = (threat, k)
-        if key not in _ENUMERATED:
-            _ENUMERATED[key] = enumerate_best(task, model)[0]
-        best = _ENUMERATED[key]
-        if method != "exact" and report.get("attacked_unsolvable") is not True and report.get("witness_cost"):
-            assert report["witness_cost"] >= 0
-        if report.get("attacked_unsolvable") is True:
-            assert math.isinf(best), spec  # claimed unsolvable: enumeration agrees that is reachable
+        assert_contract(task, spec, _ENUMERATED.setdefault((threat, k), {}))
+
+
+def assert_contract(task, spec: str, enumerated: dict, pddl=None) -> dict:
+    """Run `spec`: removals within the surface and the budget, named units of the model, a plan left
+    under keep=solvable, and a claim of unsolvability that enumeration confirms (`enumerated` caches
+    the best over all unit sets, shared by the methods); returns the report."""
+    _, model = model_of(task, spec, pddl)
+    admitted = set(model.operators_of(range(len(model.units))))
+    names = [op.name for op in task.operators]
+    report, attacked = run_exact(task, spec, pddl)
+    assert {names.index(name) for name in report["removed"]} <= admitted, spec
+    assert report["budget_used"] <= model.budget and report["budget_used"] == sum(u["cost"] for u in report["units"])
+    assert {unit["name"] for unit in report["units"]} <= {unit.name for unit in model.units}
+    if model.keep_solvable:
+        oracle = Oracle(attacked, from_text("astar(blind())"), Budget(None), jobs=1)
+        assert oracle.solve().solved, spec  # still a plan, whatever the method did
+        oracle.close()
+        assert report["witness_cost"] is not None
+    if report.get("attacked_unsolvable") is True:
+        if "best" not in enumerated:
+            enumerated["best"] = enumerate_best(task, model)[0]
+        assert math.isinf(enumerated["best"]), spec  # claimed unsolvable: enumeration agrees that is reachable
+    return report
 
 
 def test_list_under_a_threat_model(units_file):
