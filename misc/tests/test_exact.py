@@ -197,3 +197,13 @@ def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+def test_robustness_curve_plots_a_budget_left_open(tmp_path):
+    """A budget the time limit left unanswered (optimal_cost None, not unsolvable) is a "?" bar, not a crash."""
+    from adversarial_translate.commands import robustness_curve
+
+    rows = [{"k": 0, "optimal_cost": 5.0, "unsolvable": False}, {"k": 1, "optimal_cost": None, "unsolvable": False}]
+    robustness_curve.plot({"rows": rows}, tmp_path / "curve.png", "open")
+    robustness_curve.plot({"rows": rows[1:]}, tmp_path / "only-open.png", "open")
+    assert (tmp_path / "curve.png").stat().st_size > 1000 and (tmp_path / "only-open.png").stat().st_size > 1000

@@ -83,16 +83,17 @@ def plot(result: dict, path: Path, title: str) -> None:
     import matplotlib.pyplot as plt
 
     rows = result["rows"]
-    finite = [r["optimal_cost"] for r in rows if not r["unsolvable"]]
+    finite = [r["optimal_cost"] for r in rows if not r["unsolvable"] and r["optimal_cost"] is not None]
     top = (max(finite) if finite else 1) * 1.15 + 1
     figure, axis = plt.subplots(figsize=(5, 3.2))
     ks = [r["k"] for r in rows]
-    heights = [top if r["unsolvable"] else r["optimal_cost"] for r in rows]
+    # an unanswered budget (time ran out) gets no bar, only a "?"
+    heights = [top if r["unsolvable"] else r["optimal_cost"] or 0 for r in rows]
     colors = ["#b03a2e" if r["unsolvable"] else "#2e86c1" for r in rows]
     axis.bar(ks, heights, color=colors)
     for r, h in zip(rows, heights):
-        axis.text(r["k"], h, "unsolvable" if r["unsolvable"] else f"{r['optimal_cost']:g}",
-                  ha="center", va="bottom", fontsize=8)
+        label = "unsolvable" if r["unsolvable"] else "?" if r["optimal_cost"] is None else f"{r['optimal_cost']:g}"
+        axis.text(r["k"], h, label, ha="center", va="bottom", fontsize=8)
     axis.set_xlabel("operators removed (k)")
     axis.set_ylabel("optimal plan cost")
     axis.set_title(title, fontsize=9)
