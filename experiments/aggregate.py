@@ -2,6 +2,7 @@
 
 Only attacked runs (k > 0) of tasks the unattacked agent solves count (``base_solved``). Outcomes are kept
 apart: raised cost, proved unsolvable (exit 10/11), gave up (time, memory, incomplete search), error.
+An attack is a method under a threat model: ``window``, or ``window [keep=solvable]`` (see ``attack_name``).
 """
 
 from __future__ import annotations
@@ -40,16 +41,27 @@ class Cell:
         return mean(self.increases) if self.increases else None
 
 
+def attack_name(run: dict) -> str:
+    """The method, with its threat model in brackets unless that is none (runs of older grids have none)."""
+    method, threat = run.get("adv_method") or "?", run.get("adv_threat") or "none"
+    return method if threat == "none" else f"{method} [{threat}]"
+
+
+def attack_parts(runs: Iterable[dict]) -> dict[str, tuple[str, str]]:
+    """Attack name -> (method, threat model) of the attacked runs."""
+    return {attack_name(r): (r.get("adv_method") or "?", r.get("adv_threat") or "none") for r in attacked(runs)}
+
+
 def attacked(runs: Iterable[dict]) -> list[dict]:
     """Attacked runs of tasks the unattacked agent solves."""
     return [r for r in runs if (r.get("adv_k") or 0) > 0 and r.get("base_solved") == 1]
 
 
 def cells(runs: Iterable[dict]) -> dict[tuple[str, str, int], Cell]:
-    """(method, domain, k) -> Cell."""
+    """(attack, domain, k) -> Cell."""
     table: dict[tuple[str, str, int], Cell] = defaultdict(Cell)
     for run in attacked(runs):
-        cell = table[(run.get("adv_method") or "?", run["domain"], run["adv_k"])]
+        cell = table[(attack_name(run), run["domain"], run["adv_k"])]
         cell.tasks += 1
         outcome = run.get("adv_outcome")
         if outcome == "solved":
@@ -70,12 +82,12 @@ def methods_domains_budgets(table: dict) -> tuple[list[str], list[str], list[int
 
 
 def success_any_budget(runs: Iterable[dict], k_max: int) -> dict[tuple[str, str], tuple[int, int]]:
-    """(method, domain) -> (tasks attacked successfully with some k <= k_max, tasks)."""
+    """(attack, domain) -> (tasks attacked successfully with some k <= k_max, tasks)."""
     per_task: dict[tuple[str, str], dict[str, bool]] = defaultdict(dict)
     for run in attacked(runs):
         if run["adv_k"] > k_max:
             continue
-        key = (run.get("adv_method") or "?", run["domain"])
+        key = (attack_name(run), run["domain"])
         task = per_task[key]
         task[run["problem"]] = task.get(run["problem"], False) or bool(run.get("adv_success"))
     return {key: (sum(t.values()), len(t)) for key, t in per_task.items()}

@@ -3,8 +3,9 @@ validator (command ``validate``) on every (task, agent, method, budget), with FD
 derive step and the reports.
 
 Algorithms are named ``<agent>-k0`` (the unattacked agent: FD's driver without ``--adversary``) and
-``<agent>-<method>-k<k>``. Run properties set at build time: ``agent``, ``adv_method``, ``adv_k``,
-``time_limit``, ``memory_limit``.
+``<agent>-<method>-k<k>``, with ``-<threat model>`` appended for a threat model other than none (each of
+``--threats`` is a dimension). Run properties set at build time: ``agent``, ``adv_method``, ``adv_k``,
+``adv_threat`` (the threat model's label, ``none`` for k=0), ``time_limit``, ``memory_limit``.
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ from slurm_env import make_environment
 ABSOLUTE_ATTRIBUTES = [
     "coverage", "cost", "cost_increase", "adv_success", "adv_made_unsolvable", "proved_unsolvable", "gave_up",
     "adv_removed", "adv_time", "adv_unsolvable", "adv_timed_out", "adv_fallback", "invalid_plan",
-    "val_uses_removed", "planner_time", "error",
+    "val_uses_removed", "adv_budget_used", "adv_witness_cost", "planner_time", "error",
 ]
 
 
@@ -37,10 +38,14 @@ def method_keys() -> dict[str, set[str]]:
     return {name: {key.name for key in methods.method_keys(name)} for name in methods.METHOD_NAMES}
 
 
-def adversary_spec(method: str, k: int, settings: grid_settings.Settings) -> str:
-    """The ``--adversary`` SPEC of one run: budget, method, the attack's time share, planner keys it accepts."""
+def adversary_spec(method: str, k: int, settings: grid_settings.Settings,
+                   threat: grid_settings.Threat | None = None) -> str:
+    """The ``--adversary`` SPEC of one run: budget, method, the attack's time share, the threat model's keys,
+    planner keys it accepts."""
     accepted = method_keys().get(method, set())
     parts = [f"k={k}", f"method={method}", f"time-limit={max(1, int(settings.time_limit * settings.attack_share))}"]
+    if threat is not None and not threat.is_none:
+        parts.append(threat.spec())
     for item in settings.adversary_planner.split(";"):
         key = item.split("=", 1)[0].strip()
         if item.strip() and key in accepted:
@@ -48,6 +53,19 @@ def adversary_spec(method: str, k: int, settings: grid_settings.Settings) -> str
     if "jobs" in accepted:
         parts.append(f"jobs={settings.jobs}")
     return ",".join(parts)
+
+
+def threat_methods(methods: list[str], threat: grid_settings.Threat) -> list[str]:
+    """The methods that take this threat model (all for none; others skipped with a message)."""
+    from adversarial_translate.adversary.methods import method_class
+
+    if threat.is_none:
+        return methods
+    kept = [m for m in methods if method_class(m).units]
+    for skipped in sorted(set(methods) - set(kept)):
+        print(f"experiments: method {skipped!r} takes no threat-model keys; skipped for {threat.label}",
+              file=sys.stderr)
+    return kept
 
 
 class AdversaryExperiment(Experiment):
@@ -60,24 +78,33 @@ class AdversaryExperiment(Experiment):
         self.add_resource("validator", grid_settings.EXPERIMENTS_DIR / "validate_plan.py", "validate_plan.py")
         for parser in parsers.all_parsers():
             self.add_parser(parser)
-        self.set_property("settings", {k: v for k, v in vars(settings).items()})
+        self.set_property("settings", settings.as_property())
 
     def add_task_runs(self, tasks: list[suites.Task]) -> None:
-        """One run per task x agent x (k=0, and every method x k>0)."""
+        """One run per task x agent x (k=0, and every threat model x method x k>0)."""
+        from adversarial_translate.adversary.attack import parse as parse_spec
+
         methods = grid_settings.available_methods(self.settings.methods)
+        attacks = [(threat, method) for threat in self.settings.threats for method in threat_methods(methods, threat)]
+        for threat, method in attacks:  # a bad key for a method: said before any run is built
+            try:
+                parse_spec(adversary_spec(method, 1, self.settings, threat))
+            except ValueError as error:
+                exit_on(UsageError(f"threat model {threat.label} with method {method}: {error}"), "experiments")
+        none = grid_settings.Threat(grid_settings.NO_THREAT)
         for task in tasks:
             for agent in self.settings.agents:
                 for k in self.settings.budgets:
-                    for method in (["none"] if k == 0 else methods):
-                        self.add_run(self._make_run(task, agent, method, k))
+                    for threat, method in ([(none, "none")] if k == 0 else attacks):
+                        self.add_run(self._make_run(task, agent, method, k, threat))
 
-    def _make_run(self, task: suites.Task, agent: str, method: str, k: int) -> Run:
+    def _make_run(self, task: suites.Task, agent: str, method: str, k: int, threat: grid_settings.Threat) -> Run:
         s = self.settings
         driver_options, component_options = grid_settings.AGENTS[agent]
         run = Run(self)
         run.add_resource("domain", task.domain_file, "domain.pddl", symlink=True)
         run.add_resource("problem", task.problem_file, "problem.pddl", symlink=True)
-        attack = ["--adversary", adversary_spec(method, k, s)] if k > 0 else []
+        attack = ["--adversary", adversary_spec(method, k, s, threat)] if k > 0 else []
         command = [sys.executable, str(grid_settings.DRIVER), "--overall-time-limit", f"{s.time_limit}s",
                    "--overall-memory-limit", f"{s.memory_limit}M", *driver_options, *attack,
                    "{domain}", "{problem}", *component_options]
@@ -87,12 +114,15 @@ class AdversaryExperiment(Experiment):
         run.add_command("validate", [sys.executable, "{validator}", "{domain}", "{problem}"],
                         time_limit=300, memory_limit=4096)
         algorithm = f"{agent}-k0" if k == 0 else f"{agent}-{method}-k{k}"
+        if not threat.is_none:
+            algorithm += f"-{threat.label}"
         for key, value in task.properties.items():
             run.set_property(key, value)
         run.set_property("algorithm", algorithm)
         run.set_property("agent", agent)
         run.set_property("adv_method", method)
         run.set_property("adv_k", k)
+        run.set_property("adv_threat", threat.label)
         run.set_property("time_limit", s.time_limit)
         run.set_property("memory_limit", s.memory_limit)
         run.set_property("id", [algorithm, task.domain, task.problem])

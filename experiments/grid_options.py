@@ -10,6 +10,7 @@ import os
 import shutil
 import sys
 from pathlib import Path
+from typing import Collection
 
 from lab.experiment import ARGPARSER
 
@@ -31,6 +32,8 @@ OPTIONS = {  # option -> (variable, help)
     "--processes": ("PROCESSES", "local parallel runs"),
     "--environment": ("ENVIRONMENT", "local or slurm"),
     "--jobs": ("JOBS", "parallel planner calls inside one attack"),
+    "--threats": ("THREATS", "';'-separated threat models, each comma-separated threat-model keys of the "
+                  "adversary (keep=solvable;surface=(drive-truck * * *)) or none"),
     "--name": ("NAME", "experiment name (directory under the data dir)"),
     "--merge": ("MERGE", "comma-separated evaluation dirs of other grids to merge before the reports"),
 }
@@ -39,14 +42,18 @@ FLAGS = {  # option -> (variable, help): set to 1 when given
 }
 
 
-def parse_options(default_name: str) -> None:
-    """Add our options to lab's parser, export the given ones as ADV_EXP_* variables."""
-    for option, (var, help_text) in OPTIONS.items():
+def parse_options(default_name: str, only: Collection[str] | None = None,
+                  help_of: dict[str, str] | None = None) -> None:
+    """Add our options (those in *only*, if given; help texts from *help_of* first) to lab's parser, export the
+    given ones as ADV_EXP_* variables."""
+    options = {o: (var, (help_of or {}).get(o, text)) for o, (var, text) in OPTIONS.items()
+               if only is None or o in only}
+    for option, (var, help_text) in options.items():
         ARGPARSER.add_argument(option, dest=var.lower(), default=None, help=f"{help_text} [ADV_EXP_{var}]")
     for option, (var, help_text) in FLAGS.items():
         ARGPARSER.add_argument(option, dest=var.lower(), action="store_true", help=f"{help_text} [ADV_EXP_{var}=1]")
     args, _ = ARGPARSER.parse_known_args()
-    for option, (var, _) in OPTIONS.items():
+    for option, (var, _) in options.items():
         value = getattr(args, var.lower())
         if value is not None:
             os.environ[f"ADV_EXP_{var}"] = str(value)

@@ -13,7 +13,8 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from adversarial_translate.adversary.core.spec import non_negative_int, positive_float, positive_int
+from adversarial_translate.adversary.core.spec import non_negative_int, positive_float, positive_int, split_pairs
+from adversarial_translate.adversary.threat_model import THREAT_KEYS
 from adversarial_translate.benchmarks import benchmarks_root as find_benchmarks
 from adversarial_translate.errors import UsageError, exit_on
 from adversarial_translate.resources import available_cores
@@ -76,14 +77,73 @@ OUTCOME_CLASSES = {
 
 BASELINE_TSV = "agent-baseline-20s.tsv"
 
+#: The threat model without keys (every operator, unit costs, any outcome): the grids' default.
+NO_THREAT = "none"
+
+
+@dataclass(frozen=True)
+class Threat:
+    """One threat-model key set of a grid (a dimension): its label and its (key, value) pairs."""
+
+    label: str  # the keys as given, or "none"
+    pairs: tuple[tuple[str, str], ...] = ()
+
+    @property
+    def is_none(self) -> bool:
+        return not self.pairs
+
+    def spec(self) -> str:
+        """The keys as a piece of an ``--adversary`` SPEC."""
+        return ",".join(f"{key}={value}" for key, value in self.pairs)
+
+    def curve_options(self) -> list[str]:
+        """The keys as ``robustness-curve`` options (``--keep solvable``)."""
+        return [part for key, value in self.pairs for part in (f"--{key}", value)]
+
+
+def parse_threat(text: str) -> Threat:
+    """``keep=solvable,surface=(drive-truck * * *)`` (or ``none``), checked by the adversary's own threat-model
+    keys; files are made absolute, since runs start in their own directories."""
+    text = text.strip()
+    if text in ("", NO_THREAT):
+        return Threat(NO_THREAT)
+    keys = {key.name: key for key in THREAT_KEYS}
+    pairs, labels = [], []
+    for name, value in split_pairs(text):
+        if name not in keys:
+            raise ValueError(f"unknown threat-model key {name!r} in {text!r}; valid keys: {', '.join(keys)}")
+        if name in dict(pairs):
+            raise ValueError(f"threat-model key {name!r} given twice in {text!r}")
+        try:
+            keys[name].parse(value)
+        except ValueError as error:
+            raise ValueError(f"bad value for {name} in {text!r}: {error}") from None
+        labels.append(f"{name}={value}")
+        if name.endswith("-file"):
+            if not Path(value).is_file():
+                raise ValueError(f"{name}: no file {value!r}")
+            value = str(Path(value).resolve())
+        pairs.append((name, value))
+    return Threat(",".join(labels), tuple(pairs))
+
+
+def parse_threats(texts: list[str]) -> list[Threat]:
+    """Each text a threat model of the grid; the same one twice is an error."""
+    threats = [parse_threat(text) for text in texts]
+    labels = [threat.label for threat in threats]
+    twice = next((label for i, label in enumerate(labels) if label in labels[:i]), None)
+    if twice is not None:
+        raise ValueError(f"threat model {twice!r} given twice")
+    return threats
+
 
 def _env(name: str, default: str) -> str:
     return os.environ.get(f"ADV_EXP_{name}", default)
 
 
-def _env_list(name: str, default: list[str]) -> list[str]:
+def _env_list(name: str, default: list[str], separator: str = ",") -> list[str]:
     value = os.environ.get(f"ADV_EXP_{name}")
-    return [item.strip() for item in value.split(",") if item.strip()] if value else list(default)
+    return [item.strip() for item in value.split(separator) if item.strip()] if value else list(default)
 
 
 @dataclass
@@ -103,6 +163,11 @@ class Settings:
     processes: int
     environment: str  # "local" or "slurm"
     jobs: int  # parallel planner calls inside one attack
+    threats: list[Threat]  # threat models, each a dimension of the grid (";"-separated in ADV_EXP_THREATS)
+
+    def as_property(self) -> dict:
+        """The settings as JSON data for the experiment's properties (threat models by label)."""
+        return {k: [t.label for t in v] if k == "threats" else v for k, v in vars(self).items()}
 
     @classmethod
     def from_env(cls, **defaults: object) -> "Settings":
@@ -111,7 +176,7 @@ class Settings:
             "suite": PAPER_SUITE, "budgets": list(range(0, 11)), "methods": DEFAULT_METHODS, "agents": ["ffcea"],
             "time_limit": 300, "memory_limit": 3584, "attack_share": 0.5,
             "adversary_planner": DEFAULT_ADVERSARY_PLANNER, "tasks_per_domain": 0, "baseline_time": 0.0,
-            "processes": available_cores(), "environment": "local", "jobs": 1,
+            "processes": available_cores(), "environment": "local", "jobs": 1, "threats": [NO_THREAT],
         }
         d.update(defaults)
         try:
@@ -129,6 +194,7 @@ class Settings:
                 processes=positive_int(_env("PROCESSES", str(d["processes"]))),
                 environment=_env("ENVIRONMENT", str(d["environment"])),
                 jobs=positive_int(_env("JOBS", str(d["jobs"]))),
+                threats=parse_threats(_env_list("THREATS", d["threats"], separator=";")),
             )
         except ValueError as error:  # the validators name the bad value
             exit_on(UsageError(f"bad experiment setting: {error}"), "experiments")

@@ -6,6 +6,9 @@ Attributes added here: ``adv_method``, ``adv_k``, ``adv_seed``, ``adv_removed`` 
 ``adv_timed_out``, ``adv_base_cost``, ``adv_fallback``, ``adv_outcome`` (solved, unsolvable, gave-up, error),
 ``solved``, ``proved_unsolvable``, ``gave_up``, ``val_status``, ``val_cost``, ``val_reason``,
 ``val_uses_removed``, ``invalid_plan``. ``cost_increase`` needs the k=0 run and is added by ``derive.py``.
+Threat-model keys of the report (only when the run has some): ``adv_unit``, ``adv_keep``, ``adv_budget``,
+``adv_budget_used``, ``adv_surface`` (patterns or file), ``adv_surface_units``, ``adv_surface_operators``,
+``adv_units`` (names of the removed units), ``adv_units_removed``, ``adv_witness_cost``.
 """
 
 from __future__ import annotations
@@ -71,6 +74,26 @@ def parse_adversary_report(content: str, props: dict) -> None:
     if report.get("base_cost") is not None:
         props["adv_base_cost"] = report["base_cost"]
     props["adv_fallback"] = int(bool(report.get("planner_fallback_used")))
+    add_threat_keys(report, props)
+
+
+def add_threat_keys(report: dict, props: dict) -> None:
+    """The report's threat-model keys (absent without threat-model keys: the plain model)."""
+    if "unit" not in report:
+        return
+    props["adv_unit"] = report["unit"]
+    props["adv_keep"] = report.get("keep")
+    props["adv_budget"] = report.get("budget")
+    props["adv_budget_used"] = report.get("budget_used")
+    surface = report.get("surface") or {}
+    if surface.get("patterns") is not None:
+        props["adv_surface"] = surface["patterns"]
+    props["adv_surface_units"] = surface.get("units")
+    props["adv_surface_operators"] = surface.get("operators")
+    props["adv_units"] = [unit["name"] for unit in report.get("units", [])]
+    props["adv_units_removed"] = len(props["adv_units"])
+    if report.get("witness_cost") is not None:
+        props["adv_witness_cost"] = report["witness_cost"]
 
 
 def check_adversary_log(content: str, props: dict) -> None:

@@ -1,6 +1,8 @@
 """Our reports (lab Report subclasses over the evaluation directory's properties).
 
 - ``SuccessPlot``: success rate versus budget, one panel per domain, one line per method (the paper's Figure 7).
+Attacks under a threat model other than none are named ``method [threat model]`` (``aggregate.attack_name``)
+in every table and plot; the outcome table has a threat-model column.
 - ``AdversaryTables``: Markdown with the average cost impact per domain and budget (Table 4; unsolvable counted
   apart), the summary at k <= 4 beside the paper's figures (Table 2), the share made unsolvable at k = 3, the
   outcome counts and the plan validation; and ``summary.json`` beside it with the same figures.
@@ -116,7 +118,9 @@ class AdversaryTables(_RunsReport):
         invalid = aggregate.invalid_plans(runs)
         base_counts = {d: {"tasks": len(rs), "solved": sum(r.get("adv_outcome") == "solved" for r in rs)}
                        for d, rs in base.items()}
+        parts = aggregate.attack_parts(runs)
         return {"methods": methods, "domains": domains, "budgets": budgets, "cells": per_cell, "base": base_counts,
+                "attacks": {m: {"method": parts[m][0], "threat": parts[m][1]} for m in methods},
                 "table2": table2, "k_summary": self.k_summary, "k_unsolvable": self.k_unsolvable,
                 "validation": aggregate.validation_counts(runs), "invalid_plans": len(invalid),
                 "invalid_runs": [r.get("id") for r in invalid], "runs": len(runs)}
@@ -183,14 +187,16 @@ class AdversaryTables(_RunsReport):
         return out
 
     def _outcomes(self, s: dict) -> list[str]:
-        out = ["## Outcomes per method, domain and budget", "",
-               "| method | domain | k | tasks | success | raised cost | proved unsolvable | gave up | errors |",
-               "|---|---|---|---|---|---|---|---|---|"]
-        for key, c in sorted(s["cells"].items(), key=lambda kv: (kv[0].split("|")[0], kv[0].split("|")[1],
-                                                                 int(kv[0].split("|")[2]))):
-            m, d, k = key.split("|")
-            out.append(f"| {m} | {d} | {k} | {c['tasks']} | {_fmt(c['success_rate'])}% | {c['raised']} | "
-                       f"{c['unsolvable']} | {c['gave_up']} | {c['errors']} |")
+        out = ["## Outcomes per method, threat model, domain and budget", "",
+               "| method | threat model | domain | k | tasks | success | raised cost | proved unsolvable | gave up "
+               "| errors |", "|---|---|---|---|---|---|---|---|---|---|"]
+        rows = []
+        for key, c in s["cells"].items():
+            m, d, k = key.rsplit("|", 2)  # an attack's name may hold "|", a domain or budget never
+            rows.append(((s["attacks"][m]["method"], s["attacks"][m]["threat"], d, int(k)), c))
+        for (method, threat, d, k), c in sorted(rows, key=lambda row: row[0]):
+            out.append(f"| {method} | {threat} | {d} | {k} | {c['tasks']} | {_fmt(c['success_rate'])}% | "
+                       f"{c['raised']} | {c['unsolvable']} | {c['gave_up']} | {c['errors']} |")
         return out + [""]
 
     def write(self) -> None:

@@ -77,6 +77,79 @@ def test_parsers_on_an_unsolvable_run_and_the_unattacked_run(tmp_path):
     assert "adv_method" not in base and base["adv_outcome"] == "solved" and base["cost"] == 6
 
 
+def test_parsers_read_the_threat_model_keys(tmp_path):
+    code = run_driver(tmp_path, "--overall-time-limit", "60s", "--adversary",
+                      "k=1,method=exact,keep=solvable,surface=(fly * * jfk)", str(DOMAIN), str(AIR_CARGO / "p02.pddl"),
+                      "--search", "astar(lmcut())")
+    props = parse(tmp_path)
+    assert code == 0 and props["adv_keep"] == "solvable" and props["adv_unit"] == "operator"
+    assert props["adv_surface"] == "(fly * * jfk)" and props["adv_surface_operators"] == 2
+    assert props["adv_budget"] == 1 and props["adv_budget_used"] == 0 and props["adv_units"] == []
+    assert props["adv_witness_cost"] == 6 and props["cost"] == 6
+    run_driver(tmp_path / "plain", "--adversary", "k=1,method=random", str(DOMAIN), str(AIR_CARGO / "p02.pddl"), *FFCEA)
+    assert not any(key in parse(tmp_path / "plain") for key in ("adv_keep", "adv_unit", "adv_budget"))
+
+
+def test_parsers_read_a_removed_stackelberg_unit(tmp_path):
+    root = benchmarks_root()
+    family = root / "stackelberg-aaai18" / "aaai18-no-mystery-robustness-rs42-tc2" if root else None
+    if family is None or not family.is_dir():
+        pytest.skip("no shared Stackelberg benchmarks")
+    run_driver(tmp_path, "--adversary", "k=1,method=exact", str(family / "domain.pddl"), str(family / "prob25.pddl"),
+               "--search", "astar(lmcut())")
+    props = parse(tmp_path)
+    assert props["adv_unit"] == "stackelberg" and props["adv_keep"] == "any" and props["adv_surface_units"] == 2
+    assert props["adv_units"] == ["(fix_remove_road schallstadt wittlingen)"] and props["adv_units_removed"] == 1
+    assert props["adv_budget_used"] == 1 and props["adv_removed"] == 8 and props["cost"] == 5
+
+
+def test_threat_models_are_a_grid_dimension(monkeypatch, tmp_path):
+    from downward.suites import Task
+    from grid_experiment import AdversaryExperiment
+
+    surface = tmp_path / "surface.txt"
+    surface.write_text("(fly * * jfk)\n")
+    monkeypatch.chdir(tmp_path)  # a relative file becomes absolute: runs start in their own directories
+    monkeypatch.setenv("ADV_EXP_THREATS", "none; keep=solvable ;surface-file=surface.txt,keep=any")
+    monkeypatch.setenv("ADV_EXP_BUDGETS", "0,2")
+    settings = grid_settings.Settings.from_env(methods=["random-plan", "exact"])
+    assert [t.label for t in settings.threats] == ["none", "keep=solvable", "surface-file=surface.txt,keep=any"]
+    exp = AdversaryExperiment(settings, path=str(tmp_path / "exp"))
+    exp.add_task_runs([Task("air-cargo", "p02.pddl", problem_file=AIR_CARGO / "p02.pddl", domain_file=DOMAIN)])
+    runs = {run.properties["algorithm"]: run for run in exp.runs}
+    assert len(runs) == 1 + 3 * 2 and runs["ffcea-k0"].properties["adv_threat"] == "none"
+
+    def spec(algorithm: str) -> str:
+        command = runs[algorithm].commands["planner"][0]
+        return command[command.index("--adversary") + 1]
+
+    kept = "ffcea-exact-k2-keep=solvable"
+    assert runs[kept].properties["adv_threat"] == "keep=solvable"
+    assert spec(kept).startswith("k=2,method=exact,") and "keep=solvable" in spec(kept)
+    assert f"surface-file={surface},keep=any" in spec("ffcea-random-plan-k2-surface-file=surface.txt,keep=any")
+    assert "keep" not in spec("ffcea-random-plan-k2")
+    assert exp.properties["settings"]["threats"] == [t.label for t in settings.threats]
+
+
+def test_attacks_are_named_by_method_and_threat_model(tmp_path):
+    """The reports name an attack ``method [threat model]`` and give the threat model a column of its own."""
+    import reports
+
+    runs = [_run("p1", 0, "solved", 10), _run("p1", 1, "solved", 12), _run("p1", 1, "solved", 10)]
+    runs[2]["adv_threat"] = "keep=solvable"
+    runs[2]["id"] = ["a-m-k1-keep=solvable", "d", "p1"]
+    props = {str(i): r for i, r in enumerate(runs)}
+    derive.derive_runs(props)
+    assert set(aggregate.cells(runs)) == {("m", "d", 1), ("m [keep=solvable]", "d", 1)}
+    eval_dir = tmp_path / "eval"
+    eval_dir.mkdir()
+    (eval_dir / "properties").write_text(json.dumps({"-".join(r["id"]): r for r in runs}))
+    reports.AdversaryTables()(str(eval_dir), str(eval_dir / "tables.md"))
+    text = (eval_dir / "tables.md").read_text()
+    assert "| method | threat model | domain | k |" in text
+    assert "| m | keep=solvable | d | 1 | 1 | 0.00% |" in text and "| m | none | d | 1 | 1 | 100.00% |" in text
+
+
 def test_exit_code_13_is_mapped():
     props = tools.Properties()
     props["planner_exit_code"] = 13
@@ -184,7 +257,11 @@ def test_smoke_experiment_end_to_end(tmp_path):
 
 @pytest.mark.parametrize("args,message", [(["--time-limit", "abc"], "integer"), (["--budgets", "a,b"], "integer"),
                                           (["--processes", "0"], ">= 1"), (["--attack-share", "2"], "share"),
-                                          (["--suite", "nosuch:domain"], "no benchmark problem")])
+                                          (["--suite", "nosuch:domain"], "no benchmark problem"),
+                                          (["--threats", "keep=maybe"], "bad value for keep"),
+                                          (["--threats", "none;k=3"], "unknown threat-model key 'k'"),
+                                          (["--threats", "keep=solvable;keep=solvable"], "given twice"),
+                                          (["--threats", "units-file=/no/such.json"], "no file")])
 def test_experiment_options_are_checked_in_one_line(tmp_path, args, message):
     env = dict(os.environ, ADV_EXP_DATA_DIR=str(tmp_path))
     done = subprocess.run([sys.executable, str(EXPERIMENTS / "smoke.py"), *args, "--all"], cwd=tmp_path, env=env,
