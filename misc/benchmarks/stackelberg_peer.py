@@ -30,21 +30,17 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, Callable, Iterable, Sequence
 
-from adversarial_translate.benchmarks import benchmarks_root
+# the Stackelberg families and their tasks (STACKELBERG_FOLDER is used by the tests through this module)
+from adversarial_translate.benchmarks import SHORT_NAMES, STACKELBERG_FOLDER, benchmarks_root, suite_tasks  # noqa: F401
 
 DEFAULT_PEER = Path("/work/peer-build/src/fast-downward.py")
 DEFAULT_SEARCH_FILE = Path("/work/shared/peers/stackelberg/SEARCH")
-STACKELBERG_FOLDER = "stackelberg-aaai18"
 # The peer writes C's INT_MAX as the follower's cost when no follower plan is left.
 UNSOLVABLE = 2**31 - 1
 # The peer driver's exit code for running out of memory (its translator and search use it).
 PEER_OUT_OF_MEMORY = 6
 # What the peer's search (and a Python translator) print when an allocation fails, lower-cased.
 MEMORY_WORDS = ("memory limit has been reached", "failed to allocate memory", "bad_alloc", "memoryerror")
-SHORT_NAMES = {
-    **{f"nomystery-tc{n}": f"aaai18-no-mystery-robustness-rs42-tc{n}" for n in (1, 2, 4, 8)},
-    **{f"transport-tc{n}": f"aaai18-transport-opt14-strips-robustness-rs42-tc{n}" for n in (1, 4)},
-}
 SHARED_SUITES = tuple(SHORT_NAMES)
 POLL_SECONDS = 0.05
 
@@ -249,28 +245,6 @@ def run_peer(domain: Path, problem: Path, time_limit: float = 300, memory_mb: in
         if status == "error":
             note = f"{note}\n{_log_tail(cwd)}".strip()
     return PeerRun(status, round(seconds, 2), round(peak_mb, 1), frontier, returncode, note)
-
-
-def suite_tasks(specs: Iterable[str], root: Path) -> list[tuple[str, Path, Path]]:
-    """(name, domain, problem) for each FAMILY[:PROBLEM] spec, every problem of the family without one."""
-    tasks = []
-    for spec in specs:
-        family, _, problem = spec.partition(":")
-        folder_name = SHORT_NAMES.get(family, family)
-        folder = next((f for f in (root / folder_name, root / STACKELBERG_FOLDER / folder_name) if f.is_dir()), None)
-        if folder is None:
-            raise ValueError(f"no benchmark family {family!r} under {root}")
-        domain = folder / "domain.pddl"
-        if not domain.is_file():
-            raise ValueError(f"family {family!r} has no domain.pddl")
-        if problem:
-            problems = [folder / (problem if problem.endswith(".pddl") else f"{problem}.pddl")]
-            if not problems[0].is_file():
-                raise ValueError(f"no problem {problem!r} in family {family!r}")
-        else:
-            problems = sorted(p for p in folder.glob("*.pddl") if p.name != "domain.pddl")
-        tasks += [(f"{family}:{p.stem}", domain, p) for p in problems]
-    return tasks
 
 
 def frontier_text(frontier: Frontier | None) -> str:

@@ -1,13 +1,20 @@
 """Where the IPC benchmarks are (lab's DOWNWARD_BENCHMARKS, else ../shared/benchmarks beside the
 repository) and which domain file belongs to a problem: the one rule, after downward-benchmarks'
-naming (a shared `domain.pddl`, or a per-instance file such as `p01-domain.pddl`)."""
+naming (a shared `domain.pddl`, or a per-instance file such as `p01-domain.pddl`). Also the
+Stackelberg-planning families (`stackelberg-aaai18/`) by short name, and their tasks."""
 
 from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Iterable
 
 REPO = Path(__file__).resolve().parents[2]
+STACKELBERG_FOLDER = "stackelberg-aaai18"
+SHORT_NAMES = {
+    **{f"nomystery-tc{n}": f"aaai18-no-mystery-robustness-rs42-tc{n}" for n in (1, 2, 4, 8)},
+    **{f"transport-tc{n}": f"aaai18-transport-opt14-strips-robustness-rs42-tc{n}" for n in (1, 4)},
+}
 
 
 def benchmarks_root() -> Path | None:
@@ -37,3 +44,27 @@ def domain_file(problem: Path) -> Path:
     if found is None:
         raise FileNotFoundError(f"no domain file for {problem}")
     return found
+
+
+def suite_tasks(specs: Iterable[str], root: Path) -> list[tuple[str, Path, Path]]:
+    """(name, domain, problem) for each FAMILY[:PROBLEM] spec, every problem of the family without one.
+
+    FAMILY is a folder under `root` or its `stackelberg-aaai18/`, or a short name (`nomystery-tc1`)."""
+    tasks = []
+    for spec in specs:
+        family, _, problem = spec.partition(":")
+        folder_name = SHORT_NAMES.get(family, family)
+        folder = next((f for f in (root / folder_name, root / STACKELBERG_FOLDER / folder_name) if f.is_dir()), None)
+        if folder is None:
+            raise ValueError(f"no benchmark family {family!r} under {root}")
+        domain = folder / "domain.pddl"
+        if not domain.is_file():
+            raise ValueError(f"family {family!r} has no domain.pddl")
+        if problem:
+            problems = [folder / (problem if problem.endswith(".pddl") else f"{problem}.pddl")]
+            if not problems[0].is_file():
+                raise ValueError(f"no problem {problem!r} in family {family!r}")
+        else:
+            problems = sorted(p for p in folder.glob("*.pddl") if p.name != "domain.pddl")
+        tasks += [(f"{family}:{p.stem}", domain, p) for p in problems]
+    return tasks
