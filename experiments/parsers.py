@@ -9,6 +9,13 @@ Attributes added here: ``adv_method``, ``adv_k``, ``adv_seed``, ``adv_removed`` 
 Threat-model keys of the report (only when the run has some): ``adv_unit``, ``adv_keep``, ``adv_budget``,
 ``adv_budget_used``, ``adv_surface`` (patterns or file), ``adv_surface_units``, ``adv_surface_operators``,
 ``adv_units`` (names of the removed units), ``adv_units_removed``, ``adv_witness_cost``.
+
+``frontier_parsers`` read the runs of ``stackelberg.py`` (``robustness-curve``): ``frontier_complete``,
+``frontier`` (``[budget, optimal cost or None]`` per Pareto point), ``frontier_size``, ``frontier_time`` (the
+curve's wall clock, translation included; lab's if it wrote none), ``curve_wall_time`` and ``curve_cpu_time``
+(lab's, which polls once a second), ``curve_exit_code``, ``curve_limit_hit`` (lab's CPU or wall-clock limit),
+``base_cost``, ``planner_calls``, ``adv_unit``, ``adv_surface_units``, ``frontier_open_because``,
+``frontier_status`` (complete, incomplete, timeout, error) and ``coverage`` (complete within the time limit).
 """
 
 from __future__ import annotations
@@ -143,6 +150,75 @@ def validation_parser() -> Parser:
     parser = Parser()
     parser.add_function(parse_validation, file="validation.json")
     return parser
+
+
+def parse_frontier(content: str, props: dict) -> None:
+    """``frontier.json`` of ``robustness-curve``: whether it is complete, its points and their number."""
+    if not content.strip():
+        return
+    try:
+        written = json.loads(content)
+        points = [[int(p["budget"]), p["optimum"]] for p in written["frontier"]]
+    except (ValueError, KeyError, TypeError):
+        props.add_unexplained_error("frontier.json is not a frontier")
+        return
+    props["frontier_complete"] = int(written.get("complete") is True)
+    props["frontier"] = points  # [budget, optimal cost or None (unsolvable)]
+    props["frontier_size"] = len(points)
+
+
+def parse_curve(content: str, props: dict) -> None:
+    """``curve.json``: the unattacked optimum, the planner calls, the units and why a budget was left open."""
+    if not content.strip():
+        return
+    try:
+        curve = json.loads(content)
+    except ValueError:
+        props.add_unexplained_error("curve.json is not valid JSON")
+        return
+    if curve.get("seconds") is not None:
+        props["frontier_time"] = curve["seconds"]
+    props["base_cost"] = curve.get("base_cost")
+    props["planner_calls"] = curve.get("planner_calls")
+    props["adv_unit"] = curve.get("units", "operator")
+    props["adv_surface_units"] = curve.get("surface_units")
+    open_rows = [row for row in curve.get("rows", []) if not row.get("proved")]
+    if open_rows:
+        props["frontier_open_because"] = open_rows[-1].get("open_because")
+
+
+def add_frontier_outcome(content: str, props: dict) -> None:
+    """``frontier_status``: complete, incomplete (the curve's own limit), timeout (lab's limit), error;
+    ``coverage``: complete within the time limit."""
+    code = props.get("curve_exit_code")
+    if props.get("curve_limit_hit"):  # lab's limit, above the curve's own
+        status = "timeout"
+    elif code == 0 and props.get("frontier_complete") == 1:
+        status = "complete"
+    elif code == 0 and "frontier_complete" in props:
+        status = "incomplete"
+    else:
+        status = "error"
+    props["frontier_status"] = props["error"] = status
+    if "frontier_time" not in props and "curve_wall_time" in props:  # no curve.json: lab's clock
+        props["frontier_time"] = props["curve_wall_time"]
+    within = props.get("frontier_time", float("inf")) <= props.get("time_limit", float("inf"))
+    props["coverage"] = int(status == "complete" and within)
+
+
+def frontier_parsers() -> list[Parser]:
+    """The parsers of ``stackelberg.py``'s runs (command ``curve``; lab writes its time and exit code)."""
+    parser = Parser()
+    parser.add_pattern("curve_wall_time", r"curve wall-clock time: ([\d.]+)s$", type=float, file="driver.log",
+                       flags="M")
+    parser.add_pattern("curve_cpu_time", r"curve CPU time: ([\d.]+)s$", type=float, file="driver.log", flags="M")
+    parser.add_pattern("curve_exit_code", r"curve exit code: (-?\d+)$", type=int, file="driver.log", flags="M")
+    parser.add_pattern("curve_limit_hit", r"curve exceeded (CPU|wall-clock) time limit", type=str, file="driver.log")
+    parser.add_function(parse_frontier, file="frontier.json")
+    parser.add_function(parse_curve, file="curve.json")
+    outcome = Parser()
+    outcome.add_function(add_frontier_outcome)
+    return [parser, outcome]
 
 
 def all_parsers() -> list[Parser]:

@@ -1,11 +1,14 @@
 """Our reports (lab Report subclasses over the evaluation directory's properties).
 
 - ``SuccessPlot``: success rate versus budget, one panel per domain, one line per method (the paper's Figure 7).
-Attacks under a threat model other than none are named ``method [threat model]`` (``aggregate.attack_name``)
-in every table and plot; the outcome table has a threat-model column.
 - ``AdversaryTables``: Markdown with the average cost impact per domain and budget (Table 4; unsolvable counted
   apart), the summary at k <= 4 beside the paper's figures (Table 2), the share made unsolvable at k = 3, the
   outcome counts and the plan validation; and ``summary.json`` beside it with the same figures.
+- ``FrontierCoverage``: for ``stackelberg.py``, coverage of the Pareto frontier per family and threat model,
+  and every task's frontier (Markdown, and JSON beside it).
+
+Attacks under a threat model other than none are named ``method [threat model]`` (``aggregate.attack_name``)
+in every table and plot; the outcome table has a threat-model column.
 """
 
 from __future__ import annotations
@@ -202,5 +205,66 @@ class AdversaryTables(_RunsReport):
     def write(self) -> None:
         super().write()
         path = Path(self.outfile).with_name("summary.json")
+        path.write_text(json.dumps(self.summary(), indent=2, sort_keys=True) + "\n")
+        logging.info(f"Wrote file://{path}")
+
+
+class FrontierCoverage(_RunsReport):
+    """Markdown for ``stackelberg.py``: coverage per family and threat model (tasks whose frontier is complete
+    within the time limit), then every task's status, time, frontier size and points; the same as JSON beside
+    it (the report's name with ``.json``)."""
+
+    def __init__(self, time_limit: int | None = None, memory_limit: int | None = None, **kwargs: object) -> None:
+        kwargs.setdefault("attributes", ["coverage"])  # runs without a cost
+        super().__init__(format="md", **kwargs)
+        self.time_limit = time_limit
+        self.memory_limit = memory_limit
+
+    def summary(self) -> dict:
+        """Per family and threat model, and per task, as plain data."""
+        tasks = [{"family": r["domain"], "problem": r["problem"], "threat": r.get("adv_threat") or "none",
+                  "status": r.get("frontier_status", "error"), "covered": r.get("coverage", 0),
+                  "time": r.get("frontier_time"), "frontier_size": r.get("frontier_size"),
+                  "frontier": r.get("frontier"), "open_because": r.get("frontier_open_because")}
+                 for r in self.runs]
+        tasks.sort(key=lambda t: (t["family"], t["threat"], t["problem"]))
+        families: dict[str, dict] = {}
+        for task in tasks:
+            cell = families.setdefault(f"{task['family']}|{task['threat']}", {
+                "family": task["family"], "threat": task["threat"], "tasks": 0, "covered": 0, "times": []})
+            cell["tasks"] += 1
+            cell["covered"] += task["covered"]
+            if task["covered"]:
+                cell["times"].append(task["time"])
+        for cell in families.values():
+            times = cell.pop("times")
+            cell["coverage"] = 100.0 * cell["covered"] / cell["tasks"]
+            cell["mean_time_covered"] = sum(times) / len(times) if times else None
+        return {"time_limit": self.time_limit, "memory_limit": self.memory_limit, "tasks": tasks,
+                "families": list(families.values()), "covered": sum(t["covered"] for t in tasks)}
+
+    def get_text(self) -> str:
+        from adversarial_translate.commands.robustness_curve import points_text
+
+        s = self.summary()
+        lines = ["# Stackelberg frontier: coverage", "",
+                 f"{len(s['tasks'])} tasks, {s['covered']} covered: the whole Pareto frontier (every budget "
+                 f"answered and proved) within the time limit ({s['time_limit']} s, {s['memory_limit']} MiB).", "",
+                 "| family | threat model | tasks | covered | coverage (%) | mean time of covered (s) |",
+                 "|---|---|---|---|---|---|"]
+        lines += [f"| {c['family']} | {c['threat']} | {c['tasks']} | {c['covered']} | {_fmt(c['coverage'], 1)} | "
+                  f"{_fmt(c['mean_time_covered'])} |" for c in s["families"]]
+        lines += ["", "## Tasks", "", "| family | problem | threat model | status | time (s) | frontier size | "
+                  "frontier (budget, optimal cost) |", "|---|---|---|---|---|---|---|"]
+        for t in s["tasks"]:
+            points = points_text([{"budget": b, "optimum": o} for b, o in t["frontier"] or []])
+            status = t["status"] + (f" ({t['open_because']})" if t["open_because"] else "")
+            lines.append(f"| {t['family']} | {t['problem']} | {t['threat']} | {status} | {_fmt(t['time'])} | "
+                         f"{'' if t['frontier_size'] is None else t['frontier_size']} | {points} |")
+        return "\n".join(lines) + "\n"
+
+    def write(self) -> None:
+        super().write()
+        path = Path(self.outfile).with_suffix(".json")
         path.write_text(json.dumps(self.summary(), indent=2, sort_keys=True) + "\n")
         logging.info(f"Wrote file://{path}")

@@ -11,6 +11,7 @@ import argparse
 import csv
 import io
 import json
+import time
 from pathlib import Path
 
 from ..errors import AdversaryError, ArgumentParser, option_type, OutputError, exit_on
@@ -51,6 +52,12 @@ def curve(task, model: RemovalModel, planner: planner_config.PlannerConfig, time
                                           "surface_units": len(model.units)})}
 
 
+def points_text(points: list[dict]) -> str:
+    """Pareto points as `(budget, optimal cost)` pairs, `unsolvable` where no plan is left."""
+    return " ".join(f"({p['budget']}, {'unsolvable' if p['optimum'] is None else format(p['optimum'], 'g')})"
+                    for p in points)
+
+
 def markdown(result: dict) -> str:
     by_units = "units" in result  # a surface, units or a Stackelberg task: name the units, not operators
     lines = [f"| {'budget' if by_units else 'k'} | optimal cost | increase | removed {'units' if by_units else 'operators'} "
@@ -70,9 +77,7 @@ def markdown(result: dict) -> str:
     lines.append(f"Fewest removals to unsolvability: {fewest if fewest is not None else 'more than K'}"
                  + (f" ({' '.join(result['vital_operators'])})" if fewest else "")
                  + ("" if result["min_removals_proved"] else " (not proved: time ran out)"))
-    points = " ".join(f"({p['budget']}, {'unsolvable' if p['optimum'] is None else format(p['optimum'], 'g')})"
-                      for p in result["frontier"])
-    lines.append(f"Pareto frontier (budget, optimal cost): {points}"
+    lines.append(f"Pareto frontier (budget, optimal cost): {points_text(result['frontier'])}"
                  + ("" if result["frontier_complete"] else " (incomplete: time ran out)"))
     return "\n".join(lines) + "\n"
 
@@ -127,6 +132,7 @@ def main(argv: list[str] | None = None) -> None:
 
 def run(args: argparse.Namespace) -> None:
     """Translate once, answer every budget, print the table and write the files; raises AdversaryError."""
+    started = time.monotonic()
     planner = planner_config.optimal_planner(args.planner)
     task = translate(args.domain, args.problem)
     options = {key.name: getattr(args, key.name.replace("-", "_")) for key in THREAT_KEYS}
@@ -140,7 +146,9 @@ def run(args: argparse.Namespace) -> None:
         except OSError as error:
             raise OutputError(f"cannot create output directory {args.out}: {error.strerror or error}") from None
     result = curve(task, model, planner, args.time_limit)
-    result.update(domain=args.domain, problem=args.problem, max_k=model.budget)
+    # wall clock from the start, translation included (--time-limit counts from the first planner call)
+    result.update(domain=args.domain, problem=args.problem, max_k=model.budget,
+                  seconds=round(time.monotonic() - started, 3))
     text = markdown(result)
     print(text, end="")
     if args.out:
