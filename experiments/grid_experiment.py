@@ -101,9 +101,10 @@ class AdversaryExperiment(Experiment):
     def _make_run(self, task: suites.Task, agent: str, method: str, k: int, threat: grid_settings.Threat) -> Run:
         s = self.settings
         driver_options, component_options = grid_settings.AGENTS[agent]
-        run = Run(self)
-        run.add_resource("domain", task.domain_file, "domain.pddl", symlink=True)
-        run.add_resource("problem", task.problem_file, "problem.pddl", symlink=True)
+        algorithm = f"{agent}-k0" if k == 0 else f"{agent}-{method}-k{k}"
+        if not threat.is_none:
+            algorithm += f"-{threat.label}"
+        run = task_run(self, task, algorithm, s, agent=agent, adv_method=method, adv_k=k, adv_threat=threat.label)
         attack = ["--adversary", adversary_spec(method, k, s, threat)] if k > 0 else []
         command = [sys.executable, str(grid_settings.DRIVER), "--overall-time-limit", f"{s.time_limit}s",
                    "--overall-memory-limit", f"{s.memory_limit}M", *driver_options, *attack,
@@ -113,34 +114,39 @@ class AdversaryExperiment(Experiment):
                         soft_stdout_limit=10 * 1024, hard_stdout_limit=50 * 1024)
         run.add_command("validate", [sys.executable, "{validator}", "{domain}", "{problem}"],
                         time_limit=300, memory_limit=4096)
-        algorithm = f"{agent}-k0" if k == 0 else f"{agent}-{method}-k{k}"
-        if not threat.is_none:
-            algorithm += f"-{threat.label}"
-        for key, value in task.properties.items():
-            run.set_property(key, value)
-        run.set_property("algorithm", algorithm)
-        run.set_property("agent", agent)
-        run.set_property("adv_method", method)
-        run.set_property("adv_k", k)
-        run.set_property("adv_threat", threat.label)
-        run.set_property("time_limit", s.time_limit)
-        run.set_property("memory_limit", s.memory_limit)
-        run.set_property("id", [algorithm, task.domain, task.problem])
         return run
 
     def add_standard_steps(self, merge_from: list[str] | None = None) -> None:
         """build, start, parse, fetch (then merge the evaluation dirs *merge_from*, e.g. another method's grid),
         derive, and the reports (HTML, PNG, Markdown + summary.json)."""
-        self.add_step("build", self.build)
-        self.add_step("start", self.start_runs)
-        self.add_step("parse", self.parse)
-        self.add_fetcher(name="fetch", merge=False)
+        add_run_steps(self)
         for index, src in enumerate(merge_from or [], start=1):
             self.add_fetcher(src=src, dest=self.eval_dir, merge=True, name=f"merge-{index}")
         self.add_step("derive", derive.add_derived, self.eval_dir)
         self.add_report(AbsoluteReport(attributes=ABSOLUTE_ATTRIBUTES), name="absolute")
         self.add_report(reports.SuccessPlot(suite=self.settings.suite), name="success-vs-budget")
         self.add_report(reports.AdversaryTables(suite=self.settings.suite), name="adversary-tables")
+
+
+def task_run(exp: Experiment, task: suites.Task, algorithm: str, settings: grid_settings.Settings,
+             **properties: object) -> Run:
+    """A run of *task* named *algorithm*: the domain and problem as resources {domain} and {problem}, the task's
+    properties, *properties*, the limits and the id."""
+    run = Run(exp)
+    run.add_resource("domain", task.domain_file, "domain.pddl", symlink=True)
+    run.add_resource("problem", task.problem_file, "problem.pddl", symlink=True)
+    for key, value in {**task.properties, "algorithm": algorithm, **properties, "time_limit": settings.time_limit,
+                       "memory_limit": settings.memory_limit, "id": [algorithm, task.domain, task.problem]}.items():
+        run.set_property(key, value)
+    return run
+
+
+def add_run_steps(exp: Experiment) -> None:
+    """lab's steps up to the evaluation directory: build, start, parse, fetch."""
+    exp.add_step("build", exp.build)
+    exp.add_step("start", exp.start_runs)
+    exp.add_step("parse", exp.parse)
+    exp.add_fetcher(name="fetch", merge=False)
 
 
 def build_tasks(settings: grid_settings.Settings, root: Path | None = None) -> list[suites.Task]:

@@ -86,3 +86,12 @@ def experiment_path() -> str:
     """ADV_EXP_DATA_DIR (default experiments/data) / ADV_EXP_NAME."""
     data = Path(os.environ.get("ADV_EXP_DATA_DIR", grid_settings.DATA_DIR))
     return str(data / os.environ["ADV_EXP_NAME"])
+
+
+def run_experiment(exp, tasks: list, **steps: object) -> None:
+    """Add the runs of *tasks* and the standard steps (*steps*: their options), refuse to replace directories
+    without --overwrite, run the steps asked for."""
+    exp.add_task_runs(tasks)
+    exp.add_standard_steps(**steps)
+    clear_or_refuse(exp)
+    exp.run_steps()

@@ -28,12 +28,9 @@ from grid_experiment import AdversaryExperiment, build_tasks  # noqa: E402
 def main() -> None:
     grid_options.parse_options("ipc")
     settings = grid_settings.Settings.from_env()
-    exp = AdversaryExperiment(settings, path=grid_options.experiment_path())
-    exp.add_task_runs(build_tasks(settings))
     merge = [d for d in os.environ.get("ADV_EXP_MERGE", "").split(",") if d]  # other grids' eval dirs
-    exp.add_standard_steps(merge_from=merge)
-    grid_options.clear_or_refuse(exp)
-    exp.run_steps()
+    grid_options.run_experiment(AdversaryExperiment(settings, path=grid_options.experiment_path()),
+                                build_tasks(settings), merge_from=merge)
 
 
 if __name__ == "__main__":

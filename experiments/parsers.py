@@ -59,14 +59,24 @@ def add_outcome(content: str, props: dict) -> None:
     props["gave_up"] = int(outcome == "gave-up")
 
 
+def _json(content: str, props: dict, name: str) -> dict | None:
+    """The JSON object in *content*; None if the file is absent or empty, or (an unexplained error) not JSON."""
+    if not content.strip():
+        return None
+    try:
+        data = json.loads(content)
+    except ValueError:
+        data = None
+    if not isinstance(data, dict):
+        props.add_unexplained_error(f"{name} is not a JSON object")
+        return None
+    return data
+
+
 def parse_adversary_report(content: str, props: dict) -> None:
     """The JSON report ``adversary.json`` (absent for k=0 runs, which run FD's driver unattacked)."""
-    if not content.strip():
-        return
-    try:
-        report = json.loads(content)
-    except ValueError:
-        props.add_unexplained_error("adversary.json is not valid JSON")
+    report = _json(content, props, "adversary.json")
+    if report is None:
         return
     props["adv_method"] = report.get("method")
     props["adv_k"] = report.get("k")
@@ -154,10 +164,10 @@ def validation_parser() -> Parser:
 
 def parse_frontier(content: str, props: dict) -> None:
     """``frontier.json`` of ``robustness-curve``: whether it is complete, its points and their number."""
-    if not content.strip():
+    written = _json(content, props, "frontier.json")
+    if written is None:
         return
     try:
-        written = json.loads(content)
         points = [[int(p["budget"]), p["optimum"]] for p in written["frontier"]]
     except (ValueError, KeyError, TypeError):
         props.add_unexplained_error("frontier.json is not a frontier")
@@ -169,12 +179,8 @@ def parse_frontier(content: str, props: dict) -> None:
 
 def parse_curve(content: str, props: dict) -> None:
     """``curve.json``: the unattacked optimum, the planner calls, the units and why a budget was left open."""
-    if not content.strip():
-        return
-    try:
-        curve = json.loads(content)
-    except ValueError:
-        props.add_unexplained_error("curve.json is not valid JSON")
+    curve = _json(content, props, "curve.json")
+    if curve is None:
         return
     if curve.get("seconds") is not None:
         props["frontier_time"] = curve["seconds"]

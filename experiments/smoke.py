@@ -38,11 +38,8 @@ def smoke_tasks(settings: grid_settings.Settings) -> list[Task]:
 def main() -> None:
     grid_options.parse_options("smoke")
     settings = grid_settings.Settings.from_env(**SMOKE_DEFAULTS)
-    exp = AdversaryExperiment(settings, path=grid_options.experiment_path())
-    exp.add_task_runs(smoke_tasks(settings))
-    exp.add_standard_steps()
-    grid_options.clear_or_refuse(exp)
-    exp.run_steps()
+    grid_options.run_experiment(AdversaryExperiment(settings, path=grid_options.experiment_path()),
+                                smoke_tasks(settings))
 
 
 if __name__ == "__main__":

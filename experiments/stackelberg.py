@@ -31,6 +31,7 @@ import parsers  # noqa: E402
 import reports  # noqa: E402
 from adversarial_translate.benchmarks import SHORT_NAMES, suite_tasks  # noqa: E402
 from adversarial_translate.errors import UsageError, exit_on  # noqa: E402
+from grid_experiment import add_run_steps, task_run  # noqa: E402
 from slurm_env import make_environment  # noqa: E402
 
 CURVE = grid_settings.REPO / "robustness-curve.py"
@@ -73,29 +74,17 @@ class FrontierExperiment(Experiment):
 
     def _make_run(self, task: Task, threat: grid_settings.Threat) -> Run:
         s = self.settings
-        run = Run(self)
-        run.add_resource("domain", task.domain_file, "domain.pddl", symlink=True)
-        run.add_resource("problem", task.problem_file, "problem.pddl", symlink=True)
+        algorithm = "frontier" if threat.is_none else f"frontier-{threat.label}"
+        run = task_run(self, task, algorithm, s, adv_threat=threat.label)
         run.add_command("curve", [sys.executable, str(CURVE), "{domain}", "{problem}", "--time-limit",
                                   str(s.time_limit), *threat.curve_options(), "--out", "."],
                         time_limit=s.time_limit + SLACK_S, wall_time_limit=s.time_limit + SLACK_S,
                         memory_limit=s.memory_limit, soft_stdout_limit=10 * 1024, hard_stdout_limit=50 * 1024)
-        algorithm = "frontier" if threat.is_none else f"frontier-{threat.label}"
-        for key, value in task.properties.items():
-            run.set_property(key, value)
-        run.set_property("algorithm", algorithm)
-        run.set_property("adv_threat", threat.label)
-        run.set_property("time_limit", s.time_limit)
-        run.set_property("memory_limit", s.memory_limit)
-        run.set_property("id", [algorithm, task.domain, task.problem])
         return run
 
     def add_standard_steps(self) -> None:
         """build, start, parse, fetch, and the reports (lab's absolute table, our coverage report)."""
-        self.add_step("build", self.build)
-        self.add_step("start", self.start_runs)
-        self.add_step("parse", self.parse)
-        self.add_fetcher(name="fetch", merge=False)
+        add_run_steps(self)
         self.add_report(AbsoluteReport(attributes=ABSOLUTE_ATTRIBUTES), name="absolute")
         self.add_report(reports.FrontierCoverage(time_limit=self.settings.time_limit,
                                                  memory_limit=self.settings.memory_limit), name="coverage")
@@ -104,11 +93,8 @@ class FrontierExperiment(Experiment):
 def main() -> None:
     grid_options.parse_options("stackelberg", only=OPTIONS, help_of=HELP)
     settings = grid_settings.Settings.from_env(**DEFAULTS)
-    exp = FrontierExperiment(settings, path=grid_options.experiment_path())
-    exp.add_task_runs(stackelberg_tasks(settings))
-    exp.add_standard_steps()
-    grid_options.clear_or_refuse(exp)
-    exp.run_steps()
+    grid_options.run_experiment(FrontierExperiment(settings, path=grid_options.experiment_path()),
+                                stackelberg_tasks(settings))
 
 
 if __name__ == "__main__":

@@ -28,7 +28,7 @@ import tempfile
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Callable, Iterable, Sequence
+from typing import Any, Callable, Sequence
 
 # the Stackelberg families and their tasks (STACKELBERG_FOLDER is used by the tests through this module)
 from adversarial_translate.benchmarks import SHORT_NAMES, STACKELBERG_FOLDER, benchmarks_root, suite_tasks  # noqa: F401
