@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 from typing import Collection
 
-from lab.experiment import ARGPARSER
+from lab.experiment import ARGPARSER, Experiment
 
 from adversarial_translate.errors import UsageError, exit_on
 
@@ -88,7 +88,7 @@ def experiment_path() -> str:
     return str(data / os.environ["ADV_EXP_NAME"])
 
 
-def run_experiment(exp, tasks: list, **steps: object) -> None:
+def run_experiment(exp: Experiment, tasks: list, **steps: object) -> None:
     """Add the runs of *tasks* and the standard steps (*steps*: their options), refuse to replace directories
     without --overwrite, run the steps asked for."""
     exp.add_task_runs(tasks)
