@@ -6,6 +6,16 @@ Attributes added here: ``adv_method``, ``adv_k``, ``adv_seed``, ``adv_removed`` 
 ``adv_timed_out``, ``adv_base_cost``, ``adv_fallback``, ``adv_outcome`` (solved, unsolvable, gave-up, error),
 ``solved``, ``proved_unsolvable``, ``gave_up``, ``val_status``, ``val_cost``, ``val_reason``,
 ``val_uses_removed``, ``invalid_plan``. ``cost_increase`` needs the k=0 run and is added by ``derive.py``.
+Threat-model keys of the report (only when the run has some): ``adv_unit``, ``adv_keep``, ``adv_budget``,
+``adv_budget_used``, ``adv_surface`` (patterns or file), ``adv_surface_units``, ``adv_surface_operators``,
+``adv_units`` (names of the removed units), ``adv_units_removed``, ``adv_witness_cost``.
+
+``frontier_parsers`` read the runs of ``stackelberg.py`` (``robustness-curve``): ``frontier_complete``,
+``frontier`` (``[budget, optimal cost or None]`` per Pareto point), ``frontier_size``, ``frontier_time`` (the
+curve's wall clock, translation included; lab's if it wrote none), ``curve_wall_time`` and ``curve_cpu_time``
+(lab's, which polls once a second), ``curve_exit_code``, ``curve_limit_hit`` (lab's CPU or wall-clock limit),
+``base_cost``, ``planner_calls``, ``adv_unit``, ``adv_surface_units``, ``frontier_open_because``,
+``frontier_status`` (complete, incomplete, timeout, error) and ``coverage`` (complete within the time limit).
 """
 
 from __future__ import annotations
@@ -49,14 +59,24 @@ def add_outcome(content: str, props: dict) -> None:
     props["gave_up"] = int(outcome == "gave-up")
 
 
+def _json(content: str, props: dict, name: str) -> dict | None:
+    """The JSON object in *content*; None if the file is absent or empty, or (an unexplained error) not JSON."""
+    if not content.strip():
+        return None
+    try:
+        data = json.loads(content)
+    except ValueError:
+        data = None
+    if not isinstance(data, dict):
+        props.add_unexplained_error(f"{name} is not a JSON object")
+        return None
+    return data
+
+
 def parse_adversary_report(content: str, props: dict) -> None:
     """The JSON report ``adversary.json`` (absent for k=0 runs, which run FD's driver unattacked)."""
-    if not content.strip():
-        return
-    try:
-        report = json.loads(content)
-    except ValueError:
-        props.add_unexplained_error("adversary.json is not valid JSON")
+    report = _json(content, props, "adversary.json")
+    if report is None:
         return
     props["adv_method"] = report.get("method")
     props["adv_k"] = report.get("k")
@@ -71,6 +91,26 @@ def parse_adversary_report(content: str, props: dict) -> None:
     if report.get("base_cost") is not None:
         props["adv_base_cost"] = report["base_cost"]
     props["adv_fallback"] = int(bool(report.get("planner_fallback_used")))
+    add_threat_keys(report, props)
+
+
+def add_threat_keys(report: dict, props: dict) -> None:
+    """The report's threat-model keys (absent without threat-model keys: the plain model)."""
+    if "unit" not in report:
+        return
+    props["adv_unit"] = report["unit"]
+    props["adv_keep"] = report.get("keep")
+    props["adv_budget"] = report.get("budget")
+    props["adv_budget_used"] = report.get("budget_used")
+    surface = report.get("surface") or {}
+    if surface.get("patterns") is not None:
+        props["adv_surface"] = surface["patterns"]
+    props["adv_surface_units"] = surface.get("units")
+    props["adv_surface_operators"] = surface.get("operators")
+    props["adv_units"] = [unit["name"] for unit in report.get("units", [])]
+    props["adv_units_removed"] = len(props["adv_units"])
+    if report.get("witness_cost") is not None:
+        props["adv_witness_cost"] = report["witness_cost"]
 
 
 def check_adversary_log(content: str, props: dict) -> None:
@@ -120,6 +160,71 @@ def validation_parser() -> Parser:
     parser = Parser()
     parser.add_function(parse_validation, file="validation.json")
     return parser
+
+
+def parse_frontier(content: str, props: dict) -> None:
+    """``frontier.json`` of ``robustness-curve``: whether it is complete, its points and their number."""
+    written = _json(content, props, "frontier.json")
+    if written is None:
+        return
+    try:
+        points = [[int(p["budget"]), p["optimum"]] for p in written["frontier"]]
+    except (ValueError, KeyError, TypeError):
+        props.add_unexplained_error("frontier.json is not a frontier")
+        return
+    props["frontier_complete"] = int(written.get("complete") is True)
+    props["frontier"] = points  # [budget, optimal cost or None (unsolvable)]
+    props["frontier_size"] = len(points)
+
+
+def parse_curve(content: str, props: dict) -> None:
+    """``curve.json``: the unattacked optimum, the planner calls, the units and why a budget was left open."""
+    curve = _json(content, props, "curve.json")
+    if curve is None:
+        return
+    if curve.get("seconds") is not None:
+        props["frontier_time"] = curve["seconds"]
+    props["base_cost"] = curve.get("base_cost")
+    props["planner_calls"] = curve.get("planner_calls")
+    props["adv_unit"] = curve.get("units", "operator")
+    props["adv_surface_units"] = curve.get("surface_units")
+    open_rows = [row for row in curve.get("rows", []) if not row.get("proved")]
+    if open_rows:
+        props["frontier_open_because"] = open_rows[-1].get("open_because")
+
+
+def add_frontier_outcome(content: str, props: dict) -> None:
+    """``frontier_status``: complete, incomplete (the curve's own limit), timeout (lab's limit), error;
+    ``coverage``: complete within the time limit."""
+    code = props.get("curve_exit_code")
+    if props.get("curve_limit_hit"):  # lab's limit, above the curve's own
+        status = "timeout"
+    elif code == 0 and props.get("frontier_complete") == 1:
+        status = "complete"
+    elif code == 0 and "frontier_complete" in props:
+        status = "incomplete"
+    else:
+        status = "error"
+    props["frontier_status"] = props["error"] = status
+    if "frontier_time" not in props and "curve_wall_time" in props:  # no curve.json: lab's clock
+        props["frontier_time"] = props["curve_wall_time"]
+    within = props.get("frontier_time", float("inf")) <= props.get("time_limit", float("inf"))
+    props["coverage"] = int(status == "complete" and within)
+
+
+def frontier_parsers() -> list[Parser]:
+    """The parsers of ``stackelberg.py``'s runs (command ``curve``; lab writes its time and exit code)."""
+    parser = Parser()
+    parser.add_pattern("curve_wall_time", r"curve wall-clock time: ([\d.]+)s$", type=float, file="driver.log",
+                       flags="M")
+    parser.add_pattern("curve_cpu_time", r"curve CPU time: ([\d.]+)s$", type=float, file="driver.log", flags="M")
+    parser.add_pattern("curve_exit_code", r"curve exit code: (-?\d+)$", type=int, file="driver.log", flags="M")
+    parser.add_pattern("curve_limit_hit", r"curve exceeded (CPU|wall-clock) time limit", type=str, file="driver.log")
+    parser.add_function(parse_frontier, file="frontier.json")
+    parser.add_function(parse_curve, file="curve.json")
+    outcome = Parser()
+    outcome.add_function(add_frontier_outcome)
+    return [parser, outcome]
 
 
 def all_parsers() -> list[Parser]:

@@ -4,6 +4,11 @@
 - ``AdversaryTables``: Markdown with the average cost impact per domain and budget (Table 4; unsolvable counted
   apart), the summary at k <= 4 beside the paper's figures (Table 2), the share made unsolvable at k = 3, the
   outcome counts and the plan validation; and ``summary.json`` beside it with the same figures.
+- ``FrontierCoverage``: for ``stackelberg.py``, coverage of the Pareto frontier per family and threat model,
+  and every task's frontier (Markdown, and JSON beside it).
+
+Attacks under a threat model other than none are named ``method [threat model]`` (``aggregate.attack_name``)
+in every table and plot; the outcome table has a threat-model column.
 """
 
 from __future__ import annotations
@@ -116,7 +121,9 @@ class AdversaryTables(_RunsReport):
         invalid = aggregate.invalid_plans(runs)
         base_counts = {d: {"tasks": len(rs), "solved": sum(r.get("adv_outcome") == "solved" for r in rs)}
                        for d, rs in base.items()}
+        parts = aggregate.attack_parts(runs)
         return {"methods": methods, "domains": domains, "budgets": budgets, "cells": per_cell, "base": base_counts,
+                "attacks": {m: {"method": parts[m][0], "threat": parts[m][1]} for m in methods},
                 "table2": table2, "k_summary": self.k_summary, "k_unsolvable": self.k_unsolvable,
                 "validation": aggregate.validation_counts(runs), "invalid_plans": len(invalid),
                 "invalid_runs": [r.get("id") for r in invalid], "runs": len(runs)}
@@ -183,18 +190,81 @@ class AdversaryTables(_RunsReport):
         return out
 
     def _outcomes(self, s: dict) -> list[str]:
-        out = ["## Outcomes per method, domain and budget", "",
-               "| method | domain | k | tasks | success | raised cost | proved unsolvable | gave up | errors |",
-               "|---|---|---|---|---|---|---|---|---|"]
-        for key, c in sorted(s["cells"].items(), key=lambda kv: (kv[0].split("|")[0], kv[0].split("|")[1],
-                                                                 int(kv[0].split("|")[2]))):
-            m, d, k = key.split("|")
-            out.append(f"| {m} | {d} | {k} | {c['tasks']} | {_fmt(c['success_rate'])}% | {c['raised']} | "
-                       f"{c['unsolvable']} | {c['gave_up']} | {c['errors']} |")
+        out = ["## Outcomes per method, threat model, domain and budget", "",
+               "| method | threat model | domain | k | tasks | success | raised cost | proved unsolvable | gave up "
+               "| errors |", "|---|---|---|---|---|---|---|---|---|---|"]
+        rows = []
+        for key, c in s["cells"].items():
+            m, d, k = key.rsplit("|", 2)  # an attack's name may hold "|", a domain or budget never
+            rows.append(((s["attacks"][m]["method"], s["attacks"][m]["threat"], d, int(k)), c))
+        for (method, threat, d, k), c in sorted(rows, key=lambda row: row[0]):
+            out.append(f"| {method} | {threat} | {d} | {k} | {c['tasks']} | {_fmt(c['success_rate'])}% | "
+                       f"{c['raised']} | {c['unsolvable']} | {c['gave_up']} | {c['errors']} |")
         return out + [""]
 
     def write(self) -> None:
         super().write()
         path = Path(self.outfile).with_name("summary.json")
+        path.write_text(json.dumps(self.summary(), indent=2, sort_keys=True) + "\n")
+        logging.info(f"Wrote file://{path}")
+
+
+class FrontierCoverage(_RunsReport):
+    """Markdown for ``stackelberg.py``: coverage per family and threat model (tasks whose frontier is complete
+    within the time limit), then every task's status, time, frontier size and points; the same as JSON beside
+    it (the report's name with ``.json``)."""
+
+    def __init__(self, time_limit: int | None = None, memory_limit: int | None = None, **kwargs: object) -> None:
+        kwargs.setdefault("attributes", ["coverage"])  # runs without a cost
+        super().__init__(format="md", **kwargs)
+        self.time_limit = time_limit
+        self.memory_limit = memory_limit
+
+    def summary(self) -> dict:
+        """Per family and threat model, and per task, as plain data."""
+        tasks = [{"family": r["domain"], "problem": r["problem"], "threat": r.get("adv_threat") or "none",
+                  "status": r.get("frontier_status", "error"), "covered": r.get("coverage", 0),
+                  "time": r.get("frontier_time"), "frontier_size": r.get("frontier_size"),
+                  "frontier": r.get("frontier"), "open_because": r.get("frontier_open_because")}
+                 for r in self.runs]
+        tasks.sort(key=lambda t: (t["family"], t["threat"], t["problem"]))
+        families: dict[str, dict] = {}
+        for task in tasks:
+            cell = families.setdefault(f"{task['family']}|{task['threat']}", {
+                "family": task["family"], "threat": task["threat"], "tasks": 0, "covered": 0, "times": []})
+            cell["tasks"] += 1
+            cell["covered"] += task["covered"]
+            if task["covered"]:
+                cell["times"].append(task["time"])
+        for cell in families.values():
+            times = cell.pop("times")
+            cell["coverage"] = 100.0 * cell["covered"] / cell["tasks"]
+            cell["mean_time_covered"] = sum(times) / len(times) if times else None
+        return {"time_limit": self.time_limit, "memory_limit": self.memory_limit, "tasks": tasks,
+                "families": list(families.values()), "covered": sum(t["covered"] for t in tasks)}
+
+    def get_text(self) -> str:
+        from adversarial_translate.commands.robustness_curve import points_text
+
+        s = self.summary()
+        lines = ["# Stackelberg frontier: coverage", "",
+                 f"{len(s['tasks'])} tasks, {s['covered']} covered: the whole Pareto frontier (every budget "
+                 f"answered and proved) within the time limit ({s['time_limit']} s, {s['memory_limit']} MiB).", "",
+                 "| family | threat model | tasks | covered | coverage (%) | mean time of covered (s) |",
+                 "|---|---|---|---|---|---|"]
+        lines += [f"| {c['family']} | {c['threat']} | {c['tasks']} | {c['covered']} | {_fmt(c['coverage'], 1)} | "
+                  f"{_fmt(c['mean_time_covered'])} |" for c in s["families"]]
+        lines += ["", "## Tasks", "", "| family | problem | threat model | status | time (s) | frontier size | "
+                  "frontier (budget, optimal cost) |", "|---|---|---|---|---|---|---|"]
+        for t in s["tasks"]:
+            points = points_text([{"budget": b, "optimum": o} for b, o in t["frontier"] or []])
+            status = t["status"] + (f" ({t['open_because']})" if t["open_because"] else "")
+            lines.append(f"| {t['family']} | {t['problem']} | {t['threat']} | {status} | {_fmt(t['time'])} | "
+                         f"{'' if t['frontier_size'] is None else t['frontier_size']} | {points} |")
+        return "\n".join(lines) + "\n"
+
+    def write(self) -> None:
+        super().write()
+        path = Path(self.outfile).with_suffix(".json")
         path.write_text(json.dumps(self.summary(), indent=2, sort_keys=True) + "\n")
         logging.info(f"Wrote file://{path}")
