@@ -13,6 +13,6 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 set(CMAKE_CXX_VISIBILITY_PRESET hidden)
 
-add_library(adversary_search SHARED relaxed_exploration.cc relaxed_capi.cc)
+add_library(adversary_search SHARED relaxed_exploration.cc h2_reachability.cc relaxed_capi.cc)
 target_compile_options(adversary_search PRIVATE -Wall -Wextra)
 # only the extern "C" functions (ADV_API in relaxed_capi.cc) are exported

@@ -83,14 +83,16 @@ def markdown(result: dict) -> str:
 
 
 def plot(result: dict, path: Path, title: str) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    # Figure and the Agg canvas directly: importing pyplot costs a third of a second more, per run
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
     rows = result["rows"]
     finite = [r["optimal_cost"] for r in rows if not r["unsolvable"] and r["optimal_cost"] is not None]
     top = (max(finite) if finite else 1) * 1.15 + 1
-    figure, axis = plt.subplots(figsize=(5, 3.2))
+    figure = Figure(figsize=(5, 3.2))
+    FigureCanvasAgg(figure)
+    axis = figure.subplots()
     ks = [r["k"] for r in rows]
     # an unanswered budget (time ran out) gets no bar, only a "?"
     heights = [top if r["unsolvable"] else r["optimal_cost"] or 0 for r in rows]
@@ -106,7 +108,6 @@ def plot(result: dict, path: Path, title: str) -> None:
     figure.tight_layout()
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=120)
-    plt.close(figure)
     write_atomically(path, buffer.getvalue())
 
 

@@ -125,6 +125,17 @@ class PlanResult:
         return self.status == UNSOLVABLE
 
 
+@dataclass(frozen=True)
+class BinaryRun:
+    """One run of FD's search binary; exit_code None: it ran out of time or was stopped."""
+
+    exit_code: int | None
+    stdout: str
+    stderr: str
+    seconds: float
+    stopped: bool = False
+
+
 @dataclass
 class OracleStats:
     calls: int = 0
@@ -216,24 +227,31 @@ class Oracle:
             args[index + 1] = _with_bound(config, bound)
         return args
 
-    def _run(self, removed: frozenset[int], bound: float | None, limit: float | None) -> PlanResult:
-        text = self.text.render(removed)
-        handle, plan_path = tempfile.mkstemp(dir=self._workdir.name, suffix=".plan")
-        os.close(handle)
-        os.unlink(plan_path)
-        cmd = [str(self.binary), *self._search_args(bound), "--internal-plan-file", plan_path]
+    def run_binary(self, removed: AbstractSet[int], args: Sequence[str], limit: float | None) -> BinaryRun:
+        """FD's search binary with `args` on the task without `removed`: the one place a call starts."""
+        text = self.text.render(frozenset(removed))
         start = time.monotonic()
-        process = _LIVE.start(cmd)
+        process = _LIVE.start([str(self.binary), *args])
         if process is None:
-            return PlanResult(SKIPPED, planner=self.planner.name, message="the run is being stopped")
+            return BinaryRun(None, "", "", 0.0, stopped=True)
         try:
             stdout, stderr = process.communicate(text, timeout=None if limit is None else limit + 0.5)
         except subprocess.TimeoutExpired:
-            return PlanResult(TIMEOUT, time_s=time.monotonic() - start, planner=self.planner.name)
+            return BinaryRun(None, "", "", time.monotonic() - start)
         finally:
             _LIVE.finish(process)
-        elapsed = time.monotonic() - start
-        exit_code = process.returncode
+        return BinaryRun(process.returncode, stdout, stderr, time.monotonic() - start)
+
+    def _run(self, removed: frozenset[int], bound: float | None, limit: float | None) -> PlanResult:
+        handle, plan_path = tempfile.mkstemp(dir=self._workdir.name, suffix=".plan")
+        os.close(handle)
+        os.unlink(plan_path)
+        run = self.run_binary(removed, [*self._search_args(bound), "--internal-plan-file", plan_path], limit)
+        exit_code, stdout, stderr, elapsed = run.exit_code, run.stdout, run.stderr, run.seconds
+        if run.stopped:
+            return PlanResult(SKIPPED, planner=self.planner.name, message="the run is being stopped")
+        if exit_code is None:
+            return PlanResult(TIMEOUT, time_s=elapsed, planner=self.planner.name)
         status = _status_by_exit_code().get(exit_code, ERROR)
         if exit_code < 0:
             status = TIMEOUT if -exit_code in (signal.SIGKILL, signal.SIGXCPU) else ERROR

@@ -24,7 +24,8 @@ from typing import Any, Callable, Iterable
 
 from ..core.progress_log import ProgressLog
 from .hitting_sets import hitting_sets
-from ..oracle.fd_search import SOLVED, UNSOLVABLE, Oracle, PlanResult
+from .dead_ends import DeadEnds
+from ..oracle.fd_search import SOLVED, TIMEOUT, UNSOLVABLE, Oracle, PlanResult
 from .reachability import RelaxedTask, goal_holds_initially
 from ..core.removal import RemovalModel, plain_model
 from .landmarks import RelaxedLandmarks
@@ -45,6 +46,8 @@ class Outcome:
 
 
 PROBE_TIME_FACTOR, PROBE_TIME_MIN_S = 2.0, 0.2
+QUICK_SEARCH_S = 1.0  # a search still running after this long first asks h^2 for a dead end
+H_MAX, H_2 = "h^max infinite", "h^2 dead end"  # unsolvability proved without a search
 PROBE_CANDIDATES = 50  # candidate removal sets refuted together by one probe (see _probe)
 
 
@@ -58,6 +61,7 @@ class InterdictionSolver:
         self.relaxed = RelaxedTask(oracle.task)
         self.goal_initially = goal_holds_initially(oracle.task)
         self.landmarks = RelaxedLandmarks(self.relaxed, self.model)
+        self.dead_ends = DeadEnds(oracle.task)
         self.nogoods: list[frozenset[int]] = []  # keep=solvable: unit sets that leave no plan (and supersets)
         self._units_of: dict[frozenset[int], frozenset[int]] = {}  # pooled plan -> the units meeting it
         self.pool: dict[frozenset[int], float] = {}
@@ -130,16 +134,38 @@ class InterdictionSolver:
     def _solve(self, units: frozenset[int], evidence: list[dict[str, Any]]) -> PlanResult:
         removed = self.model.operators_of(units)
         if not self.relaxed.goal_reachable(removed):
-            result = PlanResult(UNSOLVABLE, message="h^max infinite")
+            result = PlanResult(UNSOLVABLE, message=H_MAX)
+        elif self.dead_ends.known_dead(removed):
+            result = PlanResult(UNSOLVABLE, message=H_2)
         else:
-            result = self.oracle.solve(removed)
-            self.calls += 1
+            result = self._search(removed)
         if result.status == SOLVED:
             key = frozenset(result.plan)
             self.pool[key] = min(result.cost, self.pool.get(key, math.inf))
-        evidence.append({"removed": sorted(units), "status": result.status, "cost": result.cost,
-                         "by": "relaxation" if result.message == "h^max infinite" else "fd"})
+        by = {H_MAX: "relaxation", H_2: "h^2"}.get(result.message, "fd")
+        evidence.append({"removed": sorted(units), "status": result.status, "cost": result.cost, "by": by})
         return result
+
+    def _search(self, removed: frozenset[int]) -> PlanResult:
+        """FD's optimal search, after h^2 was asked whether the goal is unreachable (relaxed/dead_ends.py):
+        it proves in milliseconds what an exhausted state space proves in minutes. On large tasks,
+        where h^2 itself takes time, only searches still running after QUICK_SEARCH_S ask it."""
+        self.calls += 1
+        if self.dead_ends.ask_first:
+            if self.dead_ends.is_dead(removed):
+                self.calls -= 1
+                return PlanResult(UNSOLVABLE, message=H_2)
+            return self.oracle.solve(removed)
+        cap = self.oracle.call_time_cap
+        if not self.dead_ends.available or (cap is not None and cap <= QUICK_SEARCH_S):
+            return self.oracle.solve(removed)
+        quick = self.oracle.solve(removed, time_limit=QUICK_SEARCH_S)
+        if quick.status != TIMEOUT or self.oracle.budget.expired():
+            return quick
+        if self.dead_ends.is_dead(removed):
+            return PlanResult(UNSOLVABLE, message=H_2)
+        self.calls += 1
+        return self.oracle.solve(removed)
 
     @staticmethod
     def _empty_plan_outcome(evidence: list[dict[str, Any]]) -> Outcome:

@@ -17,7 +17,7 @@ from array import array
 from pathlib import Path
 from typing import Callable, Sequence
 
-ABI_VERSION = 1
+ABI_VERSION = 2
 LIBRARY_NAMES = ("libadversary_search.so", "libadversary_search.dylib")
 _HERE = Path(__file__).resolve().parent
 
@@ -45,6 +45,12 @@ def _declare(lib: ctypes.CDLL) -> None:
     lib.adv_relaxed_destroy.argtypes = [p]
     lib.adv_relaxed_set_alive.restype = None
     lib.adv_relaxed_set_alive.argtypes = [p, ctypes.c_char_p]
+    lib.adv_h2_create.restype = p
+    lib.adv_h2_create.argtypes = [i, p, i, p, p, p, p, i, p, i, p]
+    lib.adv_h2_destroy.restype = None
+    lib.adv_h2_destroy.argtypes = [p]
+    lib.adv_h2_dead_end.restype = i
+    lib.adv_h2_dead_end.argtypes = [p, ctypes.c_char_p]
     for name in ("adv_relaxed_h_add", "adv_relaxed_h_ff"):
         getattr(lib, name).restype = d
         getattr(lib, name).argtypes = [p, p]
@@ -90,7 +96,7 @@ def _ints(values: Sequence[int]) -> array:
     return array("i", values)
 
 
-def _rows(rows: Sequence[Sequence[int]]) -> tuple[array, array]:
+def compressed_rows(rows: Sequence[Sequence[int]]) -> tuple[array, array]:
     """Compressed rows: starts (len(rows) + 1 of them) and the concatenated items."""
     starts, items = array("i", [0]), array("i")
     for row in rows:
@@ -111,8 +117,8 @@ class NativeExploration:
                  alive: Callable[[], list[bool]]) -> None:
         self._lib = lib
         self._alive = alive
-        pre_start, pre_facts = _rows(pre)
-        eff_start, eff_facts = _rows(eff)
+        pre_start, pre_facts = compressed_rows(pre)
+        eff_start, eff_facts = compressed_rows(eff)
         arrays = [_ints(offsets), pre_start, pre_facts, eff_start, eff_facts,
                   _ints(cost), _ints(op_of), _ints(goal)]
         pointers = [a.buffer_info()[0] for a in arrays]
