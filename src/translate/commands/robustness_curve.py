@@ -47,7 +47,7 @@ def curve(task, model: RemovalModel, planner: planner_config.PlannerConfig, time
             "min_removals_to_unsolvable": vital["budget_used"] if vital else None,
             "min_removals_proved": found.complete,
             "vital_operators": (vital["removed"] if model.is_plain else vital["units"]) if vital else [],
-            "planner_calls": solver.calls, "plans_collected": len(solver.pool),
+            "planner_calls": solver.calls, "plans_collected": len(solver.pool), "planner": oracle.planner.name,
             **({} if model.is_plain else {"units": model.kind, "keep": "solvable" if model.keep_solvable else "any",
                                           "surface_units": len(model.units)})}
 
@@ -119,7 +119,7 @@ def main(argv: list[str] | None = None) -> None:
                         help="largest budget (default 3; with units or a Stackelberg task: to the end)")
     for key in THREAT_KEYS:
         parser.add_argument(f"--{key.name}", type=option_type(key.parse), default=key.default, help=key.help)
-    parser.add_argument("--planner", type=option_type(text_value), default=planner_config.DEFAULT_PLANNER,
+    parser.add_argument("--planner", type=option_type(text_value), default=planner_config.AUTO,
                         help="an optimal FD search")
     parser.add_argument("--time-limit", type=option_type(positive_float), default=None, help="seconds in all")
     parser.add_argument("--out", type=Path, default=None,

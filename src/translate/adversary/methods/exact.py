@@ -11,12 +11,12 @@ from typing import Callable
 from ..core.method import AttackContext, AttackResult, Method, removals_of_units
 from ..core.spec import Key
 from ..oracle.fd_search import MEMORY, SKIPPED, TIMEOUT, Oracle
-from ..oracle.planner_config import DEFAULT_PLANNER, optimal_planner, optimal_planner_value
+from ..oracle.planner_config import AUTO, optimal_planner, optimal_planner_value
 from ..relaxed.interdiction import InterdictionSolver, Outcome
 from ..relaxed.reachability import require_supported
 
 EXACT_KEYS = (
-    Key("planner", optimal_planner_value, DEFAULT_PLANNER, "an optimal FD search (A* with an admissible heuristic)"),
+    Key("planner", optimal_planner_value, AUTO, "an optimal FD search (A* with an admissible heuristic); auto: the fastest of lmcut, ipdb, blind on the first question"),
 )
 
 
@@ -52,6 +52,9 @@ def base_result(outcome: Outcome, solver: InterdictionSolver) -> AttackResult:
         why = {MEMORY: "the optimal search ran out of memory"}.get(
             outcome.failure or "", "the time budget ran out")
         result.notes.append(f"{why} before the answer was proved; the removals are the best found")
+    if solver.planner_choice:
+        result.notes.append(f"planner=auto: {solver.planner_choice} answered the first question fastest "
+                            f"and answered the rest")
     return result
 
 

@@ -18,6 +18,9 @@ from ..core.spec import Key, text_value
 
 DEFAULT_PLANNER = "astar(lmcut())"
 DEFAULT_FALLBACK = "lama-first"
+# `planner=auto` for the exact methods: these race on the first question (oracle/portfolio.py).
+AUTO = "auto"
+OPTIMAL_PORTFOLIO = ("astar(lmcut())", "astar(ipdb())", "astar(blind())")
 
 def planner_value(text: str) -> str:
     """A SPEC planner value FD accepts (checked when the SPEC is read, before anything runs)."""
@@ -49,6 +52,7 @@ class PlannerConfig:
     name: str
     search_args: tuple[str, ...]
     optimal: bool = False
+    portfolio: tuple["PlannerConfig", ...] = ()  # auto: the configurations to race, this one first
 
 
 def from_text(text: str, check: bool = True) -> PlannerConfig:
@@ -124,8 +128,11 @@ def from_options(options: dict) -> tuple[PlannerConfig, PlannerConfig | None]:
 
 
 def optimal_planner(text: str | None) -> PlannerConfig:
-    """The optimal search the exact methods need (default DEFAULT_PLANNER); SpecError otherwise."""
-    config = from_text(text or DEFAULT_PLANNER)
+    """The optimal search the exact methods need (default auto: a portfolio); SpecError otherwise."""
+    if (text or AUTO).strip() == AUTO:
+        configs = tuple(from_text(search) for search in OPTIMAL_PORTFOLIO)
+        return PlannerConfig(configs[0].name, configs[0].search_args, True, configs)
+    config = from_text(text)
     if not config.optimal:
         raise SpecError(f"planner {text!r} is not an optimal search; exact methods need A* with an "
                         f"admissible heuristic ({', '.join(sorted(ADMISSIBLE - {'max'}))}, or a max of them)")

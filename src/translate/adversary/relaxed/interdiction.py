@@ -26,6 +26,7 @@ from ..core.progress_log import ProgressLog
 from .hitting_sets import hitting_sets
 from .dead_ends import DeadEnds
 from ..oracle.fd_search import SOLVED, TIMEOUT, UNSOLVABLE, Oracle, PlanResult
+from ..oracle.portfolio import race
 from .reachability import RelaxedTask, goal_holds_initially
 from ..core.removal import RemovalModel, plain_model
 from .landmarks import RelaxedLandmarks
@@ -62,6 +63,7 @@ class InterdictionSolver:
         self.goal_initially = goal_holds_initially(oracle.task)
         self.landmarks = RelaxedLandmarks(self.relaxed, self.model)
         self.dead_ends = DeadEnds(oracle.task)
+        self.planner_choice: str | None = None  # planner=auto: the search the first question chose
         self.nogoods: list[frozenset[int]] = []  # keep=solvable: unit sets that leave no plan (and supersets)
         self._units_of: dict[frozenset[int], frozenset[int]] = {}  # pooled plan -> the units meeting it
         self.pool: dict[frozenset[int], float] = {}
@@ -150,11 +152,14 @@ class InterdictionSolver:
         """FD's optimal search, after h^2 was asked whether the goal is unreachable (relaxed/dead_ends.py):
         it proves in milliseconds what an exhausted state space proves in minutes. On large tasks,
         where h^2 itself takes time, only searches still running after QUICK_SEARCH_S ask it."""
+        if self.dead_ends.ask_first and self.dead_ends.is_dead(removed):
+            return PlanResult(UNSOLVABLE, message=H_2)
         self.calls += 1
+        if self.oracle.planner.portfolio:  # planner=auto: the first question picks the search
+            result = race(self.oracle, removed)
+            self.planner_choice = self.oracle.planner.name
+            return result
         if self.dead_ends.ask_first:
-            if self.dead_ends.is_dead(removed):
-                self.calls -= 1
-                return PlanResult(UNSOLVABLE, message=H_2)
             return self.oracle.solve(removed)
         cap = self.oracle.call_time_cap
         if not self.dead_ends.available or (cap is not None and cap <= QUICK_SEARCH_S):

@@ -1,0 +1,42 @@
+"""planner=auto (oracle/portfolio.py): the race answers with the optimum every candidate would give,
+the oracle keeps the winner, and a plain planner is called as before."""
+
+from __future__ import annotations
+
+from adversarial_translate.adversary.core.budget import Budget
+from adversarial_translate.adversary.oracle.fd_search import Oracle
+from adversarial_translate.adversary.oracle.planner_config import OPTIMAL_PORTFOLIO, from_text, optimal_planner
+from adversarial_translate.adversary.oracle.portfolio import race
+from conftest import AIR_CARGO, DOMAIN, translate
+
+
+def test_auto_is_the_portfolio_and_an_optimal_search():
+    auto = optimal_planner("auto")
+    assert auto.optimal and [c.name for c in auto.portfolio] == list(OPTIMAL_PORTFOLIO)
+    assert optimal_planner(None).portfolio  # the default of the exact methods
+    assert not optimal_planner("astar(lmcut())").portfolio
+
+
+def test_race_gives_the_optimum_and_keeps_the_winner():
+    task = translate(DOMAIN, AIR_CARGO / "p04.pddl")
+    reference = Oracle(task, from_text("astar(lmcut())"), Budget(120), jobs=1)
+    oracle = Oracle(task, optimal_planner("auto"), Budget(120), jobs=1)
+    try:
+        expected = reference.solve(frozenset())
+        result = race(oracle, frozenset())
+        assert result.solved and result.cost == expected.cost
+        assert oracle.planner.name in OPTIMAL_PORTFOLIO and not oracle.planner.portfolio
+        removed = frozenset(expected.plan[:1])
+        assert oracle.solve(removed).cost == reference.solve(removed).cost  # later questions: the winner
+    finally:
+        oracle.close()
+        reference.close()
+
+
+def test_race_without_a_portfolio_is_one_call():
+    task = translate(DOMAIN, AIR_CARGO / "p02.pddl")
+    oracle = Oracle(task, from_text("astar(blind())"), Budget(60), jobs=1)
+    try:
+        assert race(oracle).solved and oracle.stats.calls == 1
+    finally:
+        oracle.close()
