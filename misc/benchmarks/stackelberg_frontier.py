@@ -27,9 +27,8 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any, Sequence
 
-from adversarial_translate.benchmarks import benchmarks_root
-from stackelberg_peer import (SHARED_SUITES, _exit_on_sigterm, _save, peer_script, run_command, run_peer,
-                              search_config, suite_tasks)
+from stackelberg_peer import (_exit_on_sigterm, _save, add_sweep_arguments, peer_script, resumed_rows, run_command,
+                              run_peer, search_config, sweep_tasks, unfinished)
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -116,34 +115,17 @@ def summary(rows: Sequence[dict]) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--suite", nargs="+", metavar="FAMILY[:PROBLEM]", default=list(SHARED_SUITES))
-    parser.add_argument("--time-limit", type=float, default=300, help="seconds of wall time per task and planner")
-    parser.add_argument("--memory-limit", type=int, default=4096, help="MB per task and planner (4096)")
+    add_sweep_arguments(parser)
     parser.add_argument("--no-peer", action="store_true", help="run ours only")
-    parser.add_argument("--json", type=Path, help="write results here, updated after every task")
-    parser.add_argument("--resume", action="store_true", help="keep the tasks already in --json and skip them")
     args = parser.parse_args(argv)
-    if args.resume and not args.json:
-        parser.error("--resume needs --json")
-    root = benchmarks_root()
-    if root is None:
-        parser.error("benchmarks not found: set DOWNWARD_BENCHMARKS")
-    try:
-        tasks = suite_tasks(args.suite, root)
-    except ValueError as error:
-        parser.error(str(error))
+    root, tasks = sweep_tasks(parser, args)
     if not args.no_peer and not peer_script().is_file():
         parser.error(f"no Stackelberg peer at {peer_script()} (set STACKELBERG_PEER, or --no-peer)")
     settings = {"time_limit": args.time_limit, "memory_limit_mb": args.memory_limit, "benchmarks": str(root),
                 "peer": None if args.no_peer else str(peer_script()),
                 "search": None if args.no_peer else search_config()}
-    rows: list[dict[str, Any]] = []
-    if args.resume and args.json.is_file():
-        rows = json.loads(args.json.read_text())["tasks"]
-    done = {row["task"] for row in rows}
-    for name, domain, problem in tasks:
-        if name in done:
-            continue
+    rows = resumed_rows(args)
+    for name, domain, problem in unfinished(tasks, rows):
         row: dict[str, Any] = {"task": name, "problem": str(problem),
                                "ours": run_ours(domain, problem, args.time_limit, args.memory_limit)}
         if not args.no_peer:

@@ -278,17 +278,18 @@ def _exit_on_sigterm(signum: int, frame: object) -> None:
     raise SystemExit(128 + signum)
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Run the peer on every task of --suite and print the Markdown table."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+def add_sweep_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options every sweep over Stackelberg tasks takes (this script and stackelberg_frontier.py)."""
     parser.add_argument("--suite", nargs="+", metavar="FAMILY[:PROBLEM]", default=list(SHARED_SUITES),
                         help="tasks to run (default: every task of the shared suites)")
-    parser.add_argument("--time-limit", type=float, default=300, help="seconds of wall time per task (300)")
-    parser.add_argument("--memory-limit", type=int, default=4096, help="MB per task (4096)")
+    parser.add_argument("--time-limit", type=float, default=300, help="seconds of wall time per task and planner")
+    parser.add_argument("--memory-limit", type=int, default=4096, help="MB per task and planner (4096)")
     parser.add_argument("--json", type=Path, help="write results here, updated after every task")
     parser.add_argument("--resume", action="store_true", help="keep the tasks already in --json and skip them")
-    parser.add_argument("--search", help="the peer's search configuration (default: the shared SEARCH file)")
-    args = parser.parse_args(argv)
+
+
+def sweep_tasks(parser: argparse.ArgumentParser, args: argparse.Namespace) -> tuple[Path, list[tuple[str, Path, Path]]]:
+    """The benchmarks root and the --suite tasks, after checking the sweep options (errors: parser.error)."""
     if args.time_limit <= 0 or args.memory_limit <= 0:
         parser.error("limits must be positive")
     if args.resume and not args.json:
@@ -297,22 +298,36 @@ def main(argv: Sequence[str] | None = None) -> int:
     if root is None:
         parser.error("benchmarks not found: set DOWNWARD_BENCHMARKS")
     try:
-        tasks = suite_tasks(args.suite, root)
+        return root, suite_tasks(args.suite, root)
     except ValueError as error:
         parser.error(str(error))
+
+
+def resumed_rows(args: argparse.Namespace) -> list[dict[str, Any]]:
+    """With --resume, the rows --json already holds (the sweep goes on after them)."""
+    return json.loads(args.json.read_text())["tasks"] if args.resume and args.json.is_file() else []
+
+
+def unfinished(tasks: list[tuple[str, Path, Path]], rows: list[dict[str, Any]]) -> list[tuple[str, Path, Path]]:
+    done = {row["task"] for row in rows}
+    return [task for task in tasks if task[0] not in done]
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the peer on every task of --suite and print the Markdown table."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    add_sweep_arguments(parser)
+    parser.add_argument("--search", help="the peer's search configuration (default: the shared SEARCH file)")
+    args = parser.parse_args(argv)
+    root, tasks = sweep_tasks(parser, args)
     peer = peer_script()
     if not peer.is_file():
         parser.error(f"no Stackelberg peer at {peer} (set STACKELBERG_PEER)")
     search = args.search or search_config()
     settings = {"peer": str(peer), "search": search, "time_limit": args.time_limit,
                 "memory_limit_mb": args.memory_limit, "benchmarks": str(root)}
-    results: list[dict[str, Any]] = []
-    if args.resume and args.json.is_file():
-        results = json.loads(args.json.read_text())["tasks"]
-    done = {row["task"] for row in results}
-    for name, domain, problem in tasks:
-        if name in done:
-            continue
+    results = resumed_rows(args)
+    for name, domain, problem in unfinished(tasks, results):
         run = run_peer(domain, problem, args.time_limit, args.memory_limit, peer, search)
         results.append({"task": name, "problem": str(problem), **asdict(run)})
         print(f"{name}: {run.status} in {run.seconds:.1f} s, {run.peak_mb:.0f} MB", file=sys.stderr, flush=True)
