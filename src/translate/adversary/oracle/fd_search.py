@@ -34,6 +34,7 @@ SOLVED, UNSOLVABLE, BOUND, GAVE_UP, TIMEOUT, MEMORY, UNSUPPORTED, SKIPPED, ERROR
     "unsupported", "skipped", "error")
 STATUSES = (SOLVED, UNSOLVABLE, BOUND, GAVE_UP, TIMEOUT, MEMORY, UNSUPPORTED, SKIPPED, ERROR)
 DEFINITIVE = (SOLVED, UNSOLVABLE, BOUND)
+CANCEL_POLL_S = 0.05  # how often a cancellable call looks at its flag
 # FD's search exit codes (by name in its returncodes module) -> our status
 _STATUS_BY_CODE_NAME = {"SUCCESS": SOLVED, "SEARCH_PLAN_FOUND_AND_OUT_OF_MEMORY": SOLVED,
                         "SEARCH_PLAN_FOUND_AND_OUT_OF_TIME": SOLVED,
@@ -191,9 +192,12 @@ class Oracle:
         self.planner = planner
 
     def solve(self, removed: AbstractSet[int] = frozenset(), bound: float | None = None,
-              time_limit: float | None = None) -> PlanResult:
-        """FD's answer on the task without `removed`; `bound` is FD's exclusive cost bound."""
-        key = (frozenset(removed), bound, self.planner.search_args)
+              time_limit: float | None = None, planner: PlannerConfig | None = None,
+              cancel: threading.Event | None = None) -> PlanResult:
+        """FD's answer on the task without `removed`; `bound` is FD's exclusive cost bound. `planner`
+        overrides the oracle's own for this call; setting `cancel` stops the call (status skipped)."""
+        planner = planner or self.planner
+        key = (frozenset(removed), bound, planner.search_args)
         with self._lock:
             if key in self._cache:
                 self.stats.cache_hits += 1
@@ -201,8 +205,8 @@ class Oracle:
         limit = self.budget.call_limit(time_limit if time_limit is not None else self.call_time_cap)
         if limit is not None and limit <= MIN_CALL_S:
             self.budget.exhausted = True
-            return PlanResult(SKIPPED, planner=self.planner.name, message="time budget exhausted")
-        result = self._run(frozenset(removed), bound, limit)
+            return PlanResult(SKIPPED, planner=planner.name, message="time budget exhausted")
+        result = self._run(frozenset(removed), bound, limit, planner, cancel)
         with self._lock:
             self.stats.calls += 1
             self.stats.seconds += result.time_s
@@ -219,53 +223,67 @@ class Oracle:
         with ThreadPoolExecutor(max_workers=self.jobs) as pool:
             return list(pool.map(lambda r: self.solve(r, bound, time_limit), removal_sets))
 
-    def _search_args(self, bound: float | None) -> list[str]:
-        args = list(self.planner.search_args)
+    def _search_args(self, bound: float | None, planner: PlannerConfig) -> list[str]:
+        args = list(planner.search_args)
         if bound is not None:
             index = len(args) - 1 - args[::-1].index("--search")
             config = args[index + 1]
             args[index + 1] = _with_bound(config, bound)
         return args
 
-    def run_binary(self, removed: AbstractSet[int], args: Sequence[str], limit: float | None) -> BinaryRun:
+    def run_binary(self, removed: AbstractSet[int], args: Sequence[str], limit: float | None,
+                   cancel: threading.Event | None = None) -> BinaryRun:
         """FD's search binary with `args` on the task without `removed`: the one place a call starts."""
-        text = self.text.render(frozenset(removed))
+        text: str | None = self.text.render(frozenset(removed))
         start = time.monotonic()
+        deadline = None if limit is None else start + limit + 0.5
         process = _LIVE.start([str(self.binary), *args])
         if process is None:
             return BinaryRun(None, "", "", 0.0, stopped=True)
         try:
-            stdout, stderr = process.communicate(text, timeout=None if limit is None else limit + 0.5)
-        except subprocess.TimeoutExpired:
-            return BinaryRun(None, "", "", time.monotonic() - start)
+            while True:  # with `cancel`, wake up every CANCEL_POLL_S to look at it
+                wait = None if deadline is None else max(0.0, deadline - time.monotonic())
+                if cancel is not None:
+                    wait = CANCEL_POLL_S if wait is None else min(wait, CANCEL_POLL_S)
+                try:
+                    stdout, stderr = process.communicate(text, timeout=wait)
+                    break
+                except subprocess.TimeoutExpired:
+                    text = None  # sent already; communicate goes on where it stopped
+                    if cancel is not None and cancel.is_set():
+                        return BinaryRun(None, "", "", time.monotonic() - start, stopped=True)
+                    if deadline is not None and time.monotonic() >= deadline:
+                        return BinaryRun(None, "", "", time.monotonic() - start)
         finally:
             _LIVE.finish(process)
         return BinaryRun(process.returncode, stdout, stderr, time.monotonic() - start)
 
-    def _run(self, removed: frozenset[int], bound: float | None, limit: float | None) -> PlanResult:
+    def _run(self, removed: frozenset[int], bound: float | None, limit: float | None,
+             planner: PlannerConfig, cancel: threading.Event | None = None) -> PlanResult:
         handle, plan_path = tempfile.mkstemp(dir=self._workdir.name, suffix=".plan")
         os.close(handle)
         os.unlink(plan_path)
-        run = self.run_binary(removed, [*self._search_args(bound), "--internal-plan-file", plan_path], limit)
+        args = [*self._search_args(bound, planner), "--internal-plan-file", plan_path]
+        run = self.run_binary(removed, args, limit, cancel)
         exit_code, stdout, stderr, elapsed = run.exit_code, run.stdout, run.stderr, run.seconds
         if run.stopped:
-            return PlanResult(SKIPPED, planner=self.planner.name, message="the run is being stopped")
+            return PlanResult(SKIPPED, planner=planner.name, message="the call was stopped")
         if exit_code is None:
-            return PlanResult(TIMEOUT, time_s=elapsed, planner=self.planner.name)
+            return PlanResult(TIMEOUT, time_s=elapsed, planner=planner.name)
         status = _status_by_exit_code().get(exit_code, ERROR)
         if exit_code < 0:
             status = TIMEOUT if -exit_code in (signal.SIGKILL, signal.SIGXCPU) else ERROR
         if status == ERROR:  # never read as "no plan": the attack stops and says why
             tail = (stderr or stdout).strip().splitlines()[-1:]
-            raise OracleError(f"FD's search ({self.planner.name}) failed on a modified task: exit code "
+            raise OracleError(f"FD's search ({planner.name}) failed on a modified task: exit code "
                               f"{exit_code}" + (f": {tail[0]}" if tail else ""))
         if status != SOLVED:
-            return PlanResult(status, time_s=elapsed, planner=self.planner.name, message=f"exit code {exit_code}")
+            return PlanResult(status, time_s=elapsed, planner=planner.name, message=f"exit code {exit_code}")
         plan_file = _latest_plan(Path(plan_path))
         plan_text = plan_file.read_text()
         plan_file.unlink()
         plan, cost = parse_plan(plan_text, self.index_by_name, removed)
-        return PlanResult(SOLVED, cost=cost, plan=plan, time_s=elapsed, planner=self.planner.name)
+        return PlanResult(SOLVED, cost=cost, plan=plan, time_s=elapsed, planner=planner.name)
 
 
 def _latest_plan(path: Path) -> Path:

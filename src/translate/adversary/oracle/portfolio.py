@@ -2,19 +2,20 @@
 
 No heuristic is best everywhere: on a Stackelberg transport task astar(lmcut()) took 12.8 s of CPU
 for the follower's optimum, astar(ipdb()) 1.5 s and astar(blind()) 2.0 s, while on nomystery lmcut
-is the fastest. The candidates (planner_config.OPTIMAL_PORTFOLIO, all admissible, so any answer is
-the optimum) take turns on the same question with caps that double each round (0.25 s, 0.5 s, ...);
-the first to answer definitively wins and answers every later question of the attack. The cost is
-bounded: at most about (candidates x 2) times the winner's own time on the first question.
+is fastest. The candidates (planner_config.OPTIMAL_PORTFOLIO, all admissible, so any answer is the
+optimum) run side by side on the first question; the first definitive answer stops the others, and
+its planner answers every later question of the attack. The price is bounded: the candidates'
+CPU time until the winner finishes (with fewer cores than candidates, the winner runs slower by
+that factor), paid once per attack.
 """
 
 from __future__ import annotations
 
+import threading
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from typing import AbstractSet
 
-from .fd_search import DEFINITIVE, MEMORY, TIMEOUT, UNSUPPORTED, Oracle, PlanResult
-
-FIRST_CAP_S, GROWTH = 0.25, 2.0
+from .fd_search import DEFINITIVE, Oracle, PlanResult
 
 
 def race(oracle: Oracle, removed: AbstractSet[int] = frozenset()) -> PlanResult:
@@ -23,16 +24,22 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset()) -> PlanResult:
     candidates = list(oracle.planner.portfolio)
     if not candidates:
         return oracle.solve(removed)
-    cap, result = FIRST_CAP_S, None
-    while candidates:
-        for candidate in list(candidates):
-            oracle.switch_planner(candidate)
-            result = oracle.solve(removed, time_limit=cap)
-            if result.status in DEFINITIVE:
-                return result
-            if result.status in (MEMORY, UNSUPPORTED):
-                candidates.remove(candidate)  # it will not do better with more time
-            elif result.status != TIMEOUT or oracle.budget.expired():
-                return result
-        cap *= GROWTH
-    return result
+    cancel = threading.Event()
+    with ThreadPoolExecutor(max_workers=len(candidates)) as pool:
+        running = {pool.submit(oracle.solve, removed, None, None, c, cancel): c for c in candidates}
+        results: dict = {}
+        while running:
+            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            for future in done:
+                candidate = running.pop(future)
+                result = future.result()
+                results[candidate.name] = result
+                if result.status in DEFINITIVE and not cancel.is_set():
+                    cancel.set()  # the others stop within CANCEL_POLL_S
+                    oracle.switch_planner(candidate)
+                    winner = result
+        if cancel.is_set():
+            return winner
+    # nobody answered (time, memory, unsupported): the first candidate's answer says why
+    oracle.switch_planner(candidates[0])
+    return results[candidates[0].name]
