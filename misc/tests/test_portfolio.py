@@ -40,3 +40,21 @@ def test_race_without_a_portfolio_is_one_call():
         assert race(oracle).solved and oracle.stats.calls == 1
     finally:
         oracle.close()
+
+
+def test_a_cancelled_call_stops_at_once_and_leaves_no_process():
+    import threading
+    import time
+    from test_h2 import follower_task
+    task = follower_task("prob04.pddl")  # blind search would run for minutes (unsolvable, large)
+    oracle = Oracle(task, from_text("astar(blind())"), Budget(120), jobs=1)
+    cancel = threading.Event()
+    threading.Timer(0.3, cancel.set).start()
+    start = time.monotonic()
+    try:
+        result = oracle.solve(frozenset(), cancel=cancel)
+    finally:
+        oracle.close()
+    assert result.status == "skipped" and time.monotonic() - start < 3
+    from adversarial_translate.adversary.oracle import fd_search
+    assert not fd_search._LIVE.processes
