@@ -58,3 +58,28 @@ def test_a_cancelled_call_stops_at_once_and_leaves_no_process():
     assert result.status == "skipped" and time.monotonic() - start < 3
     from adversarial_translate.adversary.oracle import fd_search
     assert not fd_search._LIVE.processes
+
+
+def test_cancellable_calls_side_by_side_all_get_their_whole_input():
+    """communicate() sends stdin only in its first call: polling it with short timeouts (an earlier
+    way to look at `cancel`) left FD waiting for the rest of a large task, and the race hung."""
+    import threading
+    from test_h2 import follower_task
+    task = follower_task("prob02.pddl")
+    oracle = Oracle(task, from_text("astar(ipdb())"), Budget(120), jobs=1)
+    statuses = []
+    try:
+        for _ in range(3):
+            cancel = threading.Event()  # never set
+            threads = [threading.Thread(target=lambda: statuses.append(oracle.solve(frozenset(), planner=planner,
+                                                                                      cancel=cancel).status))
+                       for planner in (from_text("astar(ipdb())"), from_text("astar(lmcut())"),
+                                       from_text("astar(hmax())"))]
+            for thread in threads:
+                thread.start()
+            for thread in threads:
+                thread.join()
+            oracle._cache.clear()
+    finally:
+        oracle.close()
+    assert statuses == ["solved"] * 9

@@ -233,29 +233,33 @@ class Oracle:
 
     def run_binary(self, removed: AbstractSet[int], args: Sequence[str], limit: float | None,
                    cancel: threading.Event | None = None) -> BinaryRun:
-        """FD's search binary with `args` on the task without `removed`: the one place a call starts."""
-        text: str | None = self.text.render(frozenset(removed))
+        """FD's search binary with `args` on the task without `removed`: the one place a call starts.
+
+        Setting `cancel` kills the call (a watcher thread looks every CANCEL_POLL_S): communicate()
+        must write all of stdin in one call, since a retry after its timeout sends no more input."""
+        text = self.text.render(frozenset(removed))
         start = time.monotonic()
-        deadline = None if limit is None else start + limit + 0.5
         process = _LIVE.start([str(self.binary), *args])
         if process is None:
             return BinaryRun(None, "", "", 0.0, stopped=True)
+        finished = threading.Event()
+        if cancel is not None:
+            def watch() -> None:
+                while not finished.wait(CANCEL_POLL_S):
+                    if cancel.is_set():
+                        with contextlib.suppress(OSError):
+                            process.kill()
+                        return
+            threading.Thread(target=watch, daemon=True).start()
         try:
-            while True:  # with `cancel`, wake up every CANCEL_POLL_S to look at it
-                wait = None if deadline is None else max(0.0, deadline - time.monotonic())
-                if cancel is not None:
-                    wait = CANCEL_POLL_S if wait is None else min(wait, CANCEL_POLL_S)
-                try:
-                    stdout, stderr = process.communicate(text, timeout=wait)
-                    break
-                except subprocess.TimeoutExpired:
-                    text = None  # sent already; communicate goes on where it stopped
-                    if cancel is not None and cancel.is_set():
-                        return BinaryRun(None, "", "", time.monotonic() - start, stopped=True)
-                    if deadline is not None and time.monotonic() >= deadline:
-                        return BinaryRun(None, "", "", time.monotonic() - start)
+            stdout, stderr = process.communicate(text, timeout=None if limit is None else limit + 0.5)
+        except subprocess.TimeoutExpired:
+            return BinaryRun(None, "", "", time.monotonic() - start)
         finally:
+            finished.set()
             _LIVE.finish(process)
+        if cancel is not None and cancel.is_set() and process.returncode < 0:
+            return BinaryRun(None, "", "", time.monotonic() - start, stopped=True)
         return BinaryRun(process.returncode, stdout, stderr, time.monotonic() - start)
 
     def _run(self, removed: frozenset[int], bound: float | None, limit: float | None,
