@@ -16,7 +16,7 @@ from .core.method import AttackContext
 from .core.spec import AdversarySpec, parse_spec
 from .static_facts import PddlFiles
 from .methods import DEFAULT_METHOD, METHOD_NAMES, method_class, method_keys
-from .witness import keep_solvable
+from .witness import keep_solvable, witness_reserve
 
 
 def parse(text: str) -> AdversarySpec:
@@ -45,7 +45,9 @@ def attack(task: SASTask, spec: AdversarySpec, budget: Budget, log: Callable[[st
                         f"Stackelberg tasks yet; methods that do: "
                         f"{', '.join(n for n in METHOD_NAMES if method_class(n).units)}")
     context = AttackContext(task, spec, budget, log=log, agent_search=agent_search or [], domain=domain, model=model)
-    result = method.attack(context)
+    # keep=solvable: the witness search after the method gets its own share of the budget
+    with budget.holding_back(witness_reserve(budget) if model.keep_solvable else 0.0):
+        result = method.attack(context)
     result.notes[:0] = model.notes
     if model.is_plain and spec.k > before:
         result.notes.append(f"k={spec.k} exceeds the {before} grounded operators")

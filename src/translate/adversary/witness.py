@@ -3,38 +3,52 @@
 Every unit-aware method avoids removals that cut the goal off, by the delete relaxation or by its
 planner; this is the last word: a satisficing planner looks for a plan of the attacked task, and when
 it finds none, the method's last removal is undone until it does. So "solvable" is what is
-checked, not "solved by the agent".
+checked, not "solved by the agent". The method runs without the last share of the time budget
+(`witness_reserve`), so a method that uses all its time does not leave the witness search none: that
+would read as "no plan" and undo every removal.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
+from .core.budget import Budget
 from .core.method import AttackContext, AttackResult
 from .oracle.fd_search import SOLVED, Oracle
 from .oracle.planner_config import DEFAULT_FALLBACK, from_text
 
 WITNESS_PLANNER = DEFAULT_FALLBACK  # lama-first: finds plans fast; any plan will do
 WITNESS_TIME_CAP_S = 60.0
+WITNESS_RESERVE_SHARE = 0.2  # of a limited budget, kept back from the method for the witness search
+WITNESS_RESERVE_MAX_S = 30.0
+
+
+def witness_reserve(budget: Budget) -> float:
+    """Seconds of the budget the method leaves to the witness search (none when unlimited)."""
+    remaining = budget.remaining()
+    return 0.0 if remaining is None else min(WITNESS_RESERVE_MAX_S, WITNESS_RESERVE_SHARE * remaining)
 
 
 def keep_solvable(context: AttackContext, result: AttackResult) -> dict[str, Any]:
     """Find a witness plan of the attacked task, undoing removals until there is one; report keys."""
     oracle = Oracle(context.task, from_text(WITNESS_PLANNER), context.budget, jobs=1,
                     call_time_cap=WITNESS_TIME_CAP_S)
-    undone = []
+    undone, statuses = [], []
     try:
         while True:
             answer = oracle.solve(frozenset(result.indices))
             if answer.status == SOLVED or not result.removals:
                 break
+            statuses.append(answer.status)
             undone.append(_undo_last(context, result))
     finally:
         oracle.close()
     if undone:
-        result.notes.append(f"keep=solvable: {WITNESS_PLANNER} found no plan after the removals; undid "
-                            f"{', '.join(undone)}")
+        result.notes.append(f"keep=solvable: {WITNESS_PLANNER} found no plan after the removals "
+                            f"({', '.join(sorted(set(statuses)))}); undid {', '.join(undone)}")
         result.attacked_unsolvable = False if answer.status == SOLVED else result.attacked_unsolvable
+        if "optimum" in result.extra:  # exact's figures were about the removals undone
+            result.extra.update(optimum=None, proved=False)
     if answer.status != SOLVED:
         result.notes.append(f"keep=solvable: no witness plan found ({answer.status})")
         return {"witness_cost": None, "witness": None}

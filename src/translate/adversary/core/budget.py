@@ -7,8 +7,10 @@ charged there. We stop when either wall-clock or CPU time used reaches the limit
 
 from __future__ import annotations
 
+import contextlib
 import os
 import time
+from typing import Iterator
 
 
 # Below this many seconds left, no planner call is worth starting.
@@ -53,3 +55,12 @@ class Budget:
         if remaining is None:
             return cap
         return remaining if cap is None else min(cap, remaining)
+
+    @contextlib.contextmanager
+    def holding_back(self, seconds: float) -> Iterator[None]:
+        """Within the block, `seconds` more of the budget are kept back, for the work that follows it."""
+        self.reserve_s += seconds
+        try:
+            yield
+        finally:
+            self.reserve_s -= seconds
