@@ -26,16 +26,34 @@ def problems(domain: str, count: int | None = None) -> list[Path]:
     return found[:count] if count else found
 
 
+# The paper's agent: FD's lazy greedy search with h^FF and h^cea, both preferred (its own baseline config "ffcea").
+AGENT = ("--evaluator", "hff=ff()", "--evaluator", "hcea=cea()",
+         "--search", "lazy_greedy([hff, hcea], preferred=[hff, hcea])")
+
+
+def _baseline_rows() -> list[dict[str, str]]:
+    """The shared baseline sweep (one row per domain, problem and agent config), by column name."""
+    sweep = benchmarks_root() / "agent-baseline-20s.tsv"
+    if not sweep.is_file():
+        return []
+    header, *lines = sweep.read_text().splitlines()
+    return [dict(zip(header.split("\t"), line.split("\t"))) for line in lines]
+
+
 def smallest_problems(domain: str, count: int) -> list[Path]:
     """The `count` problems with the fewest grounded operators (from the shared baseline sweep
     when it lists them, else by file size)."""
-    sweep = benchmarks_root() / "agent-baseline-20s.tsv"
-    operators: dict[str, int] = {}
-    if sweep.is_file():
-        rows = [line.split("\t") for line in sweep.read_text().splitlines()[1:]]
-        operators = {r[1]: int(r[4]) for r in rows if r[0] == domain and r[4].isdigit()}
+    operators = {r["problem"]: int(r["operators"]) for r in _baseline_rows()
+                 if r["domain"] == domain and r.get("operators", "").isdigit()}
     found = problems(domain)
     return sorted(found, key=lambda p: (operators.get(p.name, 10**9), p.stat().st_size, p.name))[:count]
+
+
+def solved_instances(domain: str, count: int) -> list[Path]:
+    """Up to `count` problems the baseline sweep lists as solved by the paper's agent, fastest first."""
+    fast = sorted((float(r["time_s"]), r["problem"]) for r in _baseline_rows()
+                  if r["domain"] == domain and r["config"] == "ffcea" and r["solved"] == "1")
+    return [benchmarks_root() / domain / name for _, name in fast[:count]]
 
 
 def translate_task(problem: Path):

@@ -24,7 +24,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from tasks import PAPER_DOMAINS, benchmarks_root, domain_file, translate_task  # noqa: E402
+from tasks import AGENT, PAPER_DOMAINS, domain_file, solved_instances, translate_task  # noqa: E402
 
 from adversarial_translate.adversary import attack as run  # noqa: E402
 from adversarial_translate.adversary.core.budget import Budget  # noqa: E402
@@ -32,19 +32,11 @@ from adversarial_translate.adversary.core.domain import read_domain  # noqa: E40
 from adversarial_translate.adversary.oracle.fd_search import Oracle  # noqa: E402
 from adversarial_translate.adversary.oracle.planner_config import PlannerConfig  # noqa: E402
 
-AGENT = ("--evaluator", "hff=ff()", "--evaluator", "hcea=cea()",
-         "--search", "lazy_greedy([hff, hcea], preferred=[hff, hcea])")
 METHODS = {"window": "k=4", "random-plan": "k=4,method=random-plan,jobs=2",
            "bruteforce": "k=4,method=bruteforce,jobs=2,planner-alias=lama-first,fallback=none,planner-time=10"}
 PAPER = {"barman-opt14-strips": 85.71, "floortile-opt14-strips": 95.00, "hiking-opt14-strips": 75.00,
          "tetris-opt14-strips": 70.59, "airport": 100.0, "openstacks-opt14-strips": 100.0,
          "data-network-opt18-strips": 41.67}
-
-
-def solved_instances(domain: str, count: int) -> list[Path]:
-    rows = [line.split("\t") for line in (benchmarks_root() / "agent-baseline-20s.tsv").read_text().splitlines()[1:]]
-    fast = sorted((float(r[5]), r[1]) for r in rows if r[0] == domain and r[2] == "ffcea" and r[3] == "1")
-    return [benchmarks_root() / domain / name for _, name in fast[:count]]
 
 
 def outcome(base_cost: float, result) -> str:

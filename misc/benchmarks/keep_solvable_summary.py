@@ -1,0 +1,126 @@
+#! /usr/bin/env python3
+"""The Markdown summary of a keep_solvable.py TSV: per domain, method, agent and k, and the gap to exact.
+
+  .venv/bin/python misc/benchmarks/keep_solvable_summary.py ROWS.tsv [--md OUT.md]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import statistics
+from pathlib import Path
+
+FIELDS = ("domain", "problem", "method", "k", "agent", "base_status", "base_cost", "status", "cost",
+          "outcome", "increase", "rel_increase", "solvable", "removed", "removed_ops", "witness_cost",
+          "attack_s", "timed_out", "exact_proved", "exact_optimum", "agent_s", "note")
+METHOD_ORDER = ("window", "bruteforce", "random-plan", "exact")
+AGENT_ORDER = ("paper", "optimal")
+
+
+def read_rows(path: Path) -> list[dict[str, str]]:
+    """The rows of a TSV written by keep_solvable.py (none when it does not exist yet)."""
+    if not path.exists() or path.stat().st_size == 0:
+        return []
+    with path.open(newline="") as rows:
+        return list(csv.DictReader(rows, delimiter="\t"))
+
+
+def _order(values, preferred) -> list[str]:
+    return [v for v in preferred if v in values] + sorted(v for v in values if v not in preferred)
+
+
+def _mean(values: list[float], digits: int = 2) -> str:
+    return f"{statistics.mean(values):+.{digits}f}" if values else "-"
+
+
+def cell(rows: list[dict[str, str]]) -> list[str]:
+    """tasks, success %, mean increase (abs, %), no-plan, lowered, median attack s, exact proved, violations."""
+    tasks = [r for r in rows if r["outcome"] not in ("skipped", "no-base")]
+    if not tasks:
+        return []
+    raised = sum(r["outcome"] == "raised" for r in tasks)
+    solved = [r for r in tasks if r["increase"] != ""]
+    relative = [100 * float(r["rel_increase"]) for r in solved if r["rel_increase"] != ""]
+    attack = statistics.median(float(r["attack_s"]) for r in tasks)
+    exact = [r for r in tasks if r["method"] == "exact"]
+    proved = f"{sum(r['exact_proved'] == 'True' for r in exact)}/{len(exact)}" if exact else ""
+    broken = sum(r["solvable"] != "yes" for r in tasks)
+    return [str(len(tasks)), f"{100 * raised / len(tasks):.0f}", _mean([float(r["increase"]) for r in solved]),
+            _mean(relative, 1), str(sum(r["outcome"] == "no-plan" for r in tasks)),
+            str(sum(r["outcome"] == "lowered" for r in tasks)), f"{attack:.1f}", proved, str(broken)]
+
+
+HEADER = ("| domain | method | agent | k | tasks | success % | mean increase | mean increase % | no plan "
+          "| lowered | median attack s | exact proved | violations |")
+
+
+def grid(rows: list[dict[str, str]], domains: list[str]) -> list[str]:
+    """One line per domain, method, agent and k (domain 'all' pools the domains)."""
+    lines = [HEADER, "|" + "---|" * (HEADER.count("|") - 1)]
+    for domain in domains:
+        mine = rows if domain == "all" else [r for r in rows if r["domain"] == domain]
+        for method in _order({r["method"] for r in mine}, METHOD_ORDER):
+            for agent in _order({r["agent"] for r in mine}, AGENT_ORDER):
+                for k in sorted({r["k"] for r in mine}, key=int):
+                    values = cell([r for r in mine if (r["method"], r["agent"], r["k"]) == (method, agent, k)])
+                    if values:
+                        lines.append(f"| {domain} | {method} | {agent} | {k} | " + " | ".join(values) + " |")
+    return lines
+
+
+def gaps(rows: list[dict[str, str]]) -> list[str]:
+    """Per domain and k, over tasks where exact proved the optimum: each method's optimal-cost increase
+    next to the optimum's (the optimal agent's cost after the method's removals)."""
+    optimal = {(r["domain"], r["problem"], r["method"], r["k"]): r for r in rows if r["agent"] == "optimal"}
+    proved = [r for key, r in optimal.items() if key[2] == "exact" and r["exact_proved"] == "True"
+              and r["base_cost"] != ""]
+    lines = ["| domain | k | tasks | optimum increase | " + " | ".join(
+        f"{m} increase | {m} gap | {m} = optimum" for m in METHOD_ORDER[:3]) + " |",
+        "|---|---|---|---|" + "---|---|---|" * 3]
+    keys = sorted({(r["domain"], r["k"]) for r in proved}, key=lambda dk: (dk[0], int(dk[1])))
+    for domain, k in keys + [("all", str(k)) for k in sorted({r["k"] for r in proved}, key=int)]:
+        mine = [r for r in proved if r["k"] == k and domain in ("all", r["domain"])]
+        optimum = [float(r["exact_optimum"]) - float(r["base_cost"]) for r in mine]
+        line = f"| {domain} | {k} | {len(mine)} | {_mean(optimum)} |"
+        for method in METHOD_ORDER[:3]:
+            pairs = [(float(r["exact_optimum"]) - float(r["base_cost"]), optimal.get(key)) for r in mine
+                     for key in [(r["domain"], r["problem"], method, k)]]
+            pairs = [(best, other) for best, other in pairs if other is not None and other["increase"] != ""]
+            line += (f" {_mean([float(o['increase']) for _, o in pairs])} |"
+                     f" {_mean([best - float(o['increase']) for best, o in pairs])} |"
+                     f" {sum(best == float(o['increase']) for best, o in pairs)}/{len(pairs)} |")
+        lines.append(line)
+    return lines
+
+
+def summary(rows: list[dict[str, str]]) -> str:
+    """The whole Markdown summary."""
+    domains = list(dict.fromkeys(r["domain"] for r in rows))
+    skipped = sorted({(r["domain"], r["problem"], r["note"]) for r in rows if r["outcome"] == "skipped"})
+    text = ["## keep=solvable: cost increase per domain, method, agent and k", "",
+            "success % = the agent's plan cost rose (over tasks whose unattacked task the agent solved); "
+            "mean increase over tasks the agent solved after the attack; no plan = the agent found none "
+            "within its limit (the task is solvable); violations = attacked task not shown solvable.", ""]
+    text += grid(rows, domains + ["all"])
+    text += ["", "## Gap to the proved optimum (optimal agent; gap = optimum increase - method's increase)", ""]
+    text += gaps(rows)
+    if skipped:
+        text += ["", "## Skipped", ""] + [f"- {d} {p} ({note})" for d, p, note in
+                                           sorted({(d, p, n) for d, p, n in skipped})]
+    return "\n".join(text) + "\n"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("tsv", type=Path)
+    parser.add_argument("--md", type=Path, default=None)
+    args = parser.parse_args()
+    text = summary(read_rows(args.tsv))
+    if args.md:
+        args.md.write_text(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
