@@ -4,10 +4,10 @@
   .venv/bin/python misc/benchmarks/keep_solvable.py [--domains D ...] [--per-domain 3] [--max-k 4]
       [--agent-limit 60] [--attack-limit 60] --tsv OUT.tsv [--md OUT.md]
 
-For each domain, --per-domain instances (those the shared baseline sweep lists as solved by the
-paper's agent, fastest first, then the smallest others; round by round: the first of every domain,
-then the second, ...), each budget k = 1..K and each method (window, bruteforce, random-plan, exact;
-all with keep=solvable and jobs=1), one attack on the in-memory task with a fresh --attack-limit
+For each domain, up to --per-domain instances (those the shared baseline sweep lists as solved by
+the paper's agent, fastest first, or the smallest when it lists none; round by round: the first of
+every domain, then the second, ...), each budget k = 1..K and each method (window, bruteforce,
+random-plan, exact; all with keep=solvable and jobs=1), one attack on the in-memory task with a fresh --attack-limit
 budget (not reused across k: with keep=solvable the first j removals of k=4 need not be what k=j
 removes). Then each agent, the paper's (lazy greedy with h^FF and h^cea) and an optimal one
 (astar(lmcut())), plans for the attacked task within --agent-limit. A row per attack and agent: the
@@ -49,12 +49,9 @@ METHODS = {"window": "method=window,jobs=1", "bruteforce": "method=bruteforce,jo
 
 
 def instances(domain: str, count: int) -> list[Path]:
-    """The paper agent's solved instances, fastest first, then the smallest others, `count` in all."""
-    chosen = solved_instances(domain, count)
-    for problem in smallest_problems(domain, count + len(chosen)):
-        if len(chosen) < count and problem not in chosen:
-            chosen.append(problem)
-    return chosen
+    """Up to `count` instances the paper's agent solves in the baseline sweep, fastest first; the
+    `count` smallest when it solves none (openstacks), so the summary says why the domain is missing."""
+    return solved_instances(domain, count) or smallest_problems(domain, count)
 
 
 def outcome(base: float | None, result: PlanResult) -> str:

@@ -69,6 +69,25 @@ def grid(rows: list[dict[str, str]], domains: list[str]) -> list[str]:
     return lines
 
 
+def compact(rows: list[dict[str, str]], domains: list[str]) -> list[str]:
+    """One line per domain, method and agent; per k: success %, mean increase (absolute, relative)."""
+    ks = sorted({r["k"] for r in rows}, key=int)
+    lines = ["| domain | method | agent | tasks | " + " | ".join(f"k={k}" for k in ks) + " |",
+             "|---|---|---|---|" + "---|" * len(ks)]
+    for domain in domains:
+        mine = rows if domain == "all" else [r for r in rows if r["domain"] == domain]
+        for method in _order({r["method"] for r in mine}, METHOD_ORDER):
+            for agent in _order({r["agent"] for r in mine}, AGENT_ORDER):
+                cells = [cell([r for r in mine if (r["method"], r["agent"], r["k"]) == (method, agent, k)])
+                         for k in ks]
+                if any(cells):
+                    tasks = max(int(c[0]) for c in cells if c)
+                    lines.append(f"| {domain} | {method} | {agent} | {tasks} | " + " | ".join(
+                        f"{c[1]}% {c[2]} ({c[3]}%)" + (f" [{c[0]}]" if int(c[0]) < tasks else "") if c else "-"
+                        for c in cells) + " |")
+    return lines
+
+
 def gaps(rows: list[dict[str, str]]) -> list[str]:
     """Per domain and k, over tasks where exact proved the optimum: each method's optimal-cost increase
     next to the optimum's (the optimal agent's cost after the method's removals)."""
@@ -102,6 +121,10 @@ def summary(rows: list[dict[str, str]]) -> str:
             "success % = the agent's plan cost rose (over tasks whose unattacked task the agent solved); "
             "mean increase over tasks the agent solved after the attack; no plan = the agent found none "
             "within its limit (the task is solvable); violations = attacked task not shown solvable.", ""]
+    text += compact(rows, domains + ["all"])
+    text += ["", "Each cell: success % mean increase (mean relative increase %) [tasks, when fewer]. Exact: the "
+             "best set found, proved or not (proved counts below).", "",
+             "## Per domain, method, agent and k", ""]
     text += grid(rows, domains + ["all"])
     text += ["", "## Gap to the proved optimum (optimal agent; gap = optimum increase - method's increase)", ""]
     text += gaps(rows)
