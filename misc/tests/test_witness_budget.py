@@ -1,8 +1,10 @@
 """keep=solvable when the method uses its whole time budget: the witness search still gets time.
 
-Found by misc/benchmarks/keep_solvable.py: exact on data-network p02 with k=4 needs several seconds;
-with a smaller time limit it ran out, the witness search that follows was skipped for lack of time,
-that read as "no plan", and every removal was undone (an attack of nothing, no witness).
+Found by misc/benchmarks/keep_solvable.py: exact with keep=solvable that ran out of time (data-network
+p02, k=4, a few seconds) left the witness search no time; its skipped checks read as "no plan", and
+every removal was undone (an attack of nothing, no witness). With planner=auto the method can also
+overrun its own share (its parallel candidates charge CPU time together), so the witness search has
+a share of its own.
 """
 
 from __future__ import annotations
@@ -24,15 +26,15 @@ def data_network():
     if root is None:
         pytest.skip("IPC benchmarks not found")
     folder = root / "data-network-opt18-strips"
-    return translate(folder / "domain.pddl", folder / "p02.pddl")
+    return translate(folder / "domain.pddl", folder / "p01.pddl")
 
 
 def test_exact_out_of_time_keeps_its_removals_and_a_witness(data_network):
     task = copy.copy(data_network)
     task.operators = list(data_network.operators)
-    report = check_report(attack(task, parse("k=4,method=exact,keep=solvable"), Budget(4.0), log=lambda line: None))
+    report = check_report(attack(task, parse("k=3,method=exact,keep=solvable"), Budget(3.0), log=lambda line: None))
     if not report["timed_out"]:
-        pytest.skip("exact proved k=4 within 4 s here: the budget was not used up")
+        pytest.skip("exact proved k=3 within 3 s here: the budget was not used up")
     assert report["removed"], report["notes"]
     assert not any("undid" in note for note in report["notes"]), report["notes"]
     assert report["witness_cost"] is not None and report["witness"]

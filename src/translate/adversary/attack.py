@@ -16,7 +16,7 @@ from .core.method import AttackContext
 from .core.spec import AdversarySpec, parse_spec
 from .static_facts import PddlFiles
 from .methods import DEFAULT_METHOD, METHOD_NAMES, method_class, method_keys
-from .witness import keep_solvable, witness_reserve
+from .witness import keep_solvable, witness_budget, witness_reserve
 
 
 def parse(text: str) -> AdversarySpec:
@@ -46,7 +46,8 @@ def attack(task: SASTask, spec: AdversarySpec, budget: Budget, log: Callable[[st
                         f"{', '.join(n for n in METHOD_NAMES if method_class(n).units)}")
     context = AttackContext(task, spec, budget, log=log, agent_search=agent_search or [], domain=domain, model=model)
     # keep=solvable: the witness search after the method gets its own share of the budget
-    with budget.holding_back(witness_reserve(budget) if model.keep_solvable else 0.0):
+    reserve = witness_reserve(budget) if model.keep_solvable else 0.0
+    with budget.holding_back(reserve):
         result = method.attack(context)
     result.notes[:0] = model.notes
     if model.is_plain and spec.k > before:
@@ -54,6 +55,6 @@ def attack(task: SASTask, spec: AdversarySpec, budget: Budget, log: Callable[[st
     names = [op.name for op in task.operators]
     extra = {} if model.is_plain else model.report(result.units or [], names)
     if model.keep_solvable:
-        extra.update(keep_solvable(context, result))
+        extra.update(keep_solvable(context, result, witness_budget(budget, reserve)))
     remove_operators(task, result.indices)
     return build_report(spec, result, before, len(task.operators), time.monotonic() - start, extra)

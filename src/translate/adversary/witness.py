@@ -4,8 +4,9 @@ Every unit-aware method avoids removals that cut the goal off, by the delete rel
 planner; this is the last word: a satisficing planner looks for a plan of the attacked task, and when
 it finds none, the method's last removal is undone until it does. So "solvable" is what is
 checked, not "solved by the agent". The method runs without the last share of the time budget
-(`witness_reserve`), so a method that uses all its time does not leave the witness search none: that
-would read as "no plan" and undo every removal.
+(`witness_reserve`), and the witness search has at least that share even when the method overran
+its own (parallel planner calls charge their CPU time together): with no time left, every check
+would be skipped, read as "no plan", and every removal undone.
 """
 
 from __future__ import annotations
@@ -29,9 +30,16 @@ def witness_reserve(budget: Budget) -> float:
     return 0.0 if remaining is None else min(WITNESS_RESERVE_MAX_S, WITNESS_RESERVE_SHARE * remaining)
 
 
-def keep_solvable(context: AttackContext, result: AttackResult) -> dict[str, Any]:
-    """Find a witness plan of the attacked task, undoing removals until there is one; report keys."""
-    oracle = Oracle(context.task, from_text(WITNESS_PLANNER), context.budget, jobs=1,
+def witness_budget(budget: Budget, reserve: float) -> Budget:
+    """The witness search's own budget: what the method left of `budget`, and never less than `reserve`."""
+    remaining = budget.remaining()
+    return Budget(None if remaining is None else max(remaining, reserve))
+
+
+def keep_solvable(context: AttackContext, result: AttackResult, budget: Budget | None = None) -> dict[str, Any]:
+    """Find a witness plan of the attacked task within `budget` (default: the attack's), undoing
+    removals until there is one; report keys."""
+    oracle = Oracle(context.task, from_text(WITNESS_PLANNER), budget or context.budget, jobs=1,
                     call_time_cap=WITNESS_TIME_CAP_S)
     undone, statuses = [], []
     try:
