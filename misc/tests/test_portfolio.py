@@ -83,3 +83,18 @@ def test_cancellable_calls_side_by_side_all_get_their_whole_input():
     finally:
         oracle.close()
     assert statuses == ["solved"] * 9
+
+
+def test_a_long_race_leaves_the_first_candidate_alone(monkeypatch):
+    """After the race window only lmcut goes on: three searches side by side would burn the time
+    limit (CPU time, as FD counts it) three times as fast."""
+    from adversarial_translate.adversary.oracle import portfolio
+    from test_h2 import follower_task
+    monkeypatch.setattr(portfolio, "RACE_WINDOW_S", 0.0)
+    task = follower_task("prob02.pddl")
+    oracle = Oracle(task, optimal_planner("auto"), Budget(120), jobs=1)
+    try:
+        result = race(oracle)
+    finally:
+        oracle.close()
+    assert result.solved and oracle.planner.name == "astar(lmcut())"
