@@ -86,11 +86,11 @@ def test_cancellable_calls_side_by_side_all_get_their_whole_input():
 
 
 def test_a_long_race_leaves_the_first_candidate_alone(monkeypatch):
-    """After the race window only lmcut goes on: three searches side by side would burn the time
-    limit (CPU time, as FD counts it) three times as fast."""
+    """When the other candidates' windows close, lmcut goes on alone: three searches side by side
+    would burn the time limit (CPU time, as FD counts it) three times as fast."""
     from adversarial_translate.adversary.oracle import portfolio
     from test_h2 import follower_task
-    monkeypatch.setattr(portfolio, "RACE_WINDOW_S", 0.0)
+    monkeypatch.setattr(portfolio, "WINDOWS", {name: (0.0, 0.0) for name in portfolio.WINDOWS})
     task = follower_task("prob02.pddl")
     oracle = Oracle(task, optimal_planner("auto"), Budget(120), jobs=1)
     try:

@@ -1,15 +1,15 @@
 """`planner=auto`: which optimal search suits this task is found out on its first question.
 
-No heuristic is best everywhere: on a Stackelberg transport task astar(lmcut()) took 12.8 s of CPU
-for the follower's optimum, astar(ipdb()) 1.5 s and astar(blind()) 2.0 s, while on nomystery lmcut
-is fastest. The candidates (planner_config.OPTIMAL_PORTFOLIO, all admissible, so any answer is the
-optimum) run side by side on the first question; the first definitive answer stops the others, and
-its planner answers every later question of the attack.
+No heuristic is best everywhere: on Stackelberg transport followers astar(lmcut()) took 12.8 s and
+47 s of CPU for the optimum, astar(ipdb()) 1.5 s and 5.7 s, while on nomystery and floortile lmcut
+is fastest and blind wins on tiny state spaces. The candidates (planner_config.OPTIMAL_PORTFOLIO,
+all admissible, so any answer is the optimum) run side by side on the first question; the first
+definitive answer stops the others, and its planner answers every later question of the attack.
 
-Side by side costs CPU time, which FD's limits count (core/budget.py): three searches burn a time
-limit three times as fast. So the race is short: when no candidate has answered within its window
-(RACE_WINDOW_S, at most RACE_SHARE of the time left), the others stop and the first candidate
-(lmcut, the former default) goes on alone.
+Side by side costs CPU time, which FD's limits count (core/budget.py). So each candidate but the
+first has a window (WINDOWS: seconds, and a share of the time left) after which it stops: blind
+soon (it fills memory on large tasks), ipdb later (its pattern search takes seconds before it
+pays off); lmcut, the former default, goes on to the end.
 """
 
 from __future__ import annotations
@@ -21,7 +21,8 @@ from typing import AbstractSet
 
 from .fd_search import DEFINITIVE, Oracle, PlanResult
 
-RACE_WINDOW_S, RACE_SHARE = 5.0, 0.05
+# candidate search -> (seconds, share of the time left): it stops at the smaller; absent: no window
+WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (3.0, 0.02)}
 
 
 def race(oracle: Oracle, removed: AbstractSet[int] = frozenset()) -> PlanResult:
@@ -30,21 +31,26 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset()) -> PlanResult:
     candidates = list(oracle.planner.portfolio)
     if not candidates:
         return oracle.solve(removed)
-    remaining = oracle.budget.remaining()
-    window = RACE_WINDOW_S if remaining is None else min(RACE_WINDOW_S, RACE_SHARE * remaining)
+    started, remaining = time.monotonic(), oracle.budget.remaining()
+    closes = {}
+    for candidate in candidates[1:]:
+        seconds, share = WINDOWS.get(candidate.name, (None, None))
+        if seconds is not None:
+            closes[candidate.name] = started + (seconds if remaining is None else min(seconds, share * remaining))
     stops = {candidate.name: threading.Event() for candidate in candidates}
     winner: PlanResult | None = None
+    results: dict[str, PlanResult] = {}
     with ThreadPoolExecutor(max_workers=len(candidates)) as pool:
         running = {pool.submit(oracle.solve, removed, None, None, c, stops[c.name]): c for c in candidates}
-        results: dict[str, PlanResult] = {}
-        closes, closed = time.monotonic() + window, False
         while running:
-            timeout = None if closed else max(0.0, closes - time.monotonic())
+            open_windows = [closes[c.name] for c in running.values()
+                            if c.name in closes and not stops[c.name].is_set()]
+            timeout = max(0.0, min(open_windows) - time.monotonic()) if open_windows else None
             done, _ = wait(running, timeout=timeout, return_when=FIRST_COMPLETED)
-            if not done and not closed:  # the window closed: the first candidate goes on alone
-                closed = True
-                for candidate in candidates[1:]:
-                    stops[candidate.name].set()
+            now = time.monotonic()
+            for candidate in running.values():
+                if candidate.name in closes and now >= closes[candidate.name]:
+                    stops[candidate.name].set()  # its window closed
             for future in done:
                 candidate = running.pop(future)
                 results[candidate.name] = future.result()
