@@ -32,9 +32,9 @@ def run_experiment(tmp_path, *args: str, timeout: float = 170) -> subprocess.Com
 
 @needs_suite
 def test_stackelberg_experiment_end_to_end(tmp_path):
-    """Two tasks whose frontier is done in well under a second, one (prob04: no base optimum within minutes)
+    """Two tasks whose frontier is done in well under a second, one (prob06: no base optimum within 20 s)
     left incomplete at the limit, each under two threat models; every step, then the parsed values."""
-    done = run_experiment(tmp_path, "--suite", "nomystery-tc1:prob25,nomystery-tc2:prob25,nomystery-tc1:prob04",
+    done = run_experiment(tmp_path, "--suite", "nomystery-tc1:prob25,nomystery-tc2:prob25,nomystery-tc1:prob06",
                           "--threats", "none;keep=solvable", "--time-limit", "3", "--memory-limit", "2048",
                           "--processes", "1", "--all")
     assert done.returncode == 0, done.stderr[-3000:]
@@ -51,7 +51,7 @@ def test_stackelberg_experiment_end_to_end(tmp_path):
         assert run["coverage"] == 1 and run["frontier_status"] == "complete" and run["adv_unit"] == "stackelberg"
         assert 0 < run["frontier_time"] <= 3 and run["base_cost"] == 4 and run["curve_exit_code"] == 0
     for threat in ("none", "keep=solvable"):
-        hard = runs[("nomystery-tc1", "prob04.pddl", threat)]
+        hard = runs[("nomystery-tc1", "prob06.pddl", threat)]
         assert hard["coverage"] == 0 and hard["frontier_status"] == "incomplete" and hard["frontier_complete"] == 0
         assert hard["frontier_open_because"] == "timeout" and hard["frontier_time"] >= 3
     summary = json.loads((eval_dir / "coverage.json").read_text())
@@ -63,7 +63,7 @@ def test_stackelberg_experiment_end_to_end(tmp_path):
     assert "| nomystery-tc1 | none | 2 | 1 | 50.0 |" in text
     assert "| nomystery-tc2 | prob25.pddl | none | complete |" in text
     assert "| 3 | (0, 4) (1, 5) (2, unsolvable) |" in text
-    assert "| nomystery-tc1 | prob04.pddl | keep=solvable | incomplete (timeout) |" in text
+    assert "| nomystery-tc1 | prob06.pddl | keep=solvable | incomplete (timeout) |" in text
     assert (eval_dir / "absolute.html").stat().st_size > 0
 
 
