@@ -36,7 +36,7 @@ def frontier(solver: InterdictionSolver, limit: int) -> Frontier:
     result = Frontier()
     previous: Outcome | None = None
     for budget in budgets(model.costs, min(limit, sum(model.costs))):
-        outcome = solver.best_removal(budget)
+        outcome = solver.best_removal(budget, start=previous)
         units = sorted(outcome.removed)
         row = {"k": budget, "optimal_cost": outcome.cost, "unsolvable": outcome.unsolvable,
                "proved": outcome.proved, "open_because": None if outcome.proved else outcome.failure,

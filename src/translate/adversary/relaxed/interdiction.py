@@ -178,8 +178,11 @@ class InterdictionSolver:
         evidence.append({"removed": [], "status": SOLVED, "cost": 0, "by": "initial state"})
         return Outcome(frozenset(), 0.0, True, 0.0, 0.0, evidence)
 
-    def best_removal(self, k: int) -> Outcome:
-        """Maximize the optimal plan cost over unit sets of cost <= k (keep=solvable: finite costs only)."""
+    def best_removal(self, k: int, start: Outcome | None = None) -> Outcome:
+        """Maximize the optimal plan cost over unit sets of cost <= k (keep=solvable: finite costs only).
+
+        `start`, a proved finite answer for a smaller budget, is where the search begins: the optimum
+        never falls as the budget grows (the frontier asks budget after budget)."""
         evidence: list[dict[str, Any]] = []
         if self.goal_initially:
             return self._empty_plan_outcome(evidence)
@@ -193,6 +196,9 @@ class InterdictionSolver:
         if not self.base.solved:
             return Outcome(frozenset(), None, False, evidence=evidence, failure=self.base.status)
         best, best_cost = frozenset(), float(self.base.cost)
+        if start is not None and start.proved and not start.unsolvable and start.cost is not None \
+                and self.model.cost_of(start.removed) <= k and start.cost > best_cost:
+            best, best_cost = start.removed, float(start.cost)
         self._probing = True
         self._status = lambda: (f"exact k={k}: {self._figures()}, "
                                 f"best cost {best_cost:g} (unattacked {self.base.cost:g})")
