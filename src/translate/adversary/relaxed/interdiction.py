@@ -159,10 +159,10 @@ class InterdictionSolver:
             result = race(self.oracle, removed)
             self.planner_choice = self.oracle.planner.name
             return result
-        if self.dead_ends.ask_first:
-            return self.oracle.solve(removed)
         cap = self.oracle.call_time_cap
-        if not self.dead_ends.available or (cap is not None and cap <= QUICK_SEARCH_S):
+        asks_later = self.dead_ends.available and not self.dead_ends.ask_first \
+            and (cap is None or cap > QUICK_SEARCH_S)
+        if not asks_later:
             return self.oracle.solve(removed)
         quick = self.oracle.solve(removed, time_limit=QUICK_SEARCH_S)
         if quick.status != TIMEOUT or self.oracle.budget.expired():
