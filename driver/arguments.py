@@ -18,12 +18,14 @@ if TYPE_CHECKING:
 
 ADVERSARY = "--adversary"
 REPORT = "--adversary-report"
+PDDL = "--adversary-pddl"
 
 
 @dataclass
 class AdversaryOptions:
     spec: AdversarySpec
     report: Path | None
+    pddl_dir: Path | None = None  # where the attacked domain.pddl and problem.pddl go
 
 
 def method_help() -> str:
@@ -38,6 +40,8 @@ def method_help() -> str:
                         (default {DEFAULT_METHOD}), seed=INT, time-limit=SECONDS and
                         method keys. Methods: {', '.join(METHODS)}.
   {REPORT} FILE  JSON report (default: adversary.json beside the plan file)
+  {PDDL} DIR     also write the attacked task as DIR/domain.pddl and DIR/problem.pddl
+                        (SPEC key pddl=positive: for planners without negative preconditions)
 """, "  common keys: " + ", ".join(f"{key.name} ({key.help})" for key in COMMON_KEYS),
              "  threat-model keys: " + ", ".join(f"{key.name} ({key.help})" for key in THREAT_KEYS)]
     for name, cls in METHODS.items():
@@ -56,7 +60,7 @@ def split_adversary_args(argv: list[str]) -> tuple[list[str], AdversaryOptions |
     while position < len(argv):
         arg = argv[position]
         name, has_value, value = arg.partition("=")
-        if name in (ADVERSARY, REPORT):
+        if name in (ADVERSARY, REPORT, PDDL):
             if not has_value:
                 if position + 1 >= len(argv):
                     raise UsageError(f"{name} needs a value")
@@ -69,11 +73,15 @@ def split_adversary_args(argv: list[str]) -> tuple[list[str], AdversaryOptions |
             remaining.append(arg)
         position += 1
     if ADVERSARY not in values:
-        if REPORT in values:
-            raise UsageError(f"{REPORT} needs {ADVERSARY}")
+        for option in (REPORT, PDDL):
+            if option in values:
+                raise UsageError(f"{option} needs {ADVERSARY}")
         return remaining, None
     from adversarial_translate.adversary.attack import parse
 
     spec = parse(values[ADVERSARY])
     report = Path(values[REPORT]) if REPORT in values else None
-    return remaining, AdversaryOptions(spec, report)
+    pddl_dir = Path(values[PDDL]) if PDDL in values else None
+    if pddl_dir is not None and pddl_dir.exists() and not pddl_dir.is_dir():
+        raise UsageError(f"{PDDL} {pddl_dir}: not a directory")
+    return remaining, AdversaryOptions(spec, report, pddl_dir)

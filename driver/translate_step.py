@@ -130,6 +130,8 @@ def make_run_translate(options: AdversaryOptions) -> Callable:
                "--agent-search", json.dumps(list(args.search_options or []))]
         if time_limit is not None:
             cmd += ["--adversary-time-limit", str(time_limit)]
+        if options.pddl_dir is not None:
+            cmd += ["--adversary-pddl", str(options.pddl_dir)]
         cmd += ["--", *map(str, args.translate_inputs), *map(str, args.translate_options)]
         stderr, returncode = run_translator(cmd, time_limit, memory_limit)
         if stderr:

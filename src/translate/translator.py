@@ -25,6 +25,7 @@ from .adversary.core.budget import Budget
 from .adversary.core.domain import read_domain
 from .adversary.core.attack_report import log_lines, report_text
 from .adversary.oracle import fd_search
+from .export.attacked_pddl import attacked_pddl_files
 from .errors import AdversaryError, DomainError, OutputError, TranslateError, code, exit_code_of, signal_exit_code
 from .files import discard_temporaries, write_all_atomically
 from .translation import translate
@@ -42,6 +43,8 @@ def parse_args(argv: list[str]) -> tuple[argparse.Namespace, list[str]]:
     parser.add_argument("--adversary-report", required=True, type=Path, metavar="FILE")
     parser.add_argument("--adversary-time-limit", type=float, default=None, metavar="SECONDS")
     parser.add_argument("--agent-search", default="[]", help="the agent's search options (JSON list)")
+    parser.add_argument("--adversary-pddl", type=Path, default=None, metavar="DIR",
+                        help="also write the attacked task as DIR/domain.pddl and DIR/problem.pddl")
     return parser.parse_args(argv[:split]), argv[split + 1:]
 
 
@@ -110,12 +113,17 @@ def run(args: argparse.Namespace, translator_argv: list[str]) -> None:
                                pddl=(options.options.domain, options.options.problem))
     for line in log_lines(report):
         print(line)
+    outputs = {}
+    if args.adversary_pddl is not None:
+        with timers.timing("Writing the attacked task as PDDL"):
+            outputs = attacked_pddl_files(args.adversary_pddl, report, [op.name for op in sas_task.operators],
+                                          options.options.domain, options.options.problem, spec.get("pddl"))
     with timers.timing("Writing output"):
         text = io.StringIO()
         sas_task.output(text)
-        try:  # both or neither: a report that cannot be written leaves the previous output.sas
+        try:  # all or none: a report that cannot be written leaves the previous output.sas
             write_all_atomically({Path(options.options.sas_file): text.getvalue(),
-                                  args.adversary_report: report_text(report)})
+                                  args.adversary_report: report_text(report), **outputs})
         except (OSError, ValueError) as error:
             raise OutputError(f"cannot write output: {error}") from None
     print(f"Adversary report: {args.adversary_report}")
