@@ -46,6 +46,20 @@ def domain_file(problem: Path) -> Path:
     return found
 
 
+def family_folder(family: str, root: Path) -> Path:
+    """The folder of a benchmark family: a folder under `root` or its `stackelberg-aaai18/`, or a short name."""
+    name = SHORT_NAMES.get(family, family)
+    folder = next((f for f in (root / name, root / STACKELBERG_FOLDER / name) if f.is_dir()), None)
+    if folder is None:
+        raise ValueError(f"no benchmark family {family!r} under {root}")
+    return folder
+
+
+def suite_problems(folder: Path) -> list[Path]:
+    """The problems of a downward-benchmarks suite folder, by lab's rule: `*.pddl` not named `*domain*`."""
+    return sorted(p for p in folder.glob("*.pddl") if "domain" not in p.name)
+
+
 def suite_tasks(specs: Iterable[str], root: Path) -> list[tuple[str, Path, Path]]:
     """(name, domain, problem) for each FAMILY[:PROBLEM] spec, every problem of the family without one.
 
@@ -53,10 +67,7 @@ def suite_tasks(specs: Iterable[str], root: Path) -> list[tuple[str, Path, Path]
     tasks = []
     for spec in specs:
         family, _, problem = spec.partition(":")
-        folder_name = SHORT_NAMES.get(family, family)
-        folder = next((f for f in (root / folder_name, root / STACKELBERG_FOLDER / folder_name) if f.is_dir()), None)
-        if folder is None:
-            raise ValueError(f"no benchmark family {family!r} under {root}")
+        folder = family_folder(family, root)
         domain = folder / "domain.pddl"
         if not domain.is_file():
             raise ValueError(f"family {family!r} has no domain.pddl")

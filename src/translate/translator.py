@@ -22,11 +22,11 @@ from fast_downward.translate import options, timers
 
 from .adversary import attack
 from .adversary.core.budget import Budget
-from .adversary.core.domain import read_domain
+from .adversary.core.domain import domain_info
 from .adversary.core.attack_report import log_lines, report_text
 from .adversary.oracle import fd_search
 from .export.attacked_pddl import attacked_pddl_files
-from .errors import AdversaryError, DomainError, OutputError, TranslateError, code, exit_code_of, signal_exit_code
+from .errors import AdversaryError, OutputError, TranslateError, code, exit_code_of, signal_exit_code
 from .files import discard_temporaries, write_all_atomically
 from .translation import translate
 
@@ -75,14 +75,6 @@ def _on_stop(signum, frame) -> None:
     _end_now(f"Translator stopped by {signal.Signals(signum).name}", signal_exit_code(signum))
 
 
-def _domain_info(path: str):
-    """Name, constants and schema hashes of the domain, for methods that use window tables."""
-    try:
-        return read_domain(path)
-    except DomainError:
-        return None
-
-
 def _budget(spec_limit: float | None, translate_limit: float | None) -> Budget:
     limit = spec_limit
     if translate_limit is not None:
@@ -109,7 +101,7 @@ def run(args: argparse.Namespace, translator_argv: list[str]) -> None:
     with timers.timing("Attacking task", block=True):
         report = attack.attack(sas_task, spec, budget, log=lambda line: print(line, flush=True),
                                agent_search=json.loads(args.agent_search),
-                               domain=_domain_info(options.options.domain),
+                               domain=domain_info(options.options.domain),
                                pddl=(options.options.domain, options.options.problem))
     for line in log_lines(report):
         print(line)

@@ -96,3 +96,12 @@ def read_domain(path: str | Path) -> DomainInfo:
     constants = sorted(c for c in declared if c in mentioned)
     return DomainInfo(name, frozenset(constants), _digest(signature + schemas + [constants]),
                       _digest(signature))
+
+
+def domain_info(path: str | Path) -> DomainInfo | None:
+    """The domain's name, constants and schema hashes for window tables; None if they cannot be read
+    (FD's own parser then says what is wrong with the file)."""
+    try:
+        return read_domain(path)
+    except DomainError:
+        return None
