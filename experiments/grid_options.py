@@ -34,6 +34,8 @@ OPTIONS = {  # option -> (variable, help)
     "--jobs": ("JOBS", "parallel planner calls inside one attack"),
     "--threats": ("THREATS", "';'-separated threat models, each comma-separated threat-model keys of the "
                   "adversary (keep=solvable;surface=(drive-truck * * *)) or none"),
+    "--spec": ("SPEC", "the attack's SPEC without k (robustness suites)"),
+    "--out": ("OUT", "output directory (robustness suites)"),
     "--name": ("NAME", "experiment name (directory under the data dir)"),
     "--merge": ("MERGE", "comma-separated evaluation dirs of other grids to merge before the reports"),
 }

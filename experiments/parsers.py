@@ -231,3 +231,15 @@ def all_parsers() -> list[Parser]:
     """In order: FD's parsers, then ours (the outcome needs FD's exit code and cost)."""
     return [ExitcodeParser(), TranslatorParser(), SingleSearchParser(), PlannerParser(),
             adversary_parser(), outcome_parser(), validation_parser()]
+
+
+def suite_parsers() -> list[Parser]:
+    """The parsers of ``robustness_suite.py``'s runs (command ``suite``): ``suite_attacks``, ``suite_errors``,
+    ``suite_skipped`` (the task was done before), ``suite_seconds``, ``suite_exit_code``."""
+    parser = Parser()
+    parser.add_pattern("suite_exit_code", r"suite exit code: (-?\d+)$", type=int, file="driver.log", flags="M")
+    for name, pattern in (("suite_attacks", r"(\d+) attacks run"), ("suite_skipped", r"(\d+) tasks already done"),
+                          ("suite_errors", r"(\d+) errors,"), ("suite_seconds", r"errors, ([\d.]+) s;")):
+        parser.add_pattern(name, rf"^make-robustness-suite: .*{pattern}", type=float if "seconds" in name else int,
+                           file="run.log", flags="M")
+    return [parser]

@@ -49,7 +49,7 @@ def _suite_folder(text: str) -> Path:
         raise UsageError(f"suite {text}: not a folder, and {error}") from None
 
 
-def _check_keys(keys: str) -> None:
+def check_keys(keys: str) -> None:
     """The SPEC keys must parse with a budget; a SPEC's own k is the --k option's."""
     from ..adversary import attack
 
@@ -114,7 +114,7 @@ def plan_tasks(args: argparse.Namespace) -> tuple[list[Path], list[SuiteTask]]:
 
 def run(args: argparse.Namespace) -> dict[str, int]:
     """Attack every unfinished task (in `--jobs` worker processes), then write the manifests."""
-    _check_keys(args.spec)
+    check_keys(args.spec)
     suites, tasks = plan_tasks(args)
     try:
         args.out.mkdir(parents=True, exist_ok=True)
