@@ -24,6 +24,7 @@ ENTRY = {
     "translator": "adversarial_translate.translator:main",
     "build-window-table": "adversarial_translate.commands.build_window_table:main",
     "robustness-curve": "adversarial_translate.commands.robustness_curve:main",
+    "make-robustness-suite": "adversarial_translate.commands.make_robustness_suite:main",
     "maze-attack": "maze_attack.cli:main",
 }
 SCRIPT = {
@@ -31,6 +32,7 @@ SCRIPT = {
     "translator": ["-m", "adversarial_translate"],
     "build-window-table": [str(REPO / "build-window-table.py")],
     "robustness-curve": [str(REPO / "robustness-curve.py")],
+    "make-robustness-suite": [str(REPO / "make-robustness-suite.py")],
     "maze-attack": [str(REPO / "maze-attack.py")],
 }
 

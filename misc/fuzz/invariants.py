@@ -53,6 +53,7 @@ def fd_codes() -> frozenset[int]:
 def allowed(target: str) -> frozenset[int]:
     own = {"build-window-table": ("SUCCESS", "TRANSLATE_INPUT_ERROR", "DRIVER_INPUT_ERROR"),
            "robustness-curve": ("SUCCESS", "TRANSLATE_INPUT_ERROR", "DRIVER_INPUT_ERROR", "SEARCH_UNSUPPORTED"),
+           "make-robustness-suite": ("SUCCESS", "TRANSLATE_INPUT_ERROR", "DRIVER_INPUT_ERROR", "DRIVER_CRITICAL_ERROR"),
            "maze-attack": ("SUCCESS", "TRANSLATE_INPUT_ERROR", "DRIVER_INPUT_ERROR")}
     if target in own:
         return frozenset(code(n) for n in own[target])
@@ -176,6 +177,13 @@ def malformed(kind: str, data: bytes) -> str | None:
         return None
     if kind == "sas":
         return _sas_problem(text)
+    if kind == "pddl":
+        from adversarial_translate.export import pddl_text
+        try:
+            pddl_text.parse(text)
+        except ValueError as error:
+            return f"not PDDL ({error})"
+        return None
     if kind == "csv":
         rows = list(csv.reader(io.StringIO(text)))
         return None if rows and len(rows[0]) > 1 else "no CSV header"

@@ -162,6 +162,23 @@ def robustness_curve() -> Command:
                  "curve/curve.png": "png"}, files=_p02(), timeout=60.0)
 
 
+def make_robustness_suite() -> Command:
+    """A one-task suite (air-cargo p02) attacked by cheap methods; the outputs of budget 1."""
+    files = {f"suite/{name}": data for name, data in _p02().items() if name != "afile"}
+    files["suite/p02.pddl"] = files.pop("suite/problem.pddl")
+    files["afile"] = b"a file\n"
+    return Command(
+        "make-robustness-suite", ["suite"],
+        [["--k", "1"], ["--spec", "method=landmark"], ["--out", "out"], ["--time-limit", "5"]],
+        {"--k": Opt(["1", "1,2", "0,1"], [v for v in INT_BAD if v != "--"]), "--jobs": INT_POSITIVE,
+         "--time-limit": SECONDS, "--memory-limit": Opt(["4096"], [v for v in INT_BAD if v != "--"] + ["0"]),
+         "--spec": Opt(["method=landmark", "method=random", "method=random,pddl=positive"],
+                       ["k=1", "method=nosuch", "seed=x", "pddl=sideways"]),
+         "--out": Opt(["out"], ["afile"], bad_code="TRANSLATE_INPUT_ERROR"), "--only": Opt(["p02"], [])},
+        required=("--out",),
+        outputs={"out/suite-k1/p02.pddl": "pddl", "out/suite-k1/domain.pddl": "pddl"}, files=files, timeout=60.0)
+
+
 def driver() -> Command:
     """FD's driver options beside ours; FD answers malformed limits with 36 itself."""
     limit = Opt(["20s", "1m"], ["abc", "-1", "", "1x", "nan"])
@@ -175,9 +192,12 @@ def driver() -> Command:
          "--overall-memory-limit": memory, "--translate-memory-limit": memory,
          "--adversary": Opt(["k=1", "k=2,method=landmark"], ["", "k=-1", "method=random"]),
          "--adversary-report": Opt(["report.json", "adversary.json"], ["no-dir/report.json", "afile/r.json"]),
+         "--adversary-pddl": Opt(["attacked", "attacked/deeper"], ["afile"]),
          "--plan-file": Opt(["plan", "sas_plan"], []),
          "--keep-sas-file": Opt([], flag_only=True), "--translate": Opt([], flag_only=True)},
-        outputs={"output.sas": "sas", "adversary.json": "report", "sas_plan": "plan"}, files=_p02())
+        outputs={"output.sas": "sas", "adversary.json": "report", "sas_plan": "plan",
+                 **{f"{d}/{n}.pddl": "pddl" for d in ("attacked", "attacked/deeper") for n in ("domain", "problem")}},
+        files=_p02())
 
 
 def driver_case(rng: random.Random, case_id: str) -> Case:
@@ -189,7 +209,7 @@ def driver_case(rng: random.Random, case_id: str) -> Case:
     argv, what, expect, usage = mutate(rng, command, positional_junk=False)  # usage: the code is open
     if usage:
         expect = None
-    ours = [a.split("=", 1)[0] for a in argv if a.split("=", 1)[0] in ("--adversary", "--adversary-report")]
+    ours = [a.split("=", 1)[0] for a in argv if a.split("=", 1)[0] in ("--adversary", "--adversary-report", "--adversary-pddl")]
     twice = len(ours) != len(set(ours))  # our options are split off first: given twice is 36 before all else
     if twice:
         expect = code("DRIVER_INPUT_ERROR")

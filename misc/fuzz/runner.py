@@ -29,7 +29,8 @@ def _options_case(rng, case_id: str) -> Case:
     roll = rng.random()
     if roll < 0.45:
         return options.driver_case(rng, case_id)
-    command = options.build_window_table() if roll < 0.7 else options.robustness_curve()
+    command = (options.build_window_table() if roll < 0.65 else options.robustness_curve() if roll < 0.85
+               else options.make_robustness_suite())
     return options.command_case(rng, case_id, command)
 
 

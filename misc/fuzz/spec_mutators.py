@@ -18,7 +18,7 @@ KEY_KINDS: dict[str, str | tuple[str, ...]] = {
     "fallback": "fallback", "planner-alias": "alias", "ops": "ops", "ops-file": "file", "table": "file",
     "search": ("bfs", "astar", "gbfs"), "h": ("blind", "goalcount", "add", "ff"), "select": ("first", "plan"),
     "cut": ("landmark", "none"), "damage": ("relaxed", "none"), "threat": ("blackbox", "agent-heuristic"),
-    "fill": ("none", "bruteforce", "random-plan"),
+    "fill": ("none", "bruteforce", "random-plan"), "pddl": ("negative", "positive"),
 }
 # Values that are fine for a kind; small, so a valid case stays short.
 VALID: dict[str, list[str]] = {
@@ -146,6 +146,8 @@ def spec(rng: random.Random, methods: list[str], keys_of: dict[str, list[str]],
         pairs.append(f"time-limit={_value(rng, 'time-limit', out, None)}")
     if rng.random() < 0.3:
         pairs.append(f"seed={_value(rng, 'seed', out, None)}")
+    if rng.random() < 0.15:
+        pairs.append(f"pddl={_value(rng, 'pddl', out, None)}")
     if rng.random() < 0.25:
         pairs = _structure(rng, pairs, out, methods)
     rng.shuffle(pairs)

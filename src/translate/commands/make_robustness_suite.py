@@ -17,6 +17,7 @@ import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
+from typing import Iterator
 
 from tqdm import tqdm
 
@@ -64,7 +65,10 @@ def _check_out(out: Path, suites: list[Path], ks: tuple[int, ...], keys: str) ->
         for k in ks:
             manifest = attacked_folder(out, suite, k) / MANIFEST
             if manifest.is_file():
-                made_with = json.loads(manifest.read_text()).get("keys")
+                try:
+                    made_with = json.loads(manifest.read_text()).get("keys")
+                except (ValueError, AttributeError, OSError):
+                    raise UsageError(f"{manifest} is not a manifest of this command: use another --out") from None
                 if made_with != keys:
                     raise UsageError(f"{manifest.parent} was made with --spec {made_with!r}, not {keys!r}: "
                                      f"use another --out")
@@ -112,6 +116,31 @@ def plan_tasks(args: argparse.Namespace) -> tuple[list[Path], list[SuiteTask]]:
     return suites, tasks
 
 
+def _attacked(todo: list[SuiteTask], args: argparse.Namespace) -> Iterator[tuple[SuiteTask, list[dict] | None]]:
+    """Each task with its manifest entries (None: the attack died), as the tasks finish. One job runs here;
+    more run in forked worker processes (fork, not spawn: spawn re-imports the caller's main module)."""
+    if args.jobs == 1:
+        _limit_memory(args.memory_limit)
+        for task in todo:
+            try:
+                yield task, attack_task(task)
+            except Exception as error:  # noqa: BLE001 (MemoryError included): one task, not the whole suite
+                tqdm.write(f"{PROG}: {task.problem.name}: attack died: {type(error).__name__}", file=sys.stdout)
+                yield task, None
+        return
+    context = multiprocessing.get_context("fork")
+    with ProcessPoolExecutor(args.jobs, mp_context=context, initializer=_limit_memory,
+                             initargs=(args.memory_limit,)) as pool:
+        futures = {pool.submit(attack_task, task): task for task in todo}
+        for future in as_completed(futures):
+            task = futures[future]
+            try:
+                yield task, future.result()
+            except Exception as error:  # noqa: BLE001 (a worker killed or out of memory)
+                tqdm.write(f"{PROG}: {task.problem.name}: worker died: {type(error).__name__}", file=sys.stdout)
+                yield task, None
+
+
 def run(args: argparse.Namespace) -> dict[str, int]:
     """Attack every unfinished task (in `--jobs` worker processes), then write the manifests."""
     check_keys(args.spec)
@@ -124,24 +153,16 @@ def run(args: argparse.Namespace) -> dict[str, int]:
     todo = [task for task in tasks if not task.done()]
     started = time.monotonic()
     counts = {"tasks": len(tasks), "skipped": len(tasks) - len(todo), "attacks": 0, "errors": 0}
-    context = multiprocessing.get_context("spawn")  # workers start clean: no threads or handlers inherited
-    with ProcessPoolExecutor(args.jobs, mp_context=context, initializer=_limit_memory,
-                             initargs=(args.memory_limit,)) as pool, \
-            tqdm(total=len(todo), desc=PROG, unit="task", disable=None) as bar:
-        futures = {pool.submit(attack_task, task): task for task in todo}
-        for future in as_completed(futures):
-            try:
-                entries = future.result()
-            except Exception as error:  # a worker that died (out of memory, killed): its task stays unfinished
-                print(f"{PROG}: {futures[future].problem}: worker failed: {type(error).__name__}", file=sys.stderr)
+    with tqdm(total=len(todo), desc=PROG, unit="task", disable=None) as bar:
+        for task, entries in _attacked(todo, args):
+            if entries is None:  # the attack died (out of memory, killed, a bug): the task stays unfinished
                 counts["errors"] += len(args.k)
                 entries = []
             counts["attacks"] += len(entries)
             counts["errors"] += sum(e["status"] == "error" for e in entries)
-            for entry in entries:
+            for entry in entries:  # on stdout: stderr gets one line in the end
                 if entry["status"] == "error":
-                    tqdm.write(f"{PROG}: {futures[future].problem.name} k={entry['k']}: {entry['error']}",
-                               file=sys.stderr)
+                    tqdm.write(f"{PROG}: {task.problem.name} k={entry['k']} failed: {entry['error']}", file=sys.stdout)
             bar.update()
     for suite in suites:
         for k in args.k:
@@ -161,5 +182,7 @@ def main(argv: list[str] | None = None) -> None:
         counts = run(args)
     except AdversaryError as error:
         exit_on(error, PROG)
-    # some attacks failed (each said why): FD's critical-error code, so a script or lab sees it
-    sys.exit(code("DRIVER_CRITICAL_ERROR") if counts["errors"] else 0)
+    if counts["errors"]:  # each failed attack said why on stdout and in its manifest entry
+        print(f"{PROG}: {counts['errors']} of {counts['tasks'] * len(args.k)} attacks failed (see the manifests)",
+              file=sys.stderr)
+        sys.exit(code("DRIVER_CRITICAL_ERROR"))

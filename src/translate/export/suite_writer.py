@@ -76,9 +76,10 @@ def manifest_entry(report: dict[str, Any]) -> dict[str, Any]:
 
 def _write_domain(path: Path, text: str) -> None:
     """The attacked domain file. A shared `domain.pddl` is written by every task of the suite, and all
-    must give the same text (guard=all sees to it); a per-instance domain file has one task."""
-    if path.is_file() and path.name == "domain.pddl":
-        if path.read_text() == text:
+    must give the same text (guard=all sees to it): once a task of the folder is finished, a different
+    text is an error; before that, whatever is there is replaced. A per-instance domain has one task."""
+    if path.name == "domain.pddl" and path.is_file() and any((path.parent / FRAGMENTS).glob("*.json")):
+        if path.read_text(errors="replace") == text:
             return
         raise OutputError(f"{path}: another task of the suite gave a different attacked domain")
     write_atomically(path, text)
