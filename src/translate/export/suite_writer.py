@@ -70,6 +70,7 @@ def manifest_entry(report: dict[str, Any]) -> dict[str, Any]:
             "attacked_unsolvable": unsolvable,
             "certified_unsolvable": bool(unsolvable and (report.get("certificate") or report.get("proved"))),
             "attacked_optimum": report.get("optimum") if report.get("proved") else None,
+            "witness_cost": report.get("witness_cost"),  # keep=solvable: a plan of the attacked task
             "base_cost": report["base_cost"], "timed_out": report["timed_out"],
             "adversary_time_s": report["adversary_time_s"]}
 
