@@ -87,7 +87,7 @@ def _by_schema(names: Sequence[str]) -> dict[str, list[tuple[str, ...]]]:
     return grouped
 
 
-def _check_exact(task: AttackedTask) -> None:
+def check_exact(task: AttackedTask) -> None:
     """FD splits an action with a disjunctive precondition into operators of one name: removing some
     of them, not all, is not a grounding that PDDL can block."""
     shared = set(task.removed_operators) & set(task.kept_operators)
@@ -102,7 +102,7 @@ def attacked_pddl(domain_text: str, problem_text: str, task: AttackedTask, mode:
     removals, so that every task of a suite shares one domain file."""
     if mode not in MODES or guard not in GUARDS:
         raise ValueError(f"mode {mode!r} / guard {guard!r}")
-    _check_exact(task)
+    check_exact(task)
     domain = pddl_text.parse(domain_text, "domain")
     problem = pddl_text.parse(problem_text, "problem")
     if task.drop_prefix:

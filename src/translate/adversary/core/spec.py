@@ -88,7 +88,7 @@ COMMON_KEYS: tuple[Key, ...] = (
     Key("seed", integer, 0, "random seed"),
     Key("time-limit", positive_float, None, "seconds for the attack (default: the translate budget)"),
     Key("pddl", choice("negative", "positive"), "negative",
-        "--adversary-pddl's blocking: negative preconditions, or positive allowed-* facts for STRIPS planners"),
+        "the attacked PDDL's and UP problem's blocking: negative preconditions, or positive allowed-* facts"),
 )
 
 
