@@ -20,13 +20,14 @@ How: the problem is written as PDDL by UP's PDDLWriter (in a temporary directory
 FD's translator and attacked in memory, as `--adversary SPEC` attacks those files. The attacked
 problem is a copy in which each action with removed groundings gets a fresh fluent
 `blocked_<action>` over its parameters, true in the initial state for each removed grounding, and
-its negation as a precondition (with `params={..., "positive": True}`, for planners without negative
-preconditions, a fluent `allowed_<action>` instead, true for every grounding but the removed ones, as
-a positive precondition); the static facts the adversary deleted (unit=fact, facts in a units
+its negation as a precondition (with the SPEC key `pddl=positive`, for planners without negative
+preconditions, a fluent `allowed_<action>` instead, true for every grounding FD kept, as a positive
+precondition); the static facts the adversary deleted (unit=fact, facts in a units
 file) are false in the initial state (their operators are blocked too, so the attacked problem never
-allows more than the attacked SAS task). Names go back through the writer's `get_item_named`, since
-PDDLWriter may rename. An action instance of the attacked problem maps back to the same action of
-the original problem with the same parameters.
+allows more than the attacked SAS task); a Stackelberg task loses its leader actions (fix_*), as
+--adversary-pddl's files do. Names go back through the writer's `get_item_named`, since PDDLWriter
+may rename. An action instance of the attacked problem maps back to the same action of the original
+problem with the same parameters.
 
 Compilation kind: none of UP's CompilationKind values means "remove what an adversary chose", and
 claiming one would let UP's factory pick this engine when a user asks for, say, a grounder. The
@@ -42,7 +43,7 @@ from collections import OrderedDict
 from enum import Enum, auto
 from functools import partial
 from pathlib import Path
-from typing import Any
+from typing import Any, Sequence
 
 from unified_planning.engines import CompilerResult, Engine
 from unified_planning.engines.compilers.utils import get_fresh_name, replace_action
@@ -61,6 +62,8 @@ from ..adversary.core.budget import Budget
 from ..adversary.core.domain import domain_info
 from ..errors import AdversaryError, SpecError, TranslateError, UnsupportedTask, UsageError
 from ..translation import translate
+from . import pddl_text
+from .attacked_pddl import AttackedTask, attacked_task, check_exact
 
 ENGINE_NAME = "adversary"
 REPORT_METRIC = "adversary_report"  # CompilerResult.metrics key of the report's JSON text
@@ -114,16 +117,13 @@ def _up_error(error: AdversaryError) -> UPException:
 
 class AdversaryCompiler(Engine, CompilerMixin):
     """Removes what an adversary with the given SPEC chooses (grounded operators, or static facts with
-    unit=fact): `Compiler(name="adversary", params={"spec": "k=1,method=exact"})`, plus
-    `"positive": True` for planners without negative preconditions. A bad SPEC fails at once, when
-    the engine is made, with a one-line UPUsageError."""
+    unit=fact): `Compiler(name="adversary", params={"spec": "k=1,method=exact"})`; `pddl=positive` in
+    the SPEC for planners without negative preconditions. A bad SPEC fails at once, when the engine
+    is made, with a one-line UPUsageError."""
 
-    def __init__(self, spec: str | None = None, positive: bool = False) -> None:
+    def __init__(self, spec: str | None = None) -> None:
         Engine.__init__(self)
         CompilerMixin.__init__(self, AdversaryCompilationKind.ADVERSARY_ATTACK)
-        if not isinstance(positive, bool):  # "false" would be true
-            raise UPUsageError(f"adversary: positive is True or False, not {positive!r}")
-        self._positive = positive
         if not isinstance(spec, str):
             raise UPUsageError('adversary: the SPEC is a string parameter, e.g. '
                                'Compiler(name="adversary", params={"spec": "k=1"})')
@@ -154,7 +154,8 @@ class AdversaryCompiler(Engine, CompilerMixin):
 
     @staticmethod
     def resulting_problem_kind(problem_kind: ProblemKind, compilation_kind: Any = None) -> ProblemKind:
-        """The blocked groundings are negative preconditions (unless the engine is made positive)."""
+        """The blocked groundings are negative preconditions (positive ones with pddl=positive, which
+        this static method cannot see)."""
         kind = problem_kind.clone()
         kind.set_conditions_kind("NEGATIVE_CONDITIONS")
         return kind
@@ -169,73 +170,92 @@ class AdversaryCompiler(Engine, CompilerMixin):
         writer = PDDLWriter(problem)
         logged: list[str] = []
         try:
-            report = self._attack(writer, logged)
+            report, kept = self._attack(writer, logged)
+            task = attacked_task(report, kept)
+            check_exact(task)  # a grounding split by FD (a disjunctive precondition) and removed in part
         except AdversaryError as error:
             raise _up_error(error) from None
-        attacked = attacked_problem(problem, writer, report, self._positive)
-        back = {attacked.action(action.name): action for action in problem.actions}
+        attacked = attacked_problem(problem, writer, task, self._spec.get("pddl") == "positive")
+        back = {action: problem.action(action.name) for action in attacked.actions}
         messages = [LogMessage(LogLevel.INFO, line) for line in logged + log_lines(report)]
         return CompilerResult(attacked, partial(replace_action, map=back), self.name,
                               log_messages=messages, metrics={REPORT_METRIC: report_text(report)})
 
-    def _attack(self, writer: PDDLWriter, log: list[str]) -> dict[str, Any]:
-        """The problem as PDDL files, translated once and attacked; the report."""
+    def _attack(self, writer: PDDLWriter, log: list[str]) -> tuple[dict[str, Any], list[str]]:
+        """The problem as PDDL files, translated once and attacked: the report and the operators kept."""
         with tempfile.TemporaryDirectory(prefix="adversary-up-") as folder:
             domain, problem = Path(folder, "domain.pddl"), Path(folder, "problem.pddl")
             writer.write_domain(str(domain))
             writer.write_problem(str(problem))
             task = translate(domain, problem)
-            return attack.attack(task, self._spec, Budget(self._spec.time_limit), log=log.append,
-                                 domain=domain_info(domain), pddl=(domain, problem))
+            report = attack.attack(task, self._spec, Budget(self._spec.time_limit), log=log.append,
+                                   domain=domain_info(domain), pddl=(domain, problem))
+            return report, [operator.name for operator in task.operators]
 
 
 def _named(writer: PDDLWriter, pddl_name: str) -> tuple[Any, list[Object]]:
     """The UP item and objects of a PDDL grounding such as "(drive t1 a b)" or "(road a b)"."""
-    head, *args = pddl_name.strip("()").split()
+    head, *args = pddl_text.atom(pddl_name)
     return writer.get_item_named(head), [writer.get_item_named(arg) for arg in args]
 
 
-def attacked_problem(problem: Problem, writer: PDDLWriter, report: dict[str, Any],
+def _by_action(writer: PDDLWriter, names: Sequence[str]) -> dict[str, list[list[Object]]]:
+    """Operator names such as "(drive t1 a b)" grouped by the UP action they ground."""
+    grouped: dict[str, list[list[Object]]] = {}
+    for name in names:
+        action, args = _named(writer, name)
+        grouped.setdefault(action.name, []).append(args)
+    return grouped
+
+
+def attacked_problem(problem: Problem, writer: PDDLWriter, task: AttackedTask,
                      positive: bool = False) -> Problem:
-    """A copy of `problem` without the report's removed groundings and deleted static facts (`writer`
-    wrote the PDDL the attack read); `positive`: with allowed_ fluents, no negative precondition."""
+    """A copy of `problem` without the removed groundings, deleted static facts and leader actions of
+    `task`, in the names of the PDDL that `writer` wrote; `positive`: allowed_ fluents, true for
+    the groundings kept (FD's reachable ones: the others never apply anyway), no negative precondition."""
     attacked = problem.clone()
     attacked.name = f"{ENGINE_NAME}_{problem.name}"
-    removed: dict[str, list[list[Object]]] = {}
-    for name in report["removed"]:
-        action, args = _named(writer, name)
-        removed.setdefault(action.name, []).append(args)
+    if task.drop_prefix:
+        followers = [action for action in attacked.actions
+                     if not writer.get_pddl_name(problem.action(action.name)).startswith(task.drop_prefix)]
+        attacked.clear_actions()
+        attacked.add_actions(followers)
+    removed = _by_action(writer, task.removed_operators)
+    kept = _by_action(writer, task.kept_operators) if positive else {}
     for action_name, groundings in removed.items():
-        _block(attacked, attacked.action(action_name), groundings, positive)
-    for fact in (fact for unit in report.get("units", []) for fact in unit.get("facts", [])):
+        true_for = kept.get(action_name, []) if positive else groundings
+        _guard(attacked, attacked.action(action_name), true_for, positive)
+    for fact in task.removed_facts:
         fluent, args = _named(writer, fact)
         attacked.set_initial_value(fluent(*args), False)
     _rekey_action_costs(attacked)
     return attacked
 
 
-def _block(problem: Problem, action: InstantaneousAction, groundings: list[list[Object]],
+def _guard(problem: Problem, action: InstantaneousAction, true_for: list[list[Object]],
            positive: bool) -> None:
-    """A fresh fluent over the action's parameters that the action now requires false (blocked_,
-    true exactly for the removed groundings) or, `positive`, true (allowed_, false exactly for them)."""
+    """A fresh fluent over the action's parameters, true exactly for `true_for`, that the action now
+    requires false (blocked_, true for the removed groundings) or, `positive`, true (allowed_, true
+    for the kept ones)."""
     env = problem.environment
     signature = OrderedDict((parameter.name, parameter.type) for parameter in action.parameters)
     fluent = Fluent(get_fresh_name(problem, f"{'allowed' if positive else 'blocked'}_{action.name}"),
                     env.type_manager.BoolType(), signature, env)
-    problem.add_fluent(fluent, default_initial_value=positive)
-    for args in groundings:
-        problem.set_initial_value(fluent(*args), not positive)
+    problem.add_fluent(fluent, default_initial_value=False)
+    for args in true_for:
+        problem.set_initial_value(fluent(*args), True)
     condition = fluent(*action.parameters)
     action.add_precondition(condition if positive else env.expression_manager.Not(condition))
 
 
 def _rekey_action_costs(problem: Problem) -> None:
     """UP keys action costs by action, hashed by content: once a precondition changed, the costs
-    must be keyed by the changed actions, or a planner would read the default cost."""
+    must be keyed by the changed actions (dropped ones go), or a planner would read the default cost."""
     metrics = list(problem.quality_metrics)
     problem.clear_quality_metrics()
     for metric in metrics:
         if isinstance(metric, MinimizeActionCosts):
-            costs = {problem.action(action.name): cost for action, cost in metric.costs.items()}
+            costs = {problem.action(action.name): cost for action, cost in metric.costs.items()
+                     if problem.has_action(action.name)}
             metric = MinimizeActionCosts(costs, default=metric.default, environment=problem.environment)
         problem.add_quality_metric(metric)
