@@ -18,7 +18,7 @@ import pytest
 from unified_planning.engines import CompilationKind, PlanGenerationResultStatus, ValidationResultStatus
 from unified_planning.exceptions import UPUnsupportedProblemTypeError, UPUsageError
 from unified_planning.shortcuts import (BoolType, Compiler, Fluent, InstantaneousAction, IntType,
-                                        MinimizeActionCosts, Object, OneshotPlanner, PlanValidator,
+                                        MinimizeActionCosts, Not, Object, OneshotPlanner, Or, PlanValidator,
                                         Problem, UserType, get_environment)
 
 from adversarial_translate.export import up_compiler
@@ -36,12 +36,15 @@ get_environment().credits_stream = None
 up_compiler.register()
 
 
-def road_map(honk: bool = False) -> Problem:
-    """Move and Ride from Depot to d; costs from a static function and a constant. `honk`: plus an
-    action with a conditional effect, which the exact methods do not handle."""
+def road_map(extra: str | None = None) -> Problem:
+    """Move and Ride from Depot to d; costs from a static function and a constant (1 for other actions).
+    `extra`: "honk", plus an action with a conditional effect, which the exact methods do not handle;
+    "walk", plus Walk along a road or a bus line, a disjunctive precondition (FD makes two operators
+    of one name where both are); "stackelberg", Move and Ride as follower actions attack_move and
+    attack_ride, and a leader action fix_close that closes a road (attack_move needs it open)."""
     loc = UserType("Loc")
     at = Fluent("at", BoolType(), l=loc)
-    relation = {name: Fluent(name, BoolType(), a=loc, b=loc) for name in FACT_OF.values()}
+    relation = {name: Fluent(name, BoolType(), a=loc, b=loc) for name in (*FACT_OF.values(), "closed")}
     road_cost = Fluent("road_cost", IntType(), a=loc, b=loc)
     problem = Problem("road_map")
     for fluent in (at, *relation.values()):
@@ -49,24 +52,41 @@ def road_map(honk: bool = False) -> Problem:
     problem.add_fluent(road_cost, default_initial_value=0)
     places = {name: Object(name, loc) for name in ["Depot", "1st", "c", "d"]}
     problem.add_objects(places.values())
-    for action_name, fact in FACT_OF.items():
-        action = InstantaneousAction(action_name, src=loc, dst=loc)
+
+    def travel(name: str, *conditions) -> InstantaneousAction:
+        action = InstantaneousAction(name, src=loc, dst=loc)
         action.add_precondition(at(action.src))
-        action.add_precondition(relation[fact](action.src, action.dst))
+        for condition in conditions:
+            action.add_precondition(condition(action.src, action.dst))
         action.add_effect(at(action.dst), True)
         action.add_effect(at(action.src), False)
         problem.add_action(action)
+        return action
+
+    leader = extra == "stackelberg"
+    names = {name: f"attack_{name.lower()}" if leader else name for name in FACT_OF}
+    road = [relation["connected"]]
+    if leader:
+        road.append(lambda a, b: Not(relation["closed"](a, b)))
+    move = travel(names["Move"], *road)
+    ride = travel(names["Ride"], relation["bus_line"])
+    if leader:
+        close = InstantaneousAction("fix_close", a=loc, b=loc)
+        close.add_precondition(relation["connected"](close.a, close.b))
+        close.add_effect(relation["closed"](close.a, close.b), True)
+        problem.add_action(close)
+    elif extra == "walk":
+        travel("Walk", lambda a, b: Or(relation["connected"](a, b), relation["bus_line"](a, b)))
+    elif extra == "honk":
+        honk = InstantaneousAction("Honk", here=loc)
+        honk.add_effect(at(places[GOAL]), True, condition=at(places["c"]))
+        problem.add_action(honk)
     for (action_name, a, b), cost in EDGES.items():
         problem.set_initial_value(relation[FACT_OF[action_name]](places[a], places[b]), True)
         if action_name == "Move":
             problem.set_initial_value(road_cost(places[a], places[b]), cost)
     problem.set_initial_value(at(places[START]), True)
     problem.add_goal(at(places[GOAL]))
-    if honk:
-        action = InstantaneousAction("Honk", here=loc)
-        action.add_effect(at(places[GOAL]), True, condition=at(places["c"]))
-        problem.add_action(action)
-    move, ride = problem.action("Move"), problem.action("Ride")
     problem.add_quality_metric(MinimizeActionCosts({move: road_cost(move.src, move.dst), ride: BUS_FARE},
                                                    default=1))
     return problem
@@ -98,21 +118,18 @@ def worst_attack(k: int) -> tuple[float, set[frozenset]]:
     return worst, {s for s, v in value.items() if v == worst}
 
 
-def attack(problem: Problem, spec: str, **params):
-    with Compiler(name="adversary", params={"spec": spec, **params}) as adversary:
+def attack(problem: Problem, spec: str):
+    with Compiler(name="adversary", params={"spec": spec}) as adversary:
         result = adversary.compile(problem)
     return result, check_report(up_compiler.report_of(result))
 
 
-def blocked(attacked: Problem) -> set[tuple[str, str, str]]:
-    """The groundings the attacked problem forbids, read from its initial state: (action, from, to)
-    where blocked_<action> is true or allowed_<action> false."""
-    found = set()
-    for fluent, value in attacked.initial_values.items():
-        kind, _, action = fluent.fluent().name.partition("_")
-        if kind in ("blocked", "allowed") and value.bool_constant_value() == (kind == "blocked"):
-            found.add((action, *(arg.object().name for arg in fluent.args)))
-    return found
+def guarded(attacked: Problem, kind: str = "blocked") -> set[tuple[str, str, str]]:
+    """(action, from, to) for which the attacked problem's initial state makes <kind>_<action> true:
+    the groundings it forbids (blocked) or, with pddl=positive, permits (allowed)."""
+    return {(fluent.fluent().name.removeprefix(f"{kind}_"), *(arg.object().name for arg in fluent.args))
+            for fluent, value in attacked.explicit_initial_values.items()
+            if fluent.fluent().name.startswith(f"{kind}_") and value.bool_constant_value()}
 
 
 def step_of(action_instance) -> tuple[str, ...]:
@@ -132,16 +149,16 @@ def validated_cost(problem: Problem, plan) -> float:
     return float(str(list(result.metric_evaluations.values())[0]))
 
 
-def check_solved(problem: Problem, result, expected_cost: float) -> None:
-    """The attacked problem's optimal plan is valid there and avoids what was removed; mapped back, it
-    is a plan of `problem` made of its own actions, of the same cost."""
+def check_solved(problem: Problem, result, expected_cost: float, removed: set[tuple[str, ...]]) -> None:
+    """The attacked problem's optimal plan is valid there and avoids `removed`; mapped back, it is a
+    plan of `problem` made of its own actions, of the same cost."""
     planned = solve(result.problem)
     assert planned.status == PlanGenerationResultStatus.SOLVED_OPTIMALLY
     assert validated_cost(result.problem, planned.plan) == expected_cost
     original_plan = planned.plan.replace_action_instances(result.map_back_action_instance)
     assert all(any(step.action is action for action in problem.actions) for step in original_plan.actions)
     assert validated_cost(problem, original_plan) == expected_cost
-    assert not {step_of(step) for step in original_plan.actions} & blocked(result.problem)
+    assert not {step_of(step) for step in original_plan.actions} & removed
 
 
 def test_the_engines_are_in_the_factory():
@@ -164,7 +181,7 @@ def test_exact_attack_is_the_worst_shortest_path(k):
     assert shortest(EDGES) == validated_cost(problem, solve(problem).plan) == 2
     assert report["base_cost"] in (2, None if k == 3 else 2)  # k=3: a relaxed landmark, no planner call
     assert report["proved"] is True
-    removed = blocked(result.problem)
+    removed = guarded(result.problem)
     assert len(removed) == len(report["removed"]) and frozenset(removed) in worst_sets
     assert any("removed operator 1:" in message.message for message in result.log_messages)
     if worst == math.inf:  # k=3: the three ways into d
@@ -172,17 +189,19 @@ def test_exact_attack_is_the_worst_shortest_path(k):
         assert solve(result.problem).status == PlanGenerationResultStatus.UNSOLVABLE_PROVEN
     else:
         assert report["optimum"] == worst == 4
-        check_solved(problem, result, worst)
+        check_solved(problem, result, worst, removed)
 
 
 def test_positive_encoding_has_no_negative_preconditions():
     problem = road_map()
-    result, report = attack(problem, "k=2,method=exact", positive=True)
-    assert not result.problem.kind.has_negative_conditions()
-    assert blocked(result.problem) == blocked(attack(problem, "k=2,method=exact")[0].problem)
-    assert len(blocked(result.problem)) == 2
+    result, report = attack(problem, "k=2,method=exact,pddl=positive")
+    assert not result.problem.kind.has_negative_conditions() and not guarded(result.problem)
+    removed = guarded(attack(problem, "k=2,method=exact")[0].problem)  # the same attack, blocked
+    actions = {action for action, *_ in removed}
+    assert len(removed) == 2
+    assert guarded(result.problem, "allowed") == {edge for edge in EDGES if edge[0] in actions} - removed
     assert report["optimum"] == worst_attack(2)[0] == 4
-    check_solved(problem, result, 4)
+    check_solved(problem, result, 4, removed)
 
 
 def test_fact_attack_deletes_the_static_fact():
@@ -197,24 +216,23 @@ def test_fact_attack_deletes_the_static_fact():
     assert deleted == {("connected", "1st", "d")}
     assert {frozenset({("Move", "1st", "d")})} == worst_sets
     assert report["optimum"] == worst == 4
-    check_solved(problem, result, worst)
+    check_solved(problem, result, worst, {("Move", "1st", "d")})
 
 
 def test_bruteforce_with_keep_solvable_leaves_a_plan():
     problem = road_map()
     result, report = attack(problem, "k=3,keep=solvable,method=bruteforce")
-    removed = blocked(result.problem)
+    removed = guarded(result.problem)
     assert len(removed) == len(report["removed"]) == 3
     optimum = shortest(without(removed))  # what the blocked groundings leave, by Dijkstra
     assert math.isfinite(optimum) and optimum <= report["witness_cost"]
-    check_solved(problem, result, optimum)
+    check_solved(problem, result, optimum, removed)
 
 
 @pytest.mark.parametrize("spec, says", [
     ("k=two", "bad spec 'k=two': bad value for k: expected an integer, got 'two'"),
     ("k=1,method=nope", "bad spec 'k=1,method=nope': unknown method 'nope'"),
     ({}, "the SPEC is a string parameter"),
-    ({"spec": "k=1", "positive": "false"}, "positive is True or False, not 'false'"),
 ])
 def test_a_bad_spec_is_one_line_when_the_engine_is_made(spec, says):
     with pytest.raises(UPUsageError) as raised:
@@ -234,7 +252,22 @@ def test_errors_of_the_attack_are_up_errors():
         with pytest.raises(UPUsageError, match="compiles only its own kind ADVERSARY_ATTACK"):
             adversary.compile(road_map(), CompilationKind.GROUNDING)
     with pytest.raises(UPUnsupportedProblemTypeError, match="^adversary: .*conditional effects"):
-        attack(road_map(honk=True), "k=1,method=exact")
+        attack(road_map("honk"), "k=1,method=exact")
+    # list removes one of the two operators FD made of (walk c d): no grounding UP can block
+    with pytest.raises(UPUnsupportedProblemTypeError, match="^adversary: .*disjunctive precondition"):
+        attack(road_map("walk"), "k=1,method=list,ops=(walk c d)")
+
+
+def test_a_stackelberg_task_becomes_the_followers_task():
+    """The leader closes roads (fix_close, cost 1 each): its best k=1 move is the worst road to lose."""
+    problem = road_map("stackelberg")
+    result, report = attack(problem, "k=1,method=exact")
+    assert report["unit"] == "stackelberg" and report["proved"]
+    assert [action.name for action in result.problem.actions] == ["attack_move", "attack_ride"]
+    worst = max(shortest(without({edge})) for edge in EDGES if edge[0] == "Move")
+    removed = guarded(result.problem)
+    assert report["optimum"] == worst == 4 and removed == {("attack_move", "1st", "d")}
+    check_solved(problem, result, worst, removed)
 
 
 def test_the_readme_example_runs():
