@@ -21,7 +21,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from tasks import PAPER_DOMAINS, REPO, benchmarks_root  # noqa: E402
+from tasks import PAPER_DOMAINS, REPO, benchmarks_root, smallest_problems  # noqa: E402
 
 SCRIPT = REPO / "make-robustness-suite.py"
 
@@ -32,6 +32,8 @@ def generate(domain: str, spec: str, args: argparse.Namespace) -> float:
                "--jobs", str(args.jobs), "--time-limit", str(args.time_limit)]
     if spec:
         command += ["--spec", spec]
+    if args.per_domain:
+        command += ["--only", *(p.name for p in smallest_problems(domain, args.per_domain))]
     started = time.monotonic()
     subprocess.run(command, stdout=subprocess.DEVNULL, check=False)
     return time.monotonic() - started
@@ -61,6 +63,7 @@ def main() -> None:
     parser.add_argument("--spec", nargs="+", default=["", "keep=solvable"])
     parser.add_argument("--domains", nargs="+", default=list(PAPER_DOMAINS))
     parser.add_argument("--jobs", type=int, default=1)
+    parser.add_argument("--per-domain", type=int, default=0, help="only the N smallest tasks per domain (0: all)")
     parser.add_argument("--time-limit", type=float, default=60)
     args = parser.parse_args()
     rows = []
