@@ -14,6 +14,8 @@ from __future__ import annotations
 import argparse
 import json
 import re
+import sys
+import types
 import warnings
 from pathlib import Path
 
@@ -100,7 +102,18 @@ def validate(domain: Path, problem: Path, run_dir: Path, plan_name: str = "sas_p
     return record
 
 
+def without_config_space() -> None:
+    """A stand-in for ConfigSpace, which UP's engines import (and scipy.stats with it: about 3 s of CPU per
+    validation, more than the validation) only to type ``Engine.get_configuration_space``, a tuning API that
+    validation never calls. Only for the command: a process that imported this module keeps the real one."""
+    if "ConfigSpace" not in sys.modules:
+        stand_in = types.ModuleType("ConfigSpace")
+        stand_in.ConfigurationSpace = type("ConfigurationSpace", (), {})
+        sys.modules["ConfigSpace"] = stand_in
+
+
 def main(argv: list[str] | None = None) -> int:
+    without_config_space()
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("domain", type=Path)
     parser.add_argument("problem", type=Path)
