@@ -106,14 +106,7 @@ class AdversaryExperiment(Experiment):
             algorithm += f"-{threat.label}"
         run = task_run(self, task, algorithm, s, agent=agent, adv_method=method, adv_k=k, adv_threat=threat.label)
         attack = ["--adversary", adversary_spec(method, k, s, threat)] if k > 0 else []
-        command = [sys.executable, str(grid_settings.DRIVER), "--overall-time-limit", f"{s.time_limit}s",
-                   "--overall-memory-limit", f"{s.memory_limit}M", *driver_options, *attack,
-                   "{domain}", "{problem}", *component_options]
-        # FD's driver enforces the limits; lab's are a safety net above them.
-        run.add_command("planner", command, time_limit=s.time_limit + 60, memory_limit=s.memory_limit + 1024,
-                        soft_stdout_limit=10 * 1024, hard_stdout_limit=50 * 1024)
-        run.add_command("validate", [sys.executable, "{validator}", "{domain}", "{problem}"],
-                        time_limit=300, memory_limit=4096)
+        add_fd_commands(run, grid_settings.DRIVER, s, [*driver_options, *attack], component_options)
         return run
 
     def add_standard_steps(self, merge_from: list[str] | None = None) -> None:
@@ -139,6 +132,26 @@ def task_run(exp: Experiment, task: suites.Task, algorithm: str, settings: grid_
                        "memory_limit": settings.memory_limit, "id": [algorithm, task.domain, task.problem]}.items():
         run.set_property(key, value)
     return run
+
+
+def add_fd_commands(run: Run, driver: Path, settings: grid_settings.Settings, driver_options: list[str],
+                    component_options: list[str]) -> None:
+    """The commands ``planner`` (an FD driver, *driver*, under FD's own limits, lab's a safety net above them)
+    and ``validate`` (the plan against the run's PDDL; the experiment has the ``validator`` resource)."""
+    command = [sys.executable, str(driver), "--overall-time-limit", f"{settings.time_limit}s",
+               "--overall-memory-limit", f"{settings.memory_limit}M", *driver_options,
+               "{domain}", "{problem}", *component_options]
+    add_planner_commands(run, command, settings.time_limit + grid_settings.LAB_TIME_SLACK_S,
+                         settings.memory_limit + grid_settings.LAB_MEMORY_SLACK_MIB)
+
+
+def add_planner_commands(run: Run, command: list[str], time_limit: int, memory_limit: int,
+                         wall_time_limit: int | None = None) -> None:
+    """``planner`` (*command* under lab's limits) and then ``validate``, the same for every planner."""
+    run.add_command("planner", command, time_limit=time_limit, wall_time_limit=wall_time_limit,
+                    memory_limit=memory_limit, soft_stdout_limit=10 * 1024, hard_stdout_limit=50 * 1024)
+    run.add_command("validate", [sys.executable, "{validator}", "{domain}", "{problem}"],
+                    time_limit=300, memory_limit=4096)
 
 
 def add_run_steps(exp: Experiment) -> None:

@@ -45,11 +45,12 @@ FLAGS = {  # option -> (variable, help): set to 1 when given
 
 
 def parse_options(default_name: str, only: Collection[str] | None = None,
-                  help_of: dict[str, str] | None = None) -> None:
-    """Add our options (those in *only*, if given; help texts from *help_of* first) to lab's parser, export the
-    given ones as ADV_EXP_* variables."""
+                  help_of: dict[str, str] | None = None, extra: dict[str, tuple[str, str]] | None = None) -> None:
+    """Add our options (those in *only*, if given; help texts from *help_of* first; a script's own in *extra*,
+    option -> (variable, help)) to lab's parser, export the given ones as ADV_EXP_* variables."""
     options = {o: (var, (help_of or {}).get(o, text)) for o, (var, text) in OPTIONS.items()
                if only is None or o in only}
+    options.update(extra or {})
     for option, (var, help_text) in options.items():
         ARGPARSER.add_argument(option, dest=var.lower(), default=None, help=f"{help_text} [ADV_EXP_{var}]")
     for option, (var, help_text) in FLAGS.items():

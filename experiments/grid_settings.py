@@ -53,8 +53,13 @@ AGENTS: dict[str, tuple[list[str], list[str]]] = {
     "ffcea": ([], ["--evaluator", "hff=ff()", "--evaluator", "hcea=cea()",
                    "--search", "lazy_greedy([hff, hcea], preferred=[hff, hcea])"]),
     "lama-first": (["--alias", "lama-first"], []),
+    "lazy-greedy-ff": ([], ["--search", "lazy_greedy([ff()], preferred=[ff()])"]),
     "optimal": ([], ["--search", "astar(lmcut())"]),
 }
+
+#: lab's limits on a run of FD's driver sit this far above FD's own (--overall-*-limit): a safety net.
+LAB_TIME_SLACK_S = 60
+LAB_MEMORY_SLACK_MIB = 1024
 
 #: Attack methods known to the experiments. Methods that the installed adversary does not offer are skipped
 #: with a warning (see ``available_methods``), so the exact methods of issue 5 plug in by name once they land.
