@@ -53,7 +53,8 @@ AGENTS: dict[str, tuple[list[str], list[str]]] = {
     "ffcea": ([], ["--evaluator", "hff=ff()", "--evaluator", "hcea=cea()",
                    "--search", "lazy_greedy([hff, hcea], preferred=[hff, hcea])"]),
     "lama-first": (["--alias", "lama-first"], []),
-    "lazy-greedy-ff": ([], ["--search", "lazy_greedy([ff()], preferred=[ff()])"]),
+    # lazy_greedy([ff()], preferred=[ff()]) with one FF evaluator (two would log two initial values).
+    "lazy-greedy-ff": ([], ["--evaluator", "hff=ff()", "--search", "lazy_greedy([hff], preferred=[hff])"]),
     "optimal": ([], ["--search", "astar(lmcut())"]),
 }
 

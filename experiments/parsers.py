@@ -16,17 +16,24 @@ curve's wall clock, translation included; lab's if it wrote none), ``curve_wall_
 (lab's, which polls once a second), ``curve_exit_code``, ``curve_limit_hit`` (lab's CPU or wall-clock limit),
 ``base_cost``, ``planner_calls``, ``adv_unit``, ``adv_surface_units``, ``frontier_open_because``,
 ``frontier_status`` (complete, incomplete, timeout, error) and ``coverage`` (complete within the time limit).
+
+``planner_parsers`` read the runs of ``planner_robustness.py``: FD's parsers and the outcome on FD runs, the
+validation on all, and for external planners (static ``planner_kind`` external) ``planner_exit_code``,
+``cost`` (the validator's), ``planner_time`` (CPU time, from ``run_external.py``), ``coverage``,
+``unsolvable``, ``error`` and the outcome.
 """
 
 from __future__ import annotations
 
 import json
 import re
+from pathlib import Path
 
 from downward.parsers.exitcode_parser import ExitcodeParser
 from downward.parsers.planner_parser import PlannerParser
 from downward.parsers.single_search_parser import SingleSearchParser
 from downward.parsers.translator_parser import TranslatorParser
+from lab.experiment import STATIC_RUN_PROPERTIES_FILENAME
 from lab.parser import Parser
 
 import grid_settings
@@ -53,6 +60,11 @@ def add_outcome(content: str, props: dict) -> None:
     outcome = grid_settings.OUTCOME_CLASSES.get(code, "error") if code is not None else "error"
     if outcome == "solved" and props.get("cost") is None:
         outcome = "gave-up" if code else "error"
+    set_outcome(props, outcome)
+
+
+def set_outcome(props: dict, outcome: str) -> None:
+    """``adv_outcome`` and its 0/1 attributes ``solved``, ``proved_unsolvable``, ``gave_up``."""
     props["adv_outcome"] = outcome
     props["solved"] = int(outcome == "solved")
     props["proved_unsolvable"] = int(outcome == "unsolvable")
@@ -225,6 +237,68 @@ def frontier_parsers() -> list[Parser]:
     outcome = Parser()
     outcome.add_function(add_frontier_outcome)
     return [parser, outcome]
+
+
+def parse_external_run(content: str, props: dict) -> None:
+    """An external planner's run (``driver.log``: lab's exit code and limits): solved when it wrote the
+    plan file (cost: the validator's, else the plan's length), proved unsolvable when its log matches its
+    ``unsolvable_pattern``; else gave up (a limit, or exit 0) or an error (an unexplained one: it failed)."""
+    from validate_plan import find_plan, plan_steps
+
+    found = re.search(r"planner exit code: (-?\d+)$", content, re.M)
+    code = props["planner_exit_code"] = int(found.group(1)) if found else None
+    limit_hit = re.search(r"planner exceeded (CPU|wall-clock) time limit", content)
+    log = Path("run.log").read_text(errors="replace") if Path("run.log").is_file() else ""
+    timed = re.search(r"^External planner time: ([\d.]+)s$", log, re.M)
+    pattern = static_properties(Path(".")).get("unsolvable_pattern")
+    plan = find_plan(Path("."))
+    if plan is not None:
+        cost = props.get("val_cost")
+        props["cost"] = cost if cost is not None else len(plan_steps(plan))
+        if timed:
+            props["planner_time"] = float(timed.group(1))
+        outcome, error = "solved", "success"
+    elif pattern and re.search(pattern, log, re.M):
+        outcome, error = "unsolvable", "unsolvable"
+    elif limit_hit or code == 0:
+        outcome, error = "gave-up", "timeout" if limit_hit else "no-plan"
+    else:
+        outcome, error = "error", f"exit-code-{code}"
+        props.add_unexplained_error(f"external planner exited with {code} without a plan")
+    props["coverage"] = int(outcome == "solved")
+    props["unsolvable"] = int(outcome == "unsolvable")
+    props["error"] = error
+    set_outcome(props, outcome)
+
+
+def static_properties(run_dir: Path) -> dict:
+    """The properties set when the run was built (lab gives parsers only what they parse)."""
+    path = run_dir / STATIC_RUN_PROPERTIES_FILENAME
+    return json.loads(path.read_text()) if path.is_file() else {}
+
+
+class ForPlannerKind(Parser):
+    """Runs *parsers* only on the runs of one planner kind (the run's static ``planner_kind``, FD if unset):
+    FD's parsers read FD's logs and exit codes, an external planner's outcome has a parser of its own."""
+
+    def __init__(self, kind: str, parsers: list[Parser]) -> None:
+        super().__init__()
+        self.kind = kind
+        self.parsers = parsers
+
+    def parse(self, run_dir, props) -> None:
+        if static_properties(Path(run_dir)).get("planner_kind", "fd") == self.kind:
+            for parser in self.parsers:
+                parser.parse(run_dir, props)
+
+
+def planner_parsers() -> list[Parser]:
+    """The parsers of ``planner_robustness.py``'s runs: FD's and the outcome on FD runs, the validation on
+    every run, then the external planners' outcome (it takes the validator's cost)."""
+    external = Parser()
+    external.add_function(parse_external_run, file="driver.log")
+    fd = [ExitcodeParser(), TranslatorParser(), SingleSearchParser(), PlannerParser(), outcome_parser()]
+    return [ForPlannerKind("fd", fd), validation_parser(), ForPlannerKind("external", [external])]
 
 
 def all_parsers() -> list[Parser]:

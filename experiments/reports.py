@@ -6,6 +6,8 @@
   outcome counts and the plan validation; and ``summary.json`` beside it with the same figures.
 - ``FrontierCoverage``: for ``stackelberg.py``, coverage of the Pareto frontier per family and threat model,
   and every task's frontier (Markdown, and JSON beside it).
+- ``RobustnessRanking``: for ``planner_robustness.py``, per budget the planners ranked by what they keep of
+  their own coverage on the original tasks, with cost and time ratios (Markdown, and JSON beside it).
 
 Attacks under a threat model other than none are named ``method [threat model]`` (``aggregate.attack_name``)
 in every table and plot; the outcome table has a threat-model column.
@@ -26,6 +28,12 @@ import grid_settings
 
 def _fmt(value: float | None, digits: int = 2) -> str:
     return "-" if value is None else f"{value:.{digits}f}"
+
+
+def _write_json(path: Path, data: dict) -> None:
+    """A report's figures as JSON beside it."""
+    path.write_text(json.dumps(data, indent=2, sort_keys=True) + "\n")
+    logging.info(f"Wrote file://{path}")
 
 
 class _RunsReport(Report):
@@ -204,9 +212,7 @@ class AdversaryTables(_RunsReport):
 
     def write(self) -> None:
         super().write()
-        path = Path(self.outfile).with_name("summary.json")
-        path.write_text(json.dumps(self.summary(), indent=2, sort_keys=True) + "\n")
-        logging.info(f"Wrote file://{path}")
+        _write_json(Path(self.outfile).with_name("summary.json"), self.summary())
 
 
 class FrontierCoverage(_RunsReport):
@@ -265,6 +271,56 @@ class FrontierCoverage(_RunsReport):
 
     def write(self) -> None:
         super().write()
-        path = Path(self.outfile).with_suffix(".json")
-        path.write_text(json.dumps(self.summary(), indent=2, sort_keys=True) + "\n")
-        logging.info(f"Wrote file://{path}")
+        _write_json(Path(self.outfile).with_suffix(".json"), self.summary())
+
+
+class RobustnessRanking(_RunsReport):
+    """Markdown for ``planner_robustness.py``: per budget, each planner on the attacked tasks against itself on
+    the originals (``aggregate.robustness``), ranked (``aggregate.ranking``); the same as JSON beside it."""
+
+    COLUMNS = ["rank", "planner", "tasks", "original solved", "attacked solved", "coverage kept (%)",
+               "certified unsolvable", "proved unsolvable: certified", "proved unsolvable: other",
+               "answers kept (%)", "mean cost ratio (tasks)", "mean time ratio", "gave up", "errors",
+               "invalid plans"]
+
+    def __init__(self, **kwargs: object) -> None:
+        kwargs.setdefault("attributes", ["coverage"])
+        super().__init__(format="md", **kwargs)
+
+    def summary(self) -> dict:
+        rows = aggregate.robustness(self.runs)
+        order = aggregate.ranking(rows)
+        data = [{**row.as_dict(), "rank": order[row.k].index(row.planner) + 1} for row in rows]
+        data.sort(key=lambda row: (row["k"], row["rank"]))
+        return {"rows": data, "ranking": {str(k): names for k, names in order.items()},
+                "budgets": sorted(order), "time_floor_s": aggregate.TIME_FLOOR_S,
+                "refuted": sum(r["unsolvable_refuted"] + r["certificate_refuted"] for r in data)}
+
+    def get_text(self) -> str:
+        s = self.summary()
+        lines = ["# Planner robustness", "",
+                 "Each planner on the attacked tasks of budget k against itself on the original tasks. Solved: a "
+                 "plan the validator did not reject. Coverage kept = attacked solved / original solved; answers "
+                 "kept also counts the attacked tasks the suite's manifest certifies unsolvable that the planner "
+                 "proved unsolvable (a correct answer, not a failure). Ratios are attacked / original, over the "
+                 f"tasks solved at both (times below {aggregate.TIME_FLOOR_S} s count as that). Ranked by answers "
+                 "kept, coverage kept, mean cost ratio, mean time ratio.", ""]
+        for k in s["budgets"]:
+            lines += [f"## k = {k}", "", "| " + " | ".join(self.COLUMNS) + " |", "|---" * len(self.COLUMNS) + "|"]
+            for r in (row for row in s["rows"] if row["k"] == k):
+                cells = [r["rank"], r["planner"], r["tasks"], r["base_solved"], r["solved"],
+                         _fmt(r["coverage_kept"], 1), r["certified"], r["proved_certified"], r["proved_other"],
+                         _fmt(r["answers_kept"], 1), f"{_fmt(r['mean_cost_ratio'], 3)} ({r['cost_ratio_tasks']})",
+                         _fmt(r["mean_time_ratio"]), r["gave_up"], r["errors"], r["invalid"]]
+                lines.append("| " + " | ".join(str(c) for c in cells) + " |")
+            lines.append("")
+        refuted = [r for r in s["rows"] if r["unsolvable_refuted"] or r["certificate_refuted"]]
+        lines += ["## Checks", "", f"Claims refuted by a valid plan: **{s['refuted']}**", ""]
+        lines += [f"- {r['planner']} at k = {r['k']}: {r['unsolvable_refuted']} unsolvable claims with a valid "
+                  f"plan by some planner, {r['certificate_refuted']} valid plans of certified unsolvable tasks"
+                  for r in refuted]
+        return "\n".join(lines) + "\n"
+
+    def write(self) -> None:
+        super().write()
+        _write_json(Path(self.outfile).with_suffix(".json"), self.summary())
