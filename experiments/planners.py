@@ -94,6 +94,16 @@ def _fd(name: str, driver_options: list[str], component_options: list[str]) -> P
     return Planner(name, "fd", tuple(driver_options), tuple(component_options))
 
 
+def _split_alias(options: list[str]) -> tuple[list[str], list[str]]:
+    """``--alias NAME`` is an option of FD's driver, the rest go to its search component."""
+    driver: list[str] = []
+    while "--alias" in options:
+        position = options.index("--alias")
+        driver += options[position:position + 2]
+        del options[position:position + 2]
+    return driver, options
+
+
 def _slug(text: str) -> str:
     """A name for a search string: ``astar(lmcut())`` -> ``astar-lmcut``."""
     return re.sub(r"[^A-Za-z0-9]+", "-", text).strip("-").lower() or "planner"
@@ -126,7 +136,7 @@ def parse_planner(text: str) -> Planner:
     if config in driver_module("aliases").ALIASES:
         return _fd(name or config, ["--alias", config], [])
     if config.startswith("--"):
-        return _fd(name or _slug(config), [], shlex.split(config))
+        return _fd(name or _slug(config), *_split_alias(shlex.split(config)))
     if "(" in config:
         return _fd(name or _slug(config), [], ["--search", config])
     raise ValueError(f"planner {text!r} is not a known name ({', '.join(sorted(grid_settings.AGENTS))}, "
