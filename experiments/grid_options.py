@@ -36,6 +36,9 @@ OPTIONS = {  # option -> (variable, help)
                   "adversary (keep=solvable;surface=(drive-truck * * *)) or none"),
     "--spec": ("SPEC", "the attack's SPEC without k (robustness suites)"),
     "--out": ("OUT", "output directory (robustness suites)"),
+    "--planners": ("PLANNERS", "';'-separated planners: known names, FD aliases, search strings, NAME=CONFIG, or "
+                   "NAME=TEMPLATE with {domain} {problem} {plan} (planner robustness)"),
+    "--robustness-suites": ("ROBUSTNESS_SUITES", "the --out folder of make-robustness-suite (planner robustness)"),
     "--name": ("NAME", "experiment name (directory under the data dir)"),
     "--merge": ("MERGE", "comma-separated evaluation dirs of other grids to merge before the reports"),
 }
@@ -45,12 +48,11 @@ FLAGS = {  # option -> (variable, help): set to 1 when given
 
 
 def parse_options(default_name: str, only: Collection[str] | None = None,
-                  help_of: dict[str, str] | None = None, extra: dict[str, tuple[str, str]] | None = None) -> None:
-    """Add our options (those in *only*, if given; help texts from *help_of* first; a script's own in *extra*,
-    option -> (variable, help)) to lab's parser, export the given ones as ADV_EXP_* variables."""
+                  help_of: dict[str, str] | None = None) -> None:
+    """Add our options (those in *only*, if given; help texts from *help_of* first) to lab's parser, export the
+    given ones as ADV_EXP_* variables."""
     options = {o: (var, (help_of or {}).get(o, text)) for o, (var, text) in OPTIONS.items()
                if only is None or o in only}
-    options.update(extra or {})
     for option, (var, help_text) in options.items():
         ARGPARSER.add_argument(option, dest=var.lower(), default=None, help=f"{help_text} [ADV_EXP_{var}]")
     for option, (var, help_text) in FLAGS.items():

@@ -43,15 +43,12 @@ from adversarial_translate.export.suite_writer import MANIFEST  # noqa: E402
 from grid_experiment import add_fd_commands, add_planner_commands, add_run_steps, task_run  # noqa: E402
 from slurm_env import make_environment  # noqa: E402
 
-OPTIONS = {"--suite", "--budgets", "--time-limit", "--memory-limit", "--processes", "--environment", "--name"}
-EXTRA = {
-    "--planners": ("PLANNERS", "';'-separated planners: known names, FD aliases, search strings, NAME=CONFIG, "
-                   "or NAME=TEMPLATE with {domain} {problem} {plan} (default: "
-                   + ";".join(planners.DEFAULT_PLANNERS) + ")"),
-    "--robustness-suites": ("ROBUSTNESS_SUITES", "the --out folder of make-robustness-suite"),
-}
+OPTIONS = {"--suite", "--budgets", "--time-limit", "--memory-limit", "--processes", "--environment", "--name",
+           "--planners", "--robustness-suites"}
 HELP = {"--suite": "comma-separated SUITE or SUITE:PROBLEM to keep (default: all of the robustness suites)",
-        "--budgets": "comma-separated budgets K to keep (default: all of the robustness suites)"}
+        "--budgets": "comma-separated budgets K to keep (default: all of the robustness suites)",
+        "--planners": grid_options.OPTIONS["--planners"][1].replace("(planner robustness)", "(default: ")
+        + ";".join(planners.DEFAULT_PLANNERS) + ")"}
 DEFAULTS = {"suite": [], "budgets": [], "time_limit": 300, "memory_limit": 3584}
 ABSOLUTE_ATTRIBUTES = ["coverage", "cost", "cost_increase", "proved_unsolvable", "certified_unsolvable", "gave_up",
                        "planner_time", "invalid_plan", "adv_removed", "error"]
@@ -184,7 +181,7 @@ class RobustnessExperiment(Experiment):
 
 
 def main() -> None:
-    grid_options.parse_options("planner-robustness", only=OPTIONS, help_of=HELP, extra=EXTRA)
+    grid_options.parse_options("planner-robustness", only=OPTIONS, help_of=HELP)
     settings = grid_settings.Settings.from_env(**DEFAULTS)
     root = os.environ.get("ADV_EXP_ROBUSTNESS_SUITES")
     try:
