@@ -69,10 +69,17 @@ class AttackedSuite:
 def read_suites(root: Path, settings: grid_settings.Settings) -> list[AttackedSuite]:
     """Every ``<suite>-k<K>/manifest.json`` under *root*, of the budgets and suites the settings keep."""
     found = []
+    wanted = {e.split(":")[0] for e in settings.suite}
     for manifest in sorted(root.glob(f"*/{MANIFEST}")):
-        data = json.loads(manifest.read_text())
-        suite = AttackedSuite(manifest.parent, Path(data["source"]), data["suite"], int(data["k"]), data["tasks"])
-        wanted = {e.split(":")[0] for e in settings.suite}
+        try:
+            data = json.loads(manifest.read_text())
+            suite = AttackedSuite(manifest.parent, Path(data["source"]), str(data["suite"]), int(data["k"]),
+                                  dict(data["tasks"]))
+        except (ValueError, KeyError, TypeError) as error:
+            raise UsageError(f"{manifest} is not a robustness suite's manifest ({type(error).__name__}: "
+                             f"{error})") from None
+        if suite.k == 0:  # the originals are the k = 0 runs
+            continue
         if (not settings.budgets or suite.k in settings.budgets) and (not wanted or suite.suite in wanted):
             if not suite.source.is_dir():
                 raise UsageError(f"{manifest}: its source folder {suite.source} is missing")

@@ -131,11 +131,16 @@ def test_bad_planner_entries(entries, message):
 
 
 def test_options_are_checked_in_one_line(tmp_path):
+    (tmp_path / "broken-k1").mkdir()
     for args, message in [([], "--robustness-suites"), (["--robustness-suites", str(tmp_path)], "no robustness suite"),
-                          (["--robustness-suites", str(tmp_path), "--planners", "astar(x())"], "--planners")]:
+                          (["--robustness-suites", str(tmp_path), "--planners", "astar(x())"], "--planners"),
+                          (["--robustness-suites", str(tmp_path / "broken-k1"), "--budgets", "x"], "integer")]:
         done = run_experiment(tmp_path, *args, "--all", timeout=60)
         assert done.returncode == 36 and message in done.stderr, done.stderr[-2000:]
         assert len(done.stderr.strip().splitlines()) == 1 and "Traceback" not in done.stderr
+    (tmp_path / "broken-k1" / "manifest.json").write_text("{")
+    done = run_experiment(tmp_path, "--robustness-suites", str(tmp_path), "--all", timeout=60)
+    assert done.returncode == 36 and "not a robustness suite's manifest" in done.stderr, done.stderr[-2000:]
 
 
 def parse_external(run_dir, log: str, driver: str, plan: str | None = None, validation: dict | None = None,
