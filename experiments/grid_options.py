@@ -36,6 +36,9 @@ OPTIONS = {  # option -> (variable, help)
                   "adversary (keep=solvable;surface=(drive-truck * * *)) or none"),
     "--spec": ("SPEC", "the attack's SPEC without k (robustness suites)"),
     "--out": ("OUT", "output directory (robustness suites)"),
+    "--planners": ("PLANNERS", "';'-separated planners: known names, FD aliases, search strings, NAME=CONFIG, or "
+                   "NAME=TEMPLATE with {domain} {problem} {plan} (planner robustness)"),
+    "--robustness-suites": ("ROBUSTNESS_SUITES", "the --out folder of make-robustness-suite (planner robustness)"),
     "--name": ("NAME", "experiment name (directory under the data dir)"),
     "--merge": ("MERGE", "comma-separated evaluation dirs of other grids to merge before the reports"),
 }
