@@ -5,8 +5,8 @@
 
 One run of the command per domain and SPEC (its wall time is the figure), then a Markdown table from the
 manifests: attacks done and failed, attacks that timed out, certified unsolvable tasks, tasks whose cost
-rose (proved by an exact method, or a keep=solvable witness plan
-dearer than the base plan) or that the adversary made unsolvable, the median and largest attack time. Reruns resume.
+rose (proved by an exact method) or that the adversary made unsolvable,
+attacks that removed anything, the median and largest attack time. Reruns resume.
 """
 
 from __future__ import annotations
@@ -46,13 +46,11 @@ def summary(out: Path, domain: str) -> dict:
     times = [e["adversary_time_s"] for e in done]
     rose = [e for e in done if e["attacked_unsolvable"] is False and e["attacked_optimum"] is not None
             and e["base_cost"] is not None and e["attacked_optimum"] > e["base_cost"]]
-    witnessed = [e for e in done if e.get("witness_cost") is not None and e["base_cost"] is not None
-                 and e["witness_cost"] > e["base_cost"]]
     return {"attacks": len(done), "errors": len(entries) - len(done),
             "timed_out": sum(bool(e["timed_out"]) for e in done),
             "unsolvable": sum(bool(e["attacked_unsolvable"]) for e in done),
             "certified": sum(e["certified_unsolvable"] for e in done), "proved_rise": len(rose),
-            "witness_rise": len(witnessed),
+            "removing": sum(bool(e["removed"]) for e in done),
             "median_s": statistics.median(times) if times else None, "max_s": max(times, default=None)}
 
 
@@ -75,7 +73,7 @@ def main() -> None:
                          **summary(out, domain)})
             print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
     columns = ["spec", "domain", "seconds", "attacks", "errors", "timed_out", "unsolvable", "certified",
-               "proved_rise", "witness_rise", "median_s", "max_s"]
+               "proved_rise", "removing", "median_s", "max_s"]
     print("| " + " | ".join(columns) + " |")
     print("|" + "---|" * len(columns))
     for row in rows:
