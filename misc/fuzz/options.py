@@ -157,7 +157,9 @@ def robustness_curve() -> Command:
         {"--max-k": Opt(["0", "1", "2"], INT_BAD), "--time-limit": SECONDS,
          "--planner": Opt(["astar(lmcut())", "astar(blind())"],
                           ["astar(foo())", "lazy_greedy([ff()])", "", "astar("]),
-         "--out": Opt(["curve", "c2"], ["afile"], bad_code="TRANSLATE_INPUT_ERROR")},
+         "--out": Opt(["curve", "c2"], ["afile"], bad_code="TRANSLATE_INPUT_ERROR"),
+         "--plot": Opt([], flag_only=True)},
+        rules=(lambda v: "DRIVER_INPUT_ERROR" if "--plot" in v and "--out" not in v else None,),
         outputs={"curve/curve.json": "curve", "curve/curve.csv": "csv", "curve/curve.md": "text",
                  "curve/curve.png": "png"}, files=_p02(), timeout=60.0)
 

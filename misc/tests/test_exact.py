@@ -167,12 +167,19 @@ def test_conditional_effects_are_refused(fast_downward, tmp_path):
 
 def test_robustness_curve_command(tmp_path):
     done = subprocess.run([sys.executable, str(REPO / "robustness-curve.py"), str(DOMAIN),
-                           str(AIR_CARGO / "p02.pddl"), "--max-k", "2", "--out", str(tmp_path)],
+                           str(AIR_CARGO / "p02.pddl"), "--max-k", "2", "--out", str(tmp_path), "--plot"],
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     assert "| 1 | 6 | +0 |" in done.stdout and "| 2 | unsolvable |" in done.stdout
     assert "Fewest removals to unsolvability: 2" in done.stdout
     assert (tmp_path / "curve.png").stat().st_size > 1000
+    unplotted = tmp_path / "no-plot"
+    plain = subprocess.run([sys.executable, str(REPO / "robustness-curve.py"), str(DOMAIN), str(AIR_CARGO / "p02.pddl"),
+                            "--max-k", "1", "--out", str(unplotted)], capture_output=True, text=True)
+    assert plain.returncode == 0 and (unplotted / "curve.json").is_file() and not (unplotted / "curve.png").exists()
+    lost = subprocess.run([sys.executable, str(REPO / "robustness-curve.py"), str(DOMAIN), str(AIR_CARGO / "p02.pddl"),
+                           "--plot"], capture_output=True, text=True)
+    assert lost.returncode == 36 and "--plot needs --out" in lost.stderr
     bad = subprocess.run([sys.executable, str(REPO / "robustness-curve.py"), str(DOMAIN),
                           str(AIR_CARGO / "p02.pddl"), "--max-k", "-1"], capture_output=True, text=True)
     assert bad.returncode == 36 and "Traceback" not in bad.stderr
@@ -181,7 +188,7 @@ def test_robustness_curve_command(tmp_path):
 def test_robustness_curve_creates_its_output_directory_and_files_are_0644(tmp_path):
     out = tmp_path / "new" / "curve"
     done = subprocess.run([sys.executable, str(REPO / "robustness-curve.py"), str(DOMAIN),
-                           str(AIR_CARGO / "p02.pddl"), "--max-k", "1", "--out", str(out)],
+                           str(AIR_CARGO / "p02.pddl"), "--max-k", "1", "--out", str(out), "--plot"],
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     for name in ("curve.json", "curve.csv", "curve.md", "curve.png"):

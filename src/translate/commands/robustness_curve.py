@@ -14,7 +14,7 @@ import json
 import time
 from pathlib import Path
 
-from ..errors import AdversaryError, ArgumentParser, option_type, OutputError, exit_on
+from ..errors import AdversaryError, ArgumentParser, option_type, OutputError, UsageError, exit_on
 from ..adversary.core.spec import non_negative_int, positive_float, text_value
 from ..files import write_atomically
 from ..adversary.oracle import planner_config
@@ -123,7 +123,10 @@ def main(argv: list[str] | None = None) -> None:
                         help="an optimal FD search")
     parser.add_argument("--time-limit", type=option_type(positive_float), default=None, help="seconds in all")
     parser.add_argument("--out", type=Path, default=None,
-                        help="directory for curve.json/.csv/.md/.png (created if missing)")
+                        help="directory for curve.json/.csv/.md and frontier.json (created if missing)")
+    parser.add_argument("--plot", action="store_true",
+                        help="also draw curve.png in --out (matplotlib: about 1.3 s of CPU, more than a small "
+                             "task's whole frontier)")
     args = parser.parse_args(argv)
     try:
         run(args)
@@ -134,6 +137,8 @@ def main(argv: list[str] | None = None) -> None:
 def run(args: argparse.Namespace) -> None:
     """Translate once, answer every budget, print the table and write the files; raises AdversaryError."""
     started = time.monotonic()
+    if args.plot and not args.out:
+        raise UsageError("--plot needs --out DIR (where curve.png goes)")
     planner = planner_config.optimal_planner(args.planner)
     task = translate(args.domain, args.problem)
     options = {key.name: getattr(args, key.name.replace("-", "_")) for key in THREAT_KEYS}
@@ -154,13 +159,14 @@ def run(args: argparse.Namespace) -> None:
     print(text, end="")
     if args.out:
         try:
-            write_outputs(result, text, args.out, f"{Path(args.problem).name}: robustness")
+            write_outputs(result, text, args.out, f"{Path(args.problem).name}: robustness" if args.plot else None)
         except OSError as error:
             raise OutputError(f"cannot write to {args.out}: {error.strerror or error}") from None
-        print(f"wrote {args.out}/curve.{{json,csv,md,png}} and frontier.json")
+        print(f"wrote {args.out}/curve.{{json,csv,md{',png' if args.plot else ''}}} and frontier.json")
 
 
-def write_outputs(result: dict, text: str, out: Path, title: str) -> None:
+def write_outputs(result: dict, text: str, out: Path, title: str | None) -> None:
+    """curve.json, frontier.json, curve.csv, curve.md and, with a title, the plot curve.png."""
     write_atomically(out / "curve.json", json.dumps(result, indent=2) + "\n")
     write_atomically(out / "frontier.json", json.dumps({"frontier": result["frontier"],
                                                         "complete": result["frontier_complete"]}, indent=2) + "\n")
@@ -172,4 +178,5 @@ def write_outputs(result: dict, text: str, out: Path, title: str) -> None:
                          row["unsolvable"], row["proved"], " ".join(row["removed"])])
     write_atomically(out / "curve.csv", stream.getvalue())
     write_atomically(out / "curve.md", text)
-    plot(result, out / "curve.png", title)
+    if title is not None:
+        plot(result, out / "curve.png", title)
