@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from adversarial_translate.benchmarks import REPO, domain_file  # noqa: F401 (scripts import them from here)
+from adversarial_translate.benchmarks import REPO, domain_file, suite_problems  # noqa: F401 (scripts import them from here)
 from adversarial_translate.benchmarks import benchmarks_root as find_benchmarks
 
 PAPER_DOMAINS = ("barman-opt14-strips", "floortile-opt14-strips", "hiking-opt14-strips",
@@ -21,8 +21,7 @@ def benchmarks_root() -> Path:
 
 def problems(domain: str, count: int | None = None) -> list[Path]:
     """The problem files of a benchmark domain, in name order."""
-    folder = benchmarks_root() / domain
-    found = sorted(p for p in folder.glob("*.pddl") if "domain" not in p.name)
+    found = suite_problems(benchmarks_root() / domain)
     return found[:count] if count else found
 
 

@@ -76,6 +76,6 @@ def suite_tasks(specs: Iterable[str], root: Path) -> list[tuple[str, Path, Path]
             if not problems[0].is_file():
                 raise ValueError(f"no problem {problem!r} in family {family!r}")
         else:
-            problems = sorted(p for p in folder.glob("*.pddl") if p.name != "domain.pddl")
+            problems = suite_problems(folder)
         tasks += [(f"{family}:{p.stem}", domain, p) for p in problems]
     return tasks
