@@ -27,11 +27,17 @@ class AdversaryOptions:
     report: Path | None
     pddl_dir: Path | None = None  # where the attacked domain.pddl and problem.pddl go
 
+    @property
+    def online(self) -> bool:
+        """mode=online: the search step is the execution loop (driver/online_search.py)."""
+        return self.spec.options.get("mode") == "online"
+
 
 def method_help() -> str:
     """Our options and every method's keys, printed before FD's own --help."""
     from adversarial_translate.adversary.core.spec import COMMON_KEYS
     from adversarial_translate.adversary.methods import DEFAULT_METHOD, METHODS
+    from adversarial_translate.adversary.online.keys import ONLINE_KEYS
     from adversarial_translate.adversary.threat_model import THREAT_KEYS
 
     lines = [f"""adversary options (adversarial-downward):
@@ -43,7 +49,9 @@ def method_help() -> str:
   {PDDL} DIR     also write the attacked task as DIR/domain.pddl and DIR/problem.pddl
                         (SPEC key pddl=positive: for planners without negative preconditions)
 """, "  common keys: " + ", ".join(f"{key.name} ({key.help})" for key in COMMON_KEYS),
-             "  threat-model keys: " + ", ".join(f"{key.name} ({key.help})" for key in THREAT_KEYS)]
+             "  threat-model keys: " + ", ".join(f"{key.name} ({key.help})" for key in THREAT_KEYS),
+             "  mode=online keys: " + ", ".join(f"{key.name} ({key.help})" for key in ONLINE_KEYS[:4])
+             + "; and the planner keys of blackbox's own model"]
     for name, cls in METHODS.items():
         keys = ", ".join(key.name for key in cls.keys) or "none"
         lines.append(f"  method {name}: {cls.summary}; keys: {keys}")
@@ -84,4 +92,6 @@ def split_adversary_args(argv: list[str]) -> tuple[list[str], AdversaryOptions |
     pddl_dir = Path(values[PDDL]) if PDDL in values else None
     if pddl_dir is not None and pddl_dir.exists() and not pddl_dir.is_dir():
         raise UsageError(f"{PDDL} {pddl_dir}: not a directory")
+    if pddl_dir is not None and spec.options.get("mode") == "online":
+        raise UsageError(f"{PDDL} does not apply to mode=online (the removals depend on the agent's run)")
     return remaining, AdversaryOptions(spec, report, pddl_dir)

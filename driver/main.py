@@ -8,7 +8,7 @@ import sys
 from adversarial_translate import __version__, fd_install
 from adversarial_translate.errors import AdversaryError, UsageError, exit_on, signal_exit_code
 
-from . import arguments, run_lock, stopping, translate_step
+from . import arguments, online_search, run_lock, stopping, translate_step
 
 PREFIX = "adversary"
 # The lock on the SAS file this run holds (at most one), released when the run ends.
@@ -51,6 +51,8 @@ def main(argv: list[str] | None = None) -> None:
         argparse.ArgumentParser.error = lambda parser, message: exit_on(UsageError(message), f"{parser.prog}: error")
         run_components = fd_install.driver_module("run_components")
         run_components.run_translate = translate_step.make_run_translate(options)
+        if options.online:
+            run_components.run_search = online_search.make_run_search(options)
         fd_arguments = fd_install.driver_module("arguments")
         fd_arguments.parse_args = _require_translate(fd_arguments.parse_args)
         fd_main.arguments = fd_arguments

@@ -6,6 +6,10 @@ import copy
 from typing import Any
 
 import pytest
+
+from adversarial_translate.adversary.attack import ONLINE
+from adversarial_translate.adversary.online.keys import THREATS
+from adversarial_translate.adversary.online.loop import EXIT_CODE_NAMES
 from jsonschema import Draft202012Validator, ValidationError
 
 from adversarial_translate.adversary.attack import parse
@@ -57,7 +61,9 @@ def test_the_schema_names_what_the_code_can_write() -> None:
     """Enumerations in the schema follow the code's constants: a new method or status must be added there."""
     properties = load_schema()["properties"]
     definitions = load_schema()["$defs"]
-    assert set(properties["method"]["enum"]) == set(METHODS)
+    assert set(properties["method"]["enum"]) == set(METHODS) | {ONLINE}
+    assert set(properties["online"]["properties"]["threat"]["enum"]) == set(THREATS)
+    assert set(properties["online"]["properties"]["ending"]["enum"]) == set(EXIT_CODE_NAMES)
     assert tuple(properties["search"]["enum"]) == ALGORITHMS
     assert tuple(properties["h"]["enum"]) == HEURISTICS
     assert set(definitions["planner_status"]["enum"]) == set(fd_search.STATUSES)

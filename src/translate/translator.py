@@ -45,6 +45,10 @@ def parse_args(argv: list[str]) -> tuple[argparse.Namespace, list[str]]:
     parser.add_argument("--agent-search", default="[]", help="the agent's search options (JSON list)")
     parser.add_argument("--adversary-pddl", type=Path, default=None, metavar="DIR",
                         help="also write the attacked task as DIR/domain.pddl and DIR/problem.pddl")
+    parser.add_argument("--adversary-plan-file", type=Path, default=Path("sas_plan"), metavar="FILE",
+                        help="mode=online: where the executed plan goes (FD's plan file)")
+    parser.add_argument("--agent-time-limit", type=float, default=None, metavar="SECONDS",
+                        help="mode=online: seconds per agent search (FD's --search-time-limit)")
     return parser.parse_args(argv[:split]), argv[split + 1:]
 
 
@@ -98,6 +102,8 @@ def run(args: argparse.Namespace, translator_argv: list[str]) -> None:
     timer = timers.Timer()
     sas_task = translate(options.options.domain, options.options.problem, quiet=False, set_options=False)
     budget = _budget(spec.time_limit, args.adversary_time_limit)
+    if spec.method == attack.ONLINE:
+        return _run_online(args, spec, sas_task, budget, timer)
     with timers.timing("Attacking task", block=True):
         report = attack.attack(sas_task, spec, budget, log=lambda line: print(line, flush=True),
                                agent_search=json.loads(args.agent_search),
@@ -110,10 +116,16 @@ def run(args: argparse.Namespace, translator_argv: list[str]) -> None:
         with timers.timing("Writing the attacked task as PDDL"):
             outputs = attacked_pddl_files(args.adversary_pddl, report, [op.name for op in sas_task.operators],
                                           options.options.domain, options.options.problem, spec.get("pddl"))
+    _write_outputs(args, sas_task, report, outputs, timer)
+
+
+def _write_outputs(args: argparse.Namespace, sas_task, report: dict, outputs: dict, timer) -> None:
+    """output.sas, the report and `outputs`, all or none: a report that cannot be written leaves the
+    previous output.sas."""
     with timers.timing("Writing output"):
         text = io.StringIO()
         sas_task.output(text)
-        try:  # all or none: a report that cannot be written leaves the previous output.sas
+        try:
             write_all_atomically({Path(options.options.sas_file): text.getvalue(),
                                   args.adversary_report: report_text(report), **outputs})
         except (OSError, ValueError) as error:
@@ -121,6 +133,24 @@ def run(args: argparse.Namespace, translator_argv: list[str]) -> None:
     print(f"Adversary report: {args.adversary_report}")
     print("Done! %s" % timer)
     sys.stdout.flush()
+
+
+def _run_online(args: argparse.Namespace, spec, sas_task, budget: Budget, timer) -> None:
+    """mode=online: execute the agent against the adversary; write output.sas (the task minus what was
+    removed), the report and, when the agent reached the goal, the executed plan; all or none."""
+    from .adversary.online import loop, report as online_report
+
+    with timers.timing("Executing the agent's plans against the online adversary", block=True):
+        run_ = loop.run_online(sas_task, spec, budget, json.loads(args.agent_search), args.agent_time_limit,
+                               log=lambda line: print(line, flush=True),
+                               pddl=(options.options.domain, options.options.problem))
+    names = [op.name for op in sas_task.operators]  # a Stackelberg task is now its follower's task
+    report = online_report.build_online_report(spec, run_, names)
+    for line in online_report.log_lines(report):
+        print(line)
+    attack.remove_operators(sas_task, sorted(run_.model.operators_of(run_.removed_units)))
+    plan = {args.adversary_plan_file: online_report.plan_text(run_, names)} if run_.ending == loop.GOAL else {}
+    _write_outputs(args, sas_task, report, plan, timer)
 
 
 def main(argv: list[str] | None = None) -> None:

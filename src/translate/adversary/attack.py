@@ -13,14 +13,24 @@ from .core.attack_report import build_report
 from .core.budget import Budget
 from .core.domain import DomainInfo
 from .core.method import AttackContext
-from .core.spec import AdversarySpec, parse_spec
+from .core.spec import AdversarySpec, parse_spec, split_pairs
 from .static_facts import PddlFiles
 from .methods import DEFAULT_METHOD, METHOD_NAMES, method_class, method_keys
 from .witness import keep_solvable, witness_budget, witness_reserve
 
 
+ONLINE = "online"  # the method name of mode=online in SPECs and reports
+
+
 def parse(text: str) -> AdversarySpec:
-    """Parse and validate a SPEC against the known methods (raises SpecError)."""
+    """Parse and validate a SPEC against the known methods, or the online keys (raises SpecError)."""
+    pairs = dict(split_pairs(text))
+    if pairs.get("mode") == ONLINE:
+        if "method" in pairs:
+            raise SpecError("method= does not apply to mode=online (the online adversary is one strategy; "
+                            "threat= says what it knows)")
+        from .online.keys import ONLINE_KEYS
+        return parse_spec(text, (ONLINE,), lambda name: (*threat_model.THREAT_KEYS, *ONLINE_KEYS), ONLINE)
     return parse_spec(text, METHOD_NAMES, lambda name: (*threat_model.THREAT_KEYS, *method_keys(name)),
                       DEFAULT_METHOD)
 

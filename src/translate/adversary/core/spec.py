@@ -87,6 +87,8 @@ COMMON_KEYS: tuple[Key, ...] = (
     Key("method", str, None, "attack method"),
     Key("seed", integer, 0, "random seed"),
     Key("time-limit", positive_float, None, "seconds for the attack (default: the translate budget)"),
+    Key("mode", choice("offline", "online"), "offline",
+        "online: the agent executes its plan and the adversary removes units as it goes (keys: threat, steps, ...)"),
     Key("pddl", choice("negative", "positive"), "negative",
         "the attacked PDDL's and UP problem's blocking: negative preconditions, or positive allowed-* facts"),
 )

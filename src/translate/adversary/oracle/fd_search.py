@@ -193,11 +193,13 @@ class Oracle:
 
     def solve(self, removed: AbstractSet[int] = frozenset(), bound: float | None = None,
               time_limit: float | None = None, planner: PlannerConfig | None = None,
-              cancel: threading.Event | None = None) -> PlanResult:
+              cancel: threading.Event | None = None, initial: Sequence[int] | None = None) -> PlanResult:
         """FD's answer on the task without `removed`; `bound` is FD's exclusive cost bound. `planner`
-        overrides the oracle's own for this call; setting `cancel` stops the call (status skipped)."""
+        overrides the oracle's own for this call; setting `cancel` stops the call (status skipped);
+        `initial` (a value per variable) replaces the task's initial state."""
         planner = planner or self.planner
-        key = (frozenset(removed), bound, planner.search_args)
+        initial = None if initial is None else tuple(initial)
+        key = (frozenset(removed), bound, planner.search_args, initial)
         with self._lock:
             if key in self._cache:
                 self.stats.cache_hits += 1
@@ -206,7 +208,7 @@ class Oracle:
         if limit is not None and limit <= MIN_CALL_S:
             self.budget.exhausted = True
             return PlanResult(SKIPPED, planner=planner.name, message="time budget exhausted")
-        result = self._run(frozenset(removed), bound, limit, planner, cancel)
+        result = self._run(frozenset(removed), bound, limit, planner, cancel, initial)
         with self._lock:
             self.stats.calls += 1
             self.stats.seconds += result.time_s
@@ -232,12 +234,12 @@ class Oracle:
         return args
 
     def run_binary(self, removed: AbstractSet[int], args: Sequence[str], limit: float | None,
-                   cancel: threading.Event | None = None) -> BinaryRun:
+                   cancel: threading.Event | None = None, initial: Sequence[int] | None = None) -> BinaryRun:
         """FD's search binary with `args` on the task without `removed`: the one place a call starts.
 
         Setting `cancel` kills the call (a watcher thread looks every CANCEL_POLL_S): communicate()
         must write all of stdin in one call, since a retry after its timeout sends no more input."""
-        text = self.text.render(frozenset(removed))
+        text = self.text.render(frozenset(removed), initial)
         start = time.monotonic()
         process = _LIVE.start([str(self.binary), *args])
         if process is None:
@@ -263,12 +265,13 @@ class Oracle:
         return BinaryRun(process.returncode, stdout, stderr, time.monotonic() - start)
 
     def _run(self, removed: frozenset[int], bound: float | None, limit: float | None,
-             planner: PlannerConfig, cancel: threading.Event | None = None) -> PlanResult:
+             planner: PlannerConfig, cancel: threading.Event | None = None,
+             initial: tuple[int, ...] | None = None) -> PlanResult:
         handle, plan_path = tempfile.mkstemp(dir=self._workdir.name, suffix=".plan")
         os.close(handle)
         os.unlink(plan_path)
         args = [*self._search_args(bound, planner), "--internal-plan-file", plan_path]
-        run = self.run_binary(removed, args, limit, cancel)
+        run = self.run_binary(removed, args, limit, cancel, initial)
         exit_code, stdout, stderr, elapsed = run.exit_code, run.stdout, run.stderr, run.seconds
         if run.stopped:
             return PlanResult(SKIPPED, planner=planner.name, message="the call was stopped")

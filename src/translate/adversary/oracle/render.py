@@ -2,14 +2,16 @@
 
 Each operator is rendered once; a modified task is the shared header, the surviving
 operators' texts and the shared axiom section, joined. This is what lets the oracle
-stream hundreds of modified tasks to FD's search binary without re-translating.
+stream hundreds of modified tasks to FD's search binary without re-translating. The header
+is kept split around its initial-state section, so the online execution loop can re-plan from
+the state the agent stands in at no extra rendering cost.
 """
 
 from __future__ import annotations
 
 import copy
 import io
-from typing import AbstractSet
+from typing import AbstractSet, Sequence
 
 from fast_downward.translate.sas_tasks import SASTask
 
@@ -37,9 +39,18 @@ class SASText:
         operators_count_line = "0\n"
         assert full.endswith(operators_count_line + axioms)
         self.header = full[: len(full) - len(operators_count_line) - len(axioms)]
+        begin, end = self.header.index("begin_state\n"), self.header.index("end_state\n")
+        self._before_state, self._after_state = self.header[:begin], self.header[end + len("end_state\n"):]
+        self.variables = len(task.variables.ranges)
         self.axioms = axioms
         self.operators = [_render(op.output) for op in task.operators]
 
-    def render(self, removed: AbstractSet[int] = frozenset()) -> str:
+    def render(self, removed: AbstractSet[int] = frozenset(), initial: Sequence[int] | None = None) -> str:
+        """The task without `removed`, from `initial` (one value per variable) instead of its own."""
         kept = [text for index, text in enumerate(self.operators) if index not in removed]
-        return "".join([self.header, f"{len(kept)}\n", *kept, self.axioms])
+        header = self.header
+        if initial is not None:
+            assert len(initial) == self.variables, (len(initial), self.variables)
+            state = "".join(f"{value}\n" for value in initial)
+            header = f"{self._before_state}begin_state\n{state}end_state\n{self._after_state}"
+        return "".join([header, f"{len(kept)}\n", *kept, self.axioms])

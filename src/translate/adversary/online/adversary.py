@@ -1,0 +1,126 @@
+"""The online adversary: before each step, look along the agent's predicted plan for the removal that
+hurts most, and spend budget only when that is now.
+
+For each step i of the predicted plan (up to `horizon`), and each affordable unit that takes away the
+operator the agent will apply there, it simulates the agent's re-plan from the state it will stand
+in: the predicted executed cost is the cost up to step i plus the re-plan's cost (infinite when the
+agent finds no plan; with keep=solvable such removals are not allowed). The best step wins; when it
+is the next step, the unit is removed now, else the adversary waits. On ties an adversary whose
+prediction is the agent's own search (informed, agent-heuristic) waits for the latest step: the agent
+is then further from any detour and the budget left can strike again; a blackbox adversary, whose
+prediction may be wrong, takes the earliest. When no single removal raises the cost (two equal roads),
+it chains up to `depth` removals at one step: block the next operator, then the one the agent turns
+to instead, which is what an adversary watching the agent could do one re-plan after another.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from typing import AbstractSet, Sequence
+
+from ..core.removal import RemovalModel
+from ..oracle.fd_search import DEFINITIVE, PlanResult
+from .prediction import AgentModel, Predictor
+from .world import State, World
+
+
+@dataclass(frozen=True)
+class Choice:
+    """Units to remove at step `offset` ahead of the agent, and the executed cost they are predicted to give."""
+
+    offset: int
+    units: tuple[int, ...]
+    value: float
+
+
+class OnlineAdversary:
+    def __init__(self, world: World, model: RemovalModel, predictor: Predictor, agent_model: AgentModel,
+                 horizon: int | None, depth: int, jobs: int, prefer_late: bool) -> None:
+        self.world, self.model = world, model
+        self.prefer_late = prefer_late
+        self.predictor, self.agent_model = predictor, agent_model
+        self.horizon, self.depth, self.jobs = horizon, depth, max(1, jobs)
+        self.seconds = 0.0
+        self.evaluations = 0
+
+    def decide(self, state: State, removed: frozenset[int], spent: int,
+               agent_plan: tuple[int, ...]) -> Choice | None:
+        """The units to remove before the agent's next step (None: wait)."""
+        start = time.monotonic()
+        try:
+            plan = self.predictor.predict(state, removed, agent_plan)
+            if not plan:
+                return None
+            best = self._best(state, removed, spent, plan)
+            return best if best is not None and best.offset == 0 else None
+        finally:
+            self.seconds += time.monotonic() - start
+
+    def _best(self, state: State, removed: frozenset[int], spent: int, plan: tuple[int, ...]) -> Choice | None:
+        steps = plan[: self.horizon] if self.horizon else plan
+        states = self.world.walk(state, steps)
+        prefix = [0.0]
+        for op in plan:
+            prefix.append(prefix[-1] + self.world.cost(op))
+        baseline = prefix[-1]
+        singles = [(i, (u,)) for i, op in enumerate(steps) for u in self._candidates(op, removed, spent)]
+        values = self._values(singles, states, removed, prefix)
+        best = _best_of(values, baseline, self.prefer_late)
+        if best is None and self.depth > 1:
+            best = _best_of(self._chains(values, states, removed, spent, prefix), baseline, self.prefer_late)
+        return best
+
+    def _candidates(self, op: int, removed: AbstractSet[int], spent: int, used: Sequence[int] = ()) -> list[int]:
+        """Affordable units, not yet removed, that take away `op`."""
+        units = [u for u in self.model.by_operator.get(op, ()) if u not in used]
+        return self.model.affordable(units, spent + self.model.cost_of(used))
+
+    def _values(self, moves: list[tuple[int, tuple[int, ...]]], states: list[State], removed: frozenset[int],
+                prefix: list[float]) -> list[tuple[Choice, PlanResult]]:
+        """Each move's predicted executed cost, with the simulated re-plan (keep=solvable drops moves
+        that leave the agent no plan; moves whose re-plan gave no answer are dropped)."""
+        queries = [(states[i], removed | self.model.operators_of(units)) for i, units in moves]
+        results = self._plans(queries)
+        scored = []
+        for (i, units), result in zip(moves, results):
+            if result.status not in DEFINITIVE:
+                continue
+            if not result.solved and self.model.keep_solvable:
+                continue
+            value = prefix[i] + result.cost if result.solved else math.inf
+            scored.append((Choice(i, units, value), result))
+        return scored
+
+    def _chains(self, values: list[tuple[Choice, PlanResult]], states: list[State], removed: frozenset[int],
+                spent: int, prefix: list[float]) -> list[tuple[Choice, PlanResult]]:
+        """Longer chains at one step: after each removal, block the first operator of the simulated re-plan."""
+        frontier = [(choice, result) for choice, result in values if result.solved and result.plan]
+        chained: list[tuple[Choice, PlanResult]] = []
+        for _ in range(self.depth - 1):
+            moves = []
+            for choice, result in frontier:
+                for u in self._candidates(result.plan[0], removed, spent, choice.units):
+                    moves.append((choice.offset, (*choice.units, u)))
+            scored = self._values(list(dict.fromkeys(moves)), states, removed, prefix)
+            chained += scored
+            frontier = [(c, r) for c, r in scored if r.solved and r.plan]
+        return chained
+
+    def _plans(self, queries: list[tuple[State, frozenset[int]]]) -> list[PlanResult]:
+        self.evaluations += len(queries)
+        if self.jobs == 1 or len(queries) <= 1:
+            return [self.agent_model.plan(s, r) for s, r in queries]
+        with ThreadPoolExecutor(max_workers=self.jobs) as pool:
+            return list(pool.map(lambda query: self.agent_model.plan(*query), queries))
+
+
+def _best_of(scored: list[tuple[Choice, PlanResult]], baseline: float, prefer_late: bool) -> Choice | None:
+    """The move with the highest predicted cost above `baseline`; on ties the latest (or the earliest)
+    step, then the fewest units."""
+    better = [choice for choice, _ in scored if choice.value > baseline]
+    if not better:
+        return None
+    return min(better, key=lambda c: (-c.value, -c.offset if prefer_late else c.offset, len(c.units)))
