@@ -7,14 +7,16 @@ from ..oracle.session import PLANNING_KEYS
 
 THREATS = ("informed", "agent-heuristic", "blackbox")
 DEFAULT_STEPS = 10000
+DEFAULT_HORIZON = 20
 
 ONLINE_KEYS: tuple[Key, ...] = (
     Key("threat", choice(*THREATS), "informed",
         "what the adversary knows: informed (the agent's current plan), agent-heuristic (the agent's search "
         "and heuristic: it predicts the plan itself), blackbox (only states and the operators applied)"),
     Key("steps", positive_int, DEFAULT_STEPS, "the most operators the agent applies before the run stops"),
-    Key("horizon", positive_int, None,
-        "how many steps of the predicted plan the adversary looks ahead (default: the whole plan)"),
+    Key("horizon", positive_int, DEFAULT_HORIZON,
+        f"how many steps of the predicted plan the adversary looks ahead (default {DEFAULT_HORIZON}; each is a "
+        "simulated re-plan per unit, cached as the agent walks on)"),
     Key("depth", positive_int, 2,
         "removals chained at one step: block the agent's next operator, then the one it turns to, ..."),
     *PLANNING_KEYS,  # blackbox: the adversary's own model of a rational agent
