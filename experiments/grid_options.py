@@ -39,6 +39,8 @@ OPTIONS = {  # option -> (variable, help)
     "--planners": ("PLANNERS", "';'-separated planners: known names, FD aliases, search strings, NAME=CONFIG, or "
                    "NAME=TEMPLATE with {domain} {problem} {plan} (planner robustness)"),
     "--robustness-suites": ("ROBUSTNESS_SUITES", "the --out folder of make-robustness-suite (planner robustness)"),
+    "--online-threats": ("ONLINE_THREATS", "comma-separated online threat models: informed, agent-heuristic, "
+                         "blackbox (online grid)"),
     "--name": ("NAME", "experiment name (directory under the data dir)"),
     "--merge": ("MERGE", "comma-separated evaluation dirs of other grids to merge before the reports"),
 }

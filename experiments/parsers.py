@@ -104,6 +104,19 @@ def parse_adversary_report(content: str, props: dict) -> None:
         props["adv_base_cost"] = report["base_cost"]
     props["adv_fallback"] = int(bool(report.get("planner_fallback_used")))
     add_threat_keys(report, props)
+    add_online_keys(report, props)
+
+
+def add_online_keys(report: dict, props: dict) -> None:
+    """mode=online: the method is `online-<threat>`, and how the execution went."""
+    online = report.get("online")
+    if report.get("mode") != "online" or not isinstance(online, dict):
+        return
+    props["adv_method"] = f"online-{online.get('threat')}"
+    for key in ("ending", "executed_cost", "replans", "adversary_seconds", "agent_seconds",
+                "adversary_seconds_per_step", "attack_succeeded"):
+        props[f"adv_online_{key}"] = online.get(key)
+    props["adv_online_interventions"] = len(online.get("interventions", []))
 
 
 def add_threat_keys(report: dict, props: dict) -> None:

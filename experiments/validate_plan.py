@@ -6,7 +6,7 @@ Used as the ``validate`` command of every run (after ``planner``), in the run di
 
 Writes ``validation.json``: ``status`` (valid, invalid, no-plan, error), ``reason``, ``cost`` (the validator's
 plan cost: action costs, or plan length for unit-cost tasks), ``plan_length``, ``uses_removed`` (plan steps the
-adversary had removed). Never writes to stderr (lab counts that as an error); always exits 0.
+adversary had removed; online, steps after the removal). Never writes to stderr (lab counts that as an error); always exits 0.
 """
 
 from __future__ import annotations
@@ -39,12 +39,23 @@ def find_plan(run_dir: Path, name: str = "sas_plan") -> Path | None:
     return max(numbered, key=lambda p: int(p.suffix[1:])) if numbered else None
 
 
-def removed_operators(report: Path) -> list[str]:
-    """The adversary's removed operators, normalised like plan steps (none without a report)."""
+def _normal(name: str) -> str:
+    return "(" + " ".join(name.strip("()").lower().split()) + ")"
+
+
+def removed_operators(report: Path) -> dict[str, int]:
+    """The adversary's removed operators, normalised like plan steps, each with the first plan step it
+    is gone for: 0 offline, the step of its removal online (none without a report)."""
     if not report.is_file():
-        return []
-    names = json.loads(report.read_text()).get("removed", [])
-    return ["(" + " ".join(n.strip("()").lower().split()) + ")" for n in names]
+        return {}
+    data = json.loads(report.read_text())
+    if data.get("mode") == "online":
+        gone: dict[str, int] = {}
+        for intervention in data.get("online", {}).get("interventions", []):
+            for name in intervention.get("operators", []):
+                gone.setdefault(_normal(name), intervention["step"])
+        return gone
+    return {_normal(name): 0 for name in data.get("removed", [])}
 
 
 def _prepare(problem):
@@ -84,9 +95,9 @@ def validate(domain: Path, problem: Path, run_dir: Path, plan_name: str = "sas_p
     if plan is None:
         return {"status": "no-plan", "reason": "", "cost": None, "plan_length": 0, "uses_removed": []}
     steps = plan_steps(plan)
-    removed = set(removed_operators(run_dir / report_name))
+    gone = removed_operators(run_dir / report_name)
     record = {"plan_file": plan.name, "plan_length": len(steps),
-              "uses_removed": sorted({s for s in steps if s in removed})}
+              "uses_removed": sorted({s for i, s in enumerate(steps) if s in gone and i >= gone[s]})}
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")

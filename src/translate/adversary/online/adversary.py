@@ -11,6 +11,9 @@ is then further from any detour and the budget left can strike again; a blackbox
 prediction may be wrong, takes the earliest. When no single removal raises the cost (two equal roads),
 it chains up to `depth` removals at one step: block the next operator, then the one the agent turns
 to instead, which is what an adversary watching the agent could do one re-plan after another.
+
+Simulations are FD searches; candidates are first estimated with h^FF (estimate.py): a relaxed dead
+end is certain and needs no search, and of the rest only the `simulate` best estimates are simulated.
 """
 
 from __future__ import annotations
@@ -22,7 +25,8 @@ from dataclasses import dataclass
 from typing import AbstractSet, Sequence
 
 from ..core.removal import RemovalModel
-from ..oracle.fd_search import DEFINITIVE, PlanResult
+from ..oracle.fd_search import DEFINITIVE, UNSOLVABLE, PlanResult
+from .estimate import RelaxedEstimate
 from .prediction import AgentModel, Predictor
 from .world import State, World
 
@@ -38,13 +42,16 @@ class Choice:
 
 class OnlineAdversary:
     def __init__(self, world: World, model: RemovalModel, predictor: Predictor, agent_model: AgentModel,
-                 horizon: int | None, depth: int, jobs: int, prefer_late: bool) -> None:
+                 horizon: int | None, depth: int, jobs: int, prefer_late: bool,
+                 estimate: RelaxedEstimate | None = None, simulate: int | None = None) -> None:
         self.world, self.model = world, model
         self.prefer_late = prefer_late
+        self.estimate, self.simulate = estimate, simulate
         self.predictor, self.agent_model = predictor, agent_model
         self.horizon, self.depth, self.jobs = horizon, depth, max(1, jobs)
         self.seconds = 0.0
         self.evaluations = 0
+        self.relaxed_dead_ends = 0
 
     def decide(self, state: State, removed: frozenset[int], spent: int,
                agent_plan: tuple[int, ...]) -> Choice | None:
@@ -78,13 +85,32 @@ class OnlineAdversary:
         units = [u for u in self.model.by_operator.get(op, ()) if u not in used]
         return self.model.affordable(units, spent + self.model.cost_of(used))
 
+    def _screened(self, moves: list[tuple[int, tuple[int, ...]]], states: list[State], removed: frozenset[int],
+                  prefix: list[float]) -> tuple[list[tuple[int, tuple[int, ...]]], list[tuple[Choice, PlanResult]]]:
+        """The moves worth simulating (the best `simulate` by h^FF), and the relaxed dead ends, certain
+        without a search (dropped with keep=solvable)."""
+        if self.estimate is None:
+            return moves, []
+        estimated, dead = [], []
+        for i, units in moves:
+            h = self.estimate.h_ff(states[i], removed | self.model.operators_of(units))
+            if h == math.inf:
+                self.relaxed_dead_ends += 1
+                if not self.model.keep_solvable:
+                    dead.append((Choice(i, units, math.inf), PlanResult(UNSOLVABLE)))
+            else:
+                estimated.append((prefix[i] + h, i, units))
+        estimated.sort(key=lambda entry: -entry[0])
+        chosen = estimated[: self.simulate] if self.simulate else estimated
+        return [(i, units) for _, i, units in chosen], dead
+
     def _values(self, moves: list[tuple[int, tuple[int, ...]]], states: list[State], removed: frozenset[int],
                 prefix: list[float]) -> list[tuple[Choice, PlanResult]]:
         """Each move's predicted executed cost, with the simulated re-plan (keep=solvable drops moves
         that leave the agent no plan; moves whose re-plan gave no answer are dropped)."""
+        moves, scored = self._screened(moves, states, removed, prefix)
         queries = [(states[i], removed | self.model.operators_of(units)) for i, units in moves]
         results = self._plans(queries)
-        scored = []
         for (i, units), result in zip(moves, results):
             if result.status not in DEFINITIVE:
                 continue

@@ -8,6 +8,7 @@ from ..oracle.session import PLANNING_KEYS
 THREATS = ("informed", "agent-heuristic", "blackbox")
 DEFAULT_STEPS = 10000
 DEFAULT_HORIZON = 20
+DEFAULT_SIMULATE = 4
 
 ONLINE_KEYS: tuple[Key, ...] = (
     Key("threat", choice(*THREATS), "informed",
@@ -17,6 +18,9 @@ ONLINE_KEYS: tuple[Key, ...] = (
     Key("horizon", positive_int, DEFAULT_HORIZON,
         f"how many steps of the predicted plan the adversary looks ahead (default {DEFAULT_HORIZON}; each is a "
         "simulated re-plan per unit, cached as the agent walks on)"),
+    Key("simulate", positive_int, DEFAULT_SIMULATE,
+        "candidate removals per decision whose re-plan is simulated with a search, the best by h^FF "
+        f"(default {DEFAULT_SIMULATE}; relaxed dead ends need none)"),
     Key("depth", positive_int, 2,
         "removals chained at one step: block the agent's next operator, then the one it turns to, ..."),
     *PLANNING_KEYS,  # blackbox: the adversary's own model of a rational agent

@@ -19,6 +19,7 @@ from ..oracle.fd_search import SOLVED, UNSOLVABLE, PlanResult
 from ..static_facts import PddlFiles
 from .adversary import OnlineAdversary
 from .agent import Agent, agent_config
+from .estimate import RelaxedEstimate
 from .prediction import AgentModel, Predictor, model_planner
 from .world import State, World
 
@@ -66,6 +67,7 @@ class OnlineRun:
     adversary_seconds: float = 0.0
     agent_seconds: float = 0.0
     evaluations: int = 0
+    relaxed_dead_ends: int = 0
     prediction_hits: int = 0
     prediction_misses: int = 0
     seconds: float = 0.0
@@ -103,7 +105,8 @@ def run_online(task: SASTask, spec: AdversarySpec, budget: Budget, agent_search:
     agent_model = AgentModel(task, primary, fallback, budget, options.get("jobs"), options.get("planner-time"))
     predictor = Predictor(options["threat"], agent_model)
     adversary = OnlineAdversary(world, model, predictor, agent_model, options.get("horizon"), options["depth"],
-                                options.get("jobs") or available_cores(), prefer_late=options["threat"] != "blackbox")
+                                options.get("jobs") or available_cores(), prefer_late=options["threat"] != "blackbox",
+                                estimate=RelaxedEstimate(task), simulate=options["simulate"])
     run = OnlineRun(model, world)
     try:
         _execute(run, world, agent, adversary, predictor, budget, options["steps"], log)
@@ -111,7 +114,7 @@ def run_online(task: SASTask, spec: AdversarySpec, budget: Budget, agent_search:
         agent.close()
         agent_model.close()
     run.adversary_seconds, run.agent_seconds = adversary.seconds, agent.seconds
-    run.evaluations = adversary.evaluations
+    run.evaluations, run.relaxed_dead_ends = adversary.evaluations, adversary.relaxed_dead_ends
     run.prediction_hits, run.prediction_misses = predictor.hits, predictor.misses
     run.seconds = time.monotonic() - start
     return run

@@ -46,6 +46,7 @@ def build_online_report(spec: AdversarySpec, run: OnlineRun, operator_names: lis
         "attack_succeeded": run.base_cost is not None and (not reached or executed > run.base_cost),
         "replans": len(run.replans) - 1 if run.replans else 0,
         "interventions": [{"step": i.step, "units": [model.units[u].name for u in i.units],
+                           "operators": sorted(operator_names[op] for op in model.operators_of(i.units)),
                            "cost": model.cost_of(i.units), "predicted_executed_cost": _finite(i.predicted_cost),
                            "predicted_unsolvable": math.isinf(i.predicted_cost),
                            "replan": i.replan.as_json() if i.replan else None} for i in run.interventions],
@@ -53,7 +54,7 @@ def build_online_report(spec: AdversarySpec, run: OnlineRun, operator_names: lis
         "trajectory": [operator_names[op] for op in run.trajectory],
         "agent_seconds": round(run.agent_seconds, 4), "adversary_seconds": round(run.adversary_seconds, 4),
         "adversary_seconds_per_step": round(run.adversary_seconds / steps, 5),
-        "adversary_evaluations": run.evaluations,
+        "adversary_evaluations": run.evaluations, "relaxed_dead_ends": run.relaxed_dead_ends,
         "prediction_hits": run.prediction_hits, "prediction_misses": run.prediction_misses,
     }
     extra = {"mode": "online", "online": online, **model.report(run.removed_units, operator_names)}
@@ -73,6 +74,7 @@ def log_lines(report: dict[str, Any]) -> list[str]:
     for position, intervention in enumerate(online["interventions"], 1):
         lines.append(f"{LOG_PREFIX} intervention {position}: before step {intervention['step']}: "
                      f"{', '.join(intervention['units'])}")
+    lines += [f"{LOG_PREFIX} removed operator {position}: {name}" for position, name in enumerate(report["removed"], 1)]
     lines += [f"{LOG_PREFIX} removed operators: {len(report['removed'])}",
               f"{LOG_PREFIX} online ending: {online['ending']}",
               f"{LOG_PREFIX} online replans: {online['replans']}",
