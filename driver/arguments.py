@@ -37,7 +37,7 @@ def method_help() -> str:
     """Our options and every method's keys, printed before FD's own --help."""
     from adversarial_translate.adversary.core.spec import COMMON_KEYS
     from adversarial_translate.adversary.methods import DEFAULT_METHOD, METHODS
-    from adversarial_translate.adversary.online.keys import ONLINE_KEYS
+    from adversarial_translate.adversary.online.keys import OWN_KEYS
     from adversarial_translate.adversary.threat_model import THREAT_KEYS
 
     lines = [f"""adversary options (adversarial-downward):
@@ -50,7 +50,7 @@ def method_help() -> str:
                         (SPEC key pddl=positive: for planners without negative preconditions)
 """, "  common keys: " + ", ".join(f"{key.name} ({key.help})" for key in COMMON_KEYS),
              "  threat-model keys: " + ", ".join(f"{key.name} ({key.help})" for key in THREAT_KEYS),
-             "  mode=online keys: " + ", ".join(f"{key.name} ({key.help})" for key in ONLINE_KEYS[:4])
+             "  mode=online keys: " + ", ".join(f"{key.name} ({key.help})" for key in OWN_KEYS)
              + "; and the planner keys of blackbox's own model"]
     for name, cls in METHODS.items():
         keys = ", ".join(key.name for key in cls.keys) or "none"

@@ -10,7 +10,7 @@ DEFAULT_STEPS = 10000
 DEFAULT_HORIZON = 20
 DEFAULT_SIMULATE = 4
 
-ONLINE_KEYS: tuple[Key, ...] = (
+OWN_KEYS: tuple[Key, ...] = (
     Key("threat", choice(*THREATS), "informed",
         "what the adversary knows: informed (the agent's current plan), agent-heuristic (the agent's search "
         "and heuristic: it predicts the plan itself), blackbox (only states and the operators applied)"),
@@ -23,5 +23,6 @@ ONLINE_KEYS: tuple[Key, ...] = (
         f"(default {DEFAULT_SIMULATE}; relaxed dead ends need none)"),
     Key("depth", positive_int, 2,
         "removals chained at one step: block the agent's next operator, then the one it turns to, ..."),
-    *PLANNING_KEYS,  # blackbox: the adversary's own model of a rational agent
 )
+# blackbox's own planner: the planning keys
+ONLINE_KEYS: tuple[Key, ...] = (*OWN_KEYS, *PLANNING_KEYS)

@@ -4,7 +4,9 @@
 * agent-heuristic - knows the agent's search and heuristic (its FD options): it runs that search
                     itself from the agent's state, so it predicts the plan the agent will follow.
 * blackbox        - knows only the states and the operators applied: it predicts with its own
-                    planner (`planner=`, default optimal, i.e. a rational agent).
+                    planner (`planner=` or `planner-alias=`; default lama-first, since it is asked
+                    for a plan at every step the agent leaves its guess, and an optimal planner's
+                    seconds per call would be spent many times over).
 The same knowledge tells it how the agent answers a removal: informed and agent-heuristic simulate the
 agent's own search, blackbox its own planner. A prediction is kept while the agent follows it and made
 again after a removal or when the agent did something else.
@@ -22,11 +24,15 @@ from ..oracle.fd_search import Oracle, PlanResult
 from ..oracle.planner_config import PlannerConfig
 from .world import State
 
+BLACKBOX_PLANNER = "lama-first"
+
 
 def model_planner(threat: str, agent: PlannerConfig, options: dict) -> tuple[PlannerConfig, PlannerConfig | None]:
     """The planner the adversary simulates the agent with (and its fallback)."""
     if threat in ("informed", "agent-heuristic"):
         return agent, None
+    if not options.get("planner") and not options.get("planner-alias"):
+        return planner_config.from_text(BLACKBOX_PLANNER), None
     return planner_config.from_options(options)
 
 
