@@ -19,7 +19,11 @@ KEY_KINDS: dict[str, str | tuple[str, ...]] = {
     "search": ("bfs", "astar", "gbfs"), "h": ("blind", "goalcount", "add", "ff"), "select": ("first", "plan"),
     "cut": ("landmark", "none"), "damage": ("relaxed", "none"), "threat": ("blackbox", "agent-heuristic"),
     "fill": ("none", "bruteforce", "random-plan"), "pddl": ("negative", "positive"),
+    "steps": "positive", "horizon": "positive", "simulate": "positive", "depth": "positive",
+    "keep": ("any", "solvable"),
 }
+# mode=online: its own keys, and `threat` names its three threat models there
+ONLINE_KEY_KINDS: dict[str, str | tuple[str, ...]] = {"threat": ("informed", "agent-heuristic", "blackbox")}
 # Values that are fine for a kind; small, so a valid case stays short.
 VALID: dict[str, list[str]] = {
     "count": ["0", "1", "1", "2", "3", "99999999999999999999"],
@@ -68,8 +72,9 @@ def _quote(rng: random.Random, value: str) -> str:
     return value
 
 
-def _value(rng: random.Random, key: str, spec: Spec, file_value: str | None) -> str:
-    kind = KEY_KINDS.get(key)
+def _value(rng: random.Random, key: str, spec: Spec, file_value: str | None,
+           kinds: dict[str, str | tuple[str, ...]] | None = None) -> str:
+    kind = (kinds or {}).get(key, KEY_KINDS.get(key))
     roll = rng.random()
     if kind is None:  # a key this table does not know: free text, fate open
         return rng.choice(["1", "x", "nan", "astar(blind())"])
@@ -128,9 +133,29 @@ def _structure(rng: random.Random, pairs: list[str], spec: Spec, methods: list[s
     return []
 
 
+def online_spec(rng: random.Random, keys: list[str]) -> Spec:
+    """A `mode=online` SPEC: its keys (`keys`), sometimes a method (which mode=online refuses)."""
+    out = Spec("")
+    pairs = [f"k={_value(rng, 'k', out, None)}", "mode=online"]
+    for key in rng.sample(keys, min(len(keys), rng.choice([0, 1, 2, 3]))):
+        pairs.append(f"{key}={_quote(rng, _value(rng, key, out, None, ONLINE_KEY_KINDS))}")
+    if rng.random() < 0.1:
+        out.invalid = True
+        out.what.append("method= with mode=online")
+        pairs.append("method=window")
+    if rng.random() < 0.3:
+        pairs.append(f"time-limit={_value(rng, 'time-limit', out, None)}")
+    rng.shuffle(pairs)
+    out.text = ",".join(pairs)
+    return out
+
+
 def spec(rng: random.Random, methods: list[str], keys_of: dict[str, list[str]],
          files: dict[str, tuple[str, bytes]]) -> Spec:
-    """A SPEC for the air-cargo p02 task; `files` maps a key (table, ops-file) to a name and content."""
+    """A SPEC for the air-cargo p02 task; `files` maps a key (table, ops-file) to a name and content;
+    `keys_of["online"]`, when given, are the keys of mode=online SPECs (a tenth of the SPECs)."""
+    if "online" in keys_of and rng.random() < 0.1:
+        return online_spec(rng, keys_of["online"])
     out = Spec("")
     method = rng.choice(methods + [None])
     pairs = [f"k={_value(rng, 'k', out, None)}"]

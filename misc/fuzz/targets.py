@@ -59,7 +59,10 @@ def spec_case(rng: random.Random, case_id: str) -> Case:
     """A fuzzed SPEC on air-cargo p02 (its operators for `ops=`, the shipped table for `table=`)."""
     from adversarial_translate.adversary.methods import METHOD_NAMES, method_keys
 
+    from adversarial_translate.adversary.online.keys import OWN_KEYS
+
     keys = {m: [k.name for k in method_keys(m)] for m in METHOD_NAMES}
+    keys["online"] = [k.name for k in OWN_KEYS] + ["keep", "planner-alias"]
     plan = "\n".join(rng.sample(P02_OPERATORS, rng.randrange(1, 4))) + "\n; cost = 3 (unit cost)\n"
     if rng.random() < 0.2:
         plan = rng.choice(["", "(no-such-op)\n", "\0\xff", "(load c1 p1 sfo"])

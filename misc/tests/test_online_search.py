@@ -23,10 +23,14 @@ def test_the_executed_plan_is_the_plan_file_and_its_cost_what_lab_reads(fast_dow
 
 
 def test_an_agent_left_without_a_plan_ends_unsolvable_and_stale_plans_go(fast_downward, tmp_path):
+    """output.sas is the world at the end (the agent's state, the roads closed): FD proves it unsolvable,
+    though the task minus the same roads from the start is not (a-b-c ... the truck stood at d)."""
     (tmp_path / "sas_plan").write_text("(stale)\n")
-    run = fast_downward("--adversary", "k=3,mode=online", *ROADS, *SEARCH)
+    run = fast_downward("--keep-sas-file", "--adversary", "k=3,mode=online", *ROADS, *SEARCH)
     assert run.returncode == code("SEARCH_UNSOLVABLE"), run.stderr
     assert not (tmp_path / "sas_plan").exists()
+    again = fast_downward("output.sas", *SEARCH, fd=True)
+    assert again.returncode == code("SEARCH_UNSOLVABLE")
     online = run.report()["online"]
     assert online["ending"] == "unsolvable" and online["attack_succeeded"] and online["executed_cost"] is None
 

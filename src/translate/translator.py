@@ -136,8 +136,10 @@ def _write_outputs(args: argparse.Namespace, sas_task, report: dict, outputs: di
 
 
 def _run_online(args: argparse.Namespace, spec, sas_task, budget: Budget, timer) -> None:
-    """mode=online: execute the agent against the adversary; write output.sas (the task minus what was
-    removed), the report and, when the agent reached the goal, the executed plan; all or none."""
+    """mode=online: execute the agent against the adversary; write output.sas (the world the run ended
+    in: the task minus what was removed, from the agent's last state, so FD's search on it answers as
+    the agent's last search did), the report and, when the agent reached the goal, the executed plan;
+    all or none."""
     from .adversary.online import loop, report as online_report
 
     with timers.timing("Executing the agent's plans against the online adversary", block=True):
@@ -149,6 +151,7 @@ def _run_online(args: argparse.Namespace, spec, sas_task, budget: Budget, timer)
     for line in online_report.log_lines(report):
         print(line)
     attack.remove_operators(sas_task, sorted(run_.model.operators_of(run_.removed_units)))
+    sas_task.init.values = list(run_.final_state)
     plan = {args.adversary_plan_file: online_report.plan_text(run_, names)} if run_.ending == loop.GOAL else {}
     _write_outputs(args, sas_task, report, plan, timer)
 

@@ -71,6 +71,7 @@ class OnlineRun:
     prediction_hits: int = 0
     prediction_misses: int = 0
     seconds: float = 0.0
+    final_state: State | None = None  # where the agent stood when the run ended
 
     @property
     def removed_units(self) -> list[int]:
@@ -131,6 +132,7 @@ def _plan(run: OnlineRun, agent: Agent, state: State, removed: frozenset[int], l
 def _execute(run: OnlineRun, world: World, agent: Agent, adversary: OnlineAdversary, predictor: Predictor,
              budget: Budget, max_steps: int, log: Callable[[str], None]) -> None:
     model, state, removed = run.model, world.initial, frozenset()
+    run.final_state = state
     result = _plan(run, agent, state, removed, log)
     if not result.solved:
         run.ending = _ending(result)
@@ -166,6 +168,7 @@ def _execute(run: OnlineRun, world: World, agent: Agent, adversary: OnlineAdvers
                 break
         op = plan.pop(0)
         state = world.apply(op, state)
+        run.final_state = state
         run.trajectory.append(op)
         predictor.observe(op)
     run.ending = GOAL
