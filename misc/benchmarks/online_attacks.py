@@ -2,14 +2,16 @@
 """Online against offline: how much the online adversary hurts an executing agent, at the same budget.
 
   .venv/bin/python misc/benchmarks/online_attacks.py [--per-domain 2] [--stackelberg 2] [--k 1,2,3,4]
-      [--keep any,solvable] [--threats informed,agent-heuristic,blackbox] [--offline window,bruteforce]
+      [--keep any,solvable] [--threats informed,agent-heuristic,blackbox,blackbox-table]
+      [--offline window,bruteforce]
       [--time-limit 60] [--tsv OUT] [--markdown OUT]
 
 The agent is the paper's (FD's lazy greedy search with h^FF and h^cea, preferred operators). Tasks:
 the fastest instances the shared baseline sweep lists as solved by it, --per-domain per paper domain,
 and the first --stackelberg problems of each shared Stackelberg family (their leader actions are the
 units, so the surface comes from the task). Each task is translated once; every run gets a copy.
-Online: `mode=online` for each threat. Offline: the method attacks first, then the agent plans once
+Online: `mode=online` for each threat (`blackbox-table`: threat=blackbox,strategy=table, the online
+window table instead of simulated re-plans). Offline: the method attacks first, then the agent plans once
 on the attacked task. Success: the executed (or planned) cost rises, or the agent is left provably
 without a plan; runs that hit the time limit (or whose agent gave up) are listed, not judged. The
 mean cost increase is over the runs whose agent reached the goal.
@@ -31,6 +33,7 @@ from tasks import AGENT, PAPER_DOMAINS, benchmarks_root, domain_file, solved_ins
 
 from adversarial_translate.adversary import attack  # noqa: E402
 from adversarial_translate.adversary.core.budget import Budget  # noqa: E402
+from adversarial_translate.adversary.core.domain import domain_info  # noqa: E402
 from adversarial_translate.adversary.online import loop  # noqa: E402
 from adversarial_translate.adversary.oracle.fd_search import Oracle  # noqa: E402
 from adversarial_translate.adversary.oracle.planner_config import PlannerConfig  # noqa: E402
@@ -54,7 +57,7 @@ def tasks(per_domain: int, per_family: int) -> list[tuple[str, Path]]:
 def online_row(task, problem: Path, spec: str, limit: float) -> dict[str, Any]:
     start = time.monotonic()
     run = loop.run_online(copy.deepcopy(task), attack.parse(spec), Budget(limit), list(AGENT), log=lambda line: None,
-                          pddl=(str(domain_file(problem)), str(problem)))
+                          pddl=(str(domain_file(problem)), str(problem)), domain=domain_info(domain_file(problem)))
     reached = run.ending == loop.GOAL
     return {"base_cost": run.base_cost, "cost": run.executed_cost if reached else None, "ending": run.ending,
             "seconds": round(time.monotonic() - start, 2), "interventions": len(run.interventions),
@@ -77,6 +80,11 @@ def offline_row(task, problem: Path, spec: str, limit: float, base_cost: float) 
             "adversary_s_per_step": None}
 
 
+def _threat_keys(threat: str) -> str:
+    """`blackbox-table` is the blackbox threat with the online window table (strategy=table)."""
+    return "threat=blackbox,strategy=table" if threat == "blackbox-table" else f"threat={threat}"
+
+
 def measure(args: argparse.Namespace) -> list[dict[str, Any]]:
     rows = []
     for suite, problem in tasks(args.per_domain, args.stackelberg):
@@ -84,7 +92,7 @@ def measure(args: argparse.Namespace) -> list[dict[str, Any]]:
         base_cost = None
         for keep in args.keep:
             for k in args.k:
-                approaches = [(f"online-{t}", f"k={k},mode=online,threat={t},keep={keep}") for t in args.threats]
+                approaches = [(f"online-{t}", f"k={k},mode=online,{_threat_keys(t)},keep={keep}") for t in args.threats]
                 approaches += [(f"offline-{m}", f"k={k},keep={keep}{OFFLINE[m]}") for m in args.offline]
                 for approach, spec in approaches:
                     try:

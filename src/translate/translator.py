@@ -145,7 +145,8 @@ def _run_online(args: argparse.Namespace, spec, sas_task, budget: Budget, timer)
     with timers.timing("Executing the agent's plans against the online adversary", block=True):
         run_ = loop.run_online(sas_task, spec, budget, json.loads(args.agent_search), args.agent_time_limit,
                                log=lambda line: print(line, flush=True),
-                               pddl=(options.options.domain, options.options.problem))
+                               pddl=(options.options.domain, options.options.problem),
+                               domain=domain_info(options.options.domain))
     names = [op.name for op in sas_task.operators]  # a Stackelberg task is now its follower's task
     report = online_report.build_online_report(spec, run_, names)
     for line in online_report.log_lines(report):

@@ -27,6 +27,7 @@ from ..adversary.core.spec import integer, non_negative_int, positive_float, pos
 from ..adversary.core.domain import read_domain
 from ..adversary.windows.search_heuristics import HEURISTICS
 from ..adversary.windows.task_search import ALGORITHMS
+from ..adversary.online.tables import OnlineBuildParameters, build_online_table
 from ..adversary.windows.table_builder import BuildParameters, build_table
 from ..adversary.windows.training import derived_tasks, problem_tasks
 from ..translation import is_trivially_unsolvable, translate
@@ -46,13 +47,17 @@ def parser() -> argparse.ArgumentParser:
                         help="derive simple training tasks from this problem (goal subsets, walks)")
     p.add_argument("--out", required=True, type=Path)
     p.add_argument("--tasks", type=option_type(positive_int), default=40, help="number of training tasks (40)")
-    p.add_argument("--window", type=option_type(window_size), default=4, help="states per window, n (4)")
+    p.add_argument("--window", type=option_type(window_size), default=None,
+                   help="states per window, n (4; with --online 3)")
+    p.add_argument("--online", action="store_true",
+                   help="an online table for mode=online,strategy=table: windows of an executing agent's last "
+                        "steps whose next operator's removal hurt (planner default lama-first)")
     p.add_argument("--threshold", type=option_type(non_negative_int), default=1, help="minimum count to keep a window (1)")
     p.add_argument("--keep", type=option_type(positive_int), default=50, help="maximum windows kept (50)")
     p.add_argument("--jobs", type=option_type(positive_int), default=min(2, available_cores()),
                    help="parallel planner calls (2)")
     p.add_argument("--seed", type=option_type(integer), default=0)
-    p.add_argument("--planner", default=planner_config.DEFAULT_PLANNER,
+    p.add_argument("--planner", default=None,
                    help=f"adversary's FD planner (search string or alias; {planner_config.DEFAULT_PLANNER})")
     p.add_argument("--fallback", default=planner_config.DEFAULT_FALLBACK,
                    help="planner for tasks the first one cannot solve in --planner-time, or 'none'")
@@ -91,6 +96,9 @@ def build(args: argparse.Namespace) -> None:
     if not args.domain.is_file():
         raise TranslateError(f"cannot read domain file {args.domain}: no such file")
     domain = read_domain(args.domain)
+    online = OnlineBuildParameters()
+    args.planner = args.planner or (online.planner if args.online else planner_config.DEFAULT_PLANNER)
+    args.window = args.window or (online.window if args.online else 4)
     primary = planner_config.from_text(args.planner)
     fallback = None if args.fallback == "none" else planner_config.from_text(args.fallback)
     if args.out.parent and not args.out.parent.is_dir():
@@ -112,6 +120,16 @@ def build(args: argparse.Namespace) -> None:
     if not tasks:
         detail = f" ({errors[0]})" if errors else ""
         raise TranslateError(f"no usable training task{detail}")
+    if args.online:
+        params = OnlineBuildParameters(tasks=args.tasks, window=args.window, keep=args.keep, seed=args.seed,
+                                       planner=args.planner, call_time=args.call_time, jobs=args.jobs)
+        table = build_online_table(tasks, total, domain, params, Budget(args.time_limit),
+                                   log=None if args.quiet else _print_flushed)
+        _save(table, args, errors)
+        print(f"{PROG}: online table: {table.stats['windows_kept']} windows kept of {table.stats['windows_found']} "
+              f"from {table.stats['damaging_steps']} damaging steps of {table.stats['tasks_used']} tasks in "
+              f"{table.stats['build_seconds']}s -> {args.out}", file=sys.stderr)
+        return
     params = BuildParameters(tasks=args.tasks, window=args.window, threshold=args.threshold,
                              keep=args.keep, seed=args.seed, planner=args.planner, fallback=args.fallback,
                              call_time=args.call_time, jobs=args.jobs,
@@ -125,11 +143,7 @@ def build(args: argparse.Namespace) -> None:
                             lambda done, _, status: _advance(bar, done, status), log=log)
     if args.search or args.h:
         table.attack = {key: value for key, value in (("search", args.search), ("h", args.h)) if value}
-    table.stats["skipped_inputs"] = errors
-    try:
-        save(table, args.out)
-    except OSError as error:
-        raise OutputError(f"cannot write {args.out}: {error.strerror or error}") from None
+    _save(table, args, errors)
     stats = table.stats
     print(f"{PROG}: {stats['windows_kept']} windows kept of {stats['windows_found']} found "
           f"from {stats['tasks_used']} tasks {stats['outcomes']} in {stats['build_seconds']}s -> {args.out}",
@@ -137,6 +151,14 @@ def build(args: argparse.Namespace) -> None:
     if not table.entries:
         print(f"{PROG}: warning: the table is empty (no training task had a damaging operator "
               "that passed the threshold)", file=sys.stderr)
+
+
+def _save(table, args: argparse.Namespace, errors: list[str]) -> None:
+    table.stats["skipped_inputs"] = errors
+    try:
+        save(table, args.out)
+    except OSError as error:
+        raise OutputError(f"cannot write {args.out}: {error.strerror or error}") from None
 
 
 if __name__ == "__main__":

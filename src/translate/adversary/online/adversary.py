@@ -2,8 +2,9 @@
 hurts most, and spend budget only when that is now.
 
 For each step i of the predicted plan (up to `horizon`), and each affordable unit that takes away the
-operator the agent will apply there, it simulates the agent's re-plan from the state it will stand
-in: the predicted executed cost is the cost up to step i plus the re-plan's cost (infinite when the
+operator the agent will apply there (and, on a fresh plan, for the next step any operator of the
+plan ahead: the offline bruteforce scan from where the agent stands), it simulates the agent's re-plan from the state it will
+stand in: the predicted executed cost is the cost up to step i plus the re-plan's cost (infinite when the
 agent finds no plan; with keep=solvable such removals are not allowed). The best step wins; when it
 is the next step, the unit is removed now, else the adversary waits. On ties an adversary whose
 prediction is the agent's own search (informed, agent-heuristic) waits for the latest step: the agent
@@ -13,7 +14,8 @@ it chains up to `depth` removals at one step: block the next operator, then the 
 to instead, which is what an adversary watching the agent could do one re-plan after another.
 
 Simulations are FD searches; candidates are first estimated with h^FF (estimate.py): a relaxed dead
-end is certain and needs no search, and of the rest only the `simulate` best estimates are simulated.
+end is certain and needs no search, and of the look-ahead's candidates only the `simulate` best
+estimates are simulated (the fresh plan's scan is simulated whole: h^FF is often flat, as on barman).
 """
 
 from __future__ import annotations
@@ -52,6 +54,16 @@ class OnlineAdversary:
         self.seconds = 0.0
         self.evaluations = 0
         self.relaxed_dead_ends = 0
+        self._fresh = True  # the agent's plan is new: the first decision on it
+
+    def observe(self, op: int, state: State) -> None:
+        """The agent applied `op` and stands in `state`."""
+        self.predictor.observe(op)
+
+    def forget(self) -> None:
+        """Units were removed: the agent re-plans, the guess of its plan is made again."""
+        self.predictor.forget()
+        self._fresh = True
 
     def decide(self, state: State, removed: frozenset[int], spent: int,
                agent_plan: tuple[int, ...]) -> Choice | None:
@@ -73,8 +85,16 @@ class OnlineAdversary:
         for op in plan:
             prefix.append(prefix[-1] + self.world.cost(op))
         baseline = prefix[-1]
+        # at step i, the units taking away the operator applied there (screened by h^FF); for a fresh
+        # plan, also now those taking away any later operator, all simulated: the offline bruteforce scan,
+        # from where the agent stands (later, these would be new searches at every step)
         singles = [(i, (u,)) for i, op in enumerate(steps) for u in self._candidates(op, removed, spent)]
         values = self._values(singles, states, removed, prefix)
+        if self._fresh:
+            self._fresh = False
+            seen = set(singles)
+            scan = list(dict.fromkeys((0, (u,)) for op in plan[1:] for u in self._candidates(op, removed, spent)))
+            values += self._values([m for m in scan if m not in seen], states, removed, prefix, screen=False)
         best = _best_of(values, baseline, self.prefer_late)
         if best is None and self.depth > 1:
             best = _best_of(self._chains(values, states, removed, spent, prefix), baseline, self.prefer_late)
@@ -86,14 +106,19 @@ class OnlineAdversary:
         return self.model.affordable(units, spent + self.model.cost_of(used))
 
     def _screened(self, moves: list[tuple[int, tuple[int, ...]]], states: list[State], removed: frozenset[int],
-                  prefix: list[float]) -> tuple[list[tuple[int, tuple[int, ...]]], list[tuple[Choice, PlanResult]]]:
-        """The moves worth simulating (the best `simulate` by h^FF), and the relaxed dead ends, certain
-        without a search (dropped with keep=solvable)."""
+                  prefix: list[float], limit: int | None) -> tuple[list[tuple[int, tuple[int, ...]]],
+                                                               list[tuple[Choice, PlanResult]]]:
+        """The moves worth simulating (those simulated before, then the best `limit` by h^FF; all with
+        None), and the relaxed dead ends, certain without a search (dropped with keep=solvable)."""
         if self.estimate is None:
             return moves, []
-        estimated, dead = [], []
+        estimated, dead, known = [], [], []
         for i, units in moves:
-            h = self.estimate.h_ff(states[i], removed | self.model.operators_of(units))
+            gone = removed | self.model.operators_of(units)
+            if self.agent_model.known(states[i], gone):  # simulated before (a target it waits for): free
+                known.append((i, units))
+                continue
+            h = self.estimate.h_ff(states[i], gone)
             if h == math.inf:
                 self.relaxed_dead_ends += 1
                 if not self.model.keep_solvable:
@@ -101,14 +126,15 @@ class OnlineAdversary:
             else:
                 estimated.append((prefix[i] + h, i, units))
         estimated.sort(key=lambda entry: -entry[0])
-        chosen = estimated[: self.simulate] if self.simulate else estimated
-        return [(i, units) for _, i, units in chosen], dead
+        chosen = estimated[:limit] if limit else estimated
+        return known + [(i, units) for _, i, units in chosen], dead
 
     def _values(self, moves: list[tuple[int, tuple[int, ...]]], states: list[State], removed: frozenset[int],
-                prefix: list[float]) -> list[tuple[Choice, PlanResult]]:
+                prefix: list[float], screen: bool = True) -> list[tuple[Choice, PlanResult]]:
         """Each move's predicted executed cost, with the simulated re-plan (keep=solvable drops moves
-        that leave the agent no plan; moves whose re-plan gave no answer are dropped)."""
-        moves, scored = self._screened(moves, states, removed, prefix)
+        that leave the agent no plan; moves whose re-plan gave no answer are dropped); `screen`: only
+        the best `simulate` by h^FF are simulated."""
+        moves, scored = self._screened(moves, states, removed, prefix, self.simulate if screen else None)
         queries = [(states[i], removed | self.model.operators_of(units)) for i, units in moves]
         results = self._plans(queries)
         for (i, units), result in zip(moves, results):

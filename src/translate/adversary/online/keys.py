@@ -2,18 +2,22 @@
 
 from __future__ import annotations
 
-from ..core.spec import Key, choice, positive_int
+from ..core.spec import Key, choice, positive_int, text_value
 from ..oracle.session import PLANNING_KEYS
 
 THREATS = ("informed", "agent-heuristic", "blackbox")
 DEFAULT_STEPS = 10000
 DEFAULT_HORIZON = 20
-DEFAULT_SIMULATE = 4
+DEFAULT_SIMULATE = 8
 
 OWN_KEYS: tuple[Key, ...] = (
     Key("threat", choice(*THREATS), "informed",
         "what the adversary knows: informed (the agent's current plan), agent-heuristic (the agent's search "
         "and heuristic: it predicts the plan itself), blackbox (only states and the operators applied)"),
+    Key("strategy", choice("lookahead", "table"), "lookahead",
+        "lookahead: simulate the agent's re-plans along its predicted plan; table: the paper's blackbox, "
+        "remove the next operator when the window of the agent's last steps is in an online window table"),
+    Key("table", text_value, None, "strategy=table: an online window table (default: shipped, cached or built now)"),
     Key("steps", positive_int, DEFAULT_STEPS, "the most operators the agent applies before the run stops"),
     Key("horizon", positive_int, DEFAULT_HORIZON,
         f"how many steps of the predicted plan the adversary looks ahead (default {DEFAULT_HORIZON}; each is a "

@@ -13,6 +13,7 @@ from fast_downward.translate.sas_tasks import SASTask
 from ...resources import available_cores
 from .. import threat_model
 from ..core.budget import Budget
+from ..core.domain import DomainInfo
 from ..core.removal import RemovalModel
 from ..core.spec import AdversarySpec
 from ..oracle.fd_search import SOLVED, UNSOLVABLE, PlanResult
@@ -20,6 +21,8 @@ from ..static_facts import PddlFiles
 from .adversary import OnlineAdversary
 from .agent import Agent, agent_config
 from .estimate import RelaxedEstimate
+from .table_adversary import TableAdversary
+from .tables import OnlineBuildParameters, online_table
 from .prediction import AgentModel, Predictor, model_planner
 from .world import State, World
 
@@ -72,6 +75,9 @@ class OnlineRun:
     prediction_misses: int = 0
     seconds: float = 0.0
     final_state: State | None = None  # where the agent stood when the run ended
+    notes: list[str] = field(default_factory=list)
+    table_source: str | None = None  # strategy=table: which online window table
+    table_matches: int | None = None
 
     @property
     def removed_units(self) -> list[int]:
@@ -93,7 +99,7 @@ def _ending(result: PlanResult) -> str:
 
 def run_online(task: SASTask, spec: AdversarySpec, budget: Budget, agent_search: list[str],
                agent_time_cap: float | None = None, log: Callable[[str], None] = print,
-               pddl: PddlFiles | None = None) -> OnlineRun:
+               pddl: PddlFiles | None = None, domain: DomainInfo | None = None) -> OnlineRun:
     """Execute the agent's plans on `task` (a Stackelberg task becomes its follower task, in place)
     against the online adversary that `spec` describes."""
     start = time.monotonic()
@@ -105,20 +111,34 @@ def run_online(task: SASTask, spec: AdversarySpec, budget: Budget, agent_search:
     agent = Agent(task, config, budget, agent_time_cap)
     agent_model = AgentModel(task, primary, fallback, budget, options.get("jobs"), options.get("planner-time"))
     predictor = Predictor(options["threat"], agent_model)
-    adversary = OnlineAdversary(world, model, predictor, agent_model, options.get("horizon"), options["depth"],
-                                options.get("jobs") or available_cores(), prefer_late=options["threat"] != "blackbox",
-                                estimate=RelaxedEstimate(task), simulate=options["simulate"])
     run = OnlineRun(model, world)
+    adversary = _adversary(task, spec, world, model, predictor, agent_model, budget, domain, log, run)
     try:
-        _execute(run, world, agent, adversary, predictor, budget, options["steps"], log)
+        _execute(run, world, agent, adversary, budget, options["steps"], log)
     finally:
         agent.close()
         agent_model.close()
     run.adversary_seconds, run.agent_seconds = adversary.seconds, agent.seconds
     run.evaluations, run.relaxed_dead_ends = adversary.evaluations, adversary.relaxed_dead_ends
+    run.table_matches = getattr(adversary, "matches", None)
     run.prediction_hits, run.prediction_misses = predictor.hits, predictor.misses
     run.seconds = time.monotonic() - start
     return run
+
+
+def _adversary(task: SASTask, spec: AdversarySpec, world: World, model: RemovalModel, predictor: Predictor,
+               agent_model: AgentModel, budget: Budget, domain: DomainInfo | None, log: Callable[[str], None],
+               run: OnlineRun) -> OnlineAdversary | TableAdversary:
+    """The strategy the SPEC asks for (strategy=table loads or builds its online window table first)."""
+    options, estimate = spec.options, RelaxedEstimate(task)
+    if options["strategy"] == "table":
+        table, notes = online_table(task, domain, OnlineBuildParameters(), budget, log, options.get("table"))
+        run.notes += notes
+        run.table_source = table.source
+        return TableAdversary(world, model, predictor, agent_model, table, estimate.view, estimate, world.initial)
+    return OnlineAdversary(world, model, predictor, agent_model, options["horizon"], options["depth"],
+                           options.get("jobs") or available_cores(), prefer_late=options["threat"] != "blackbox",
+                           estimate=estimate, simulate=options["simulate"])
 
 
 def _plan(run: OnlineRun, agent: Agent, state: State, removed: frozenset[int], log: Callable[[str], None]) -> PlanResult:
@@ -129,7 +149,7 @@ def _plan(run: OnlineRun, agent: Agent, state: State, removed: frozenset[int], l
     return result
 
 
-def _execute(run: OnlineRun, world: World, agent: Agent, adversary: OnlineAdversary, predictor: Predictor,
+def _execute(run: OnlineRun, world: World, agent: Agent, adversary: OnlineAdversary | TableAdversary,
              budget: Budget, max_steps: int, log: Callable[[str], None]) -> None:
     model, state, removed = run.model, world.initial, frozenset()
     run.final_state = state
@@ -152,7 +172,7 @@ def _execute(run: OnlineRun, world: World, agent: Agent, adversary: OnlineAdvers
                 run.interventions.append(intervention)
                 run.spent += model.cost_of(choice.units)
                 removed = removed | model.operators_of(choice.units)
-                predictor.forget()
+                adversary.forget()
                 log(f"Adversary online: step {len(run.trajectory)}: removes "
                     f"{', '.join(model.units[u].name for u in choice.units)} "
                     f"(predicted executed cost {intervention.predicted_cost:g})")
@@ -170,5 +190,5 @@ def _execute(run: OnlineRun, world: World, agent: Agent, adversary: OnlineAdvers
         state = world.apply(op, state)
         run.final_state = state
         run.trajectory.append(op)
-        predictor.observe(op)
+        adversary.observe(op, state)
     run.ending = GOAL

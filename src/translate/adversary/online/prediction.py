@@ -52,6 +52,10 @@ class AgentModel:
             result = self.oracle.solve(frozenset(removed), initial=state)
         return result
 
+    def known(self, state: State, removed: AbstractSet[int]) -> bool:
+        """Was this re-plan simulated before (so asking again costs nothing)?"""
+        return self.oracle.cached(frozenset(removed), state) is not None
+
     def close(self) -> None:
         self.oracle.close()
 

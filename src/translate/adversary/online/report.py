@@ -34,7 +34,7 @@ def build_online_report(spec: AdversarySpec, run: OnlineRun, operator_names: lis
                                         makes_unsolvable=math.isinf(intervention.predicted_cost), reason=f"online, before step {intervention.step}{label}"))
     result = AttackResult(removals=removals, timed_out=run.ending == "out-of-time",
                           attacked_unsolvable=run.ending == "unsolvable", base_cost=run.base_cost,
-                          notes=list(model.notes))
+                          notes=[*model.notes, *run.notes])
     removed = {r.index for r in removals}
     reached = run.ending == GOAL
     executed = run.executed_cost if reached else None
@@ -56,6 +56,8 @@ def build_online_report(spec: AdversarySpec, run: OnlineRun, operator_names: lis
         "adversary_seconds_per_step": round(run.adversary_seconds / steps, 5),
         "adversary_evaluations": run.evaluations, "relaxed_dead_ends": run.relaxed_dead_ends,
         "prediction_hits": run.prediction_hits, "prediction_misses": run.prediction_misses,
+        "strategy": spec.get("strategy"),
+        **({"table": run.table_source, "table_matches": run.table_matches} if run.table_source else {}),
     }
     extra = {"mode": "online", "online": online, **model.report(run.removed_units, operator_names)}
     return build_report(spec, result, len(operator_names), len(operator_names) - len(removed), run.seconds, extra)

@@ -217,6 +217,12 @@ class Oracle:
                 self._cache[key] = result
         return result
 
+    def cached(self, removed: AbstractSet[int] = frozenset(), initial: Sequence[int] | None = None) -> PlanResult | None:
+        """The definitive answer `solve` already has for this question with the oracle's planner, if any."""
+        key = (frozenset(removed), None, self.planner.search_args, None if initial is None else tuple(initial))
+        with self._lock:
+            return self._cache.get(key)
+
     def solve_many(self, removal_sets: Sequence[AbstractSet[int]], bound: float | None = None,
                    time_limit: float | None = None) -> list[PlanResult]:
         """`solve` for each removal set, `jobs` calls at a time, results in input order."""
