@@ -42,19 +42,14 @@ class Choice:
     value: float
 
 
-class OnlineAdversary:
-    def __init__(self, world: World, model: RemovalModel, predictor: Predictor, agent_model: AgentModel,
-                 horizon: int | None, depth: int, jobs: int, prefer_late: bool,
-                 estimate: RelaxedEstimate | None = None, simulate: int | None = None) -> None:
-        self.world, self.model = world, model
-        self.prefer_late = prefer_late
-        self.estimate, self.simulate = estimate, simulate
-        self.predictor, self.agent_model = predictor, agent_model
-        self.horizon, self.depth, self.jobs = horizon, depth, max(1, jobs)
+class Adversary:
+    """What the execution loop asks of an online adversary: watch the agent, decide before each step.
+    A strategy implements `_choose` on the predicted plan; the time it takes is counted here."""
+
+    def __init__(self, predictor: Predictor) -> None:
+        self.predictor = predictor
         self.seconds = 0.0
-        self.evaluations = 0
-        self.relaxed_dead_ends = 0
-        self._fresh = True  # the agent's plan is new: the first decision on it
+        self.evaluations = self.relaxed_dead_ends = 0
 
     def observe(self, op: int, state: State) -> None:
         """The agent applied `op` and stands in `state`."""
@@ -63,7 +58,6 @@ class OnlineAdversary:
     def forget(self) -> None:
         """Units were removed: the agent re-plans, the guess of its plan is made again."""
         self.predictor.forget()
-        self._fresh = True
 
     def decide(self, state: State, removed: frozenset[int], spent: int,
                agent_plan: tuple[int, ...]) -> Choice | None:
@@ -71,12 +65,32 @@ class OnlineAdversary:
         start = time.monotonic()
         try:
             plan = self.predictor.predict(state, removed, agent_plan)
-            if not plan:
-                return None
-            best = self._best(state, removed, spent, plan)
-            return best if best is not None and best.offset == 0 else None
+            return self._choose(state, removed, spent, plan) if plan else None
         finally:
             self.seconds += time.monotonic() - start
+
+    def _choose(self, state: State, removed: frozenset[int], spent: int, plan: tuple[int, ...]) -> Choice | None:
+        raise NotImplementedError
+
+
+class OnlineAdversary(Adversary):
+    def __init__(self, world: World, model: RemovalModel, predictor: Predictor, agent_model: AgentModel,
+                 horizon: int | None, depth: int, jobs: int, prefer_late: bool,
+                 estimate: RelaxedEstimate | None = None, simulate: int | None = None) -> None:
+        super().__init__(predictor)
+        self.world, self.model, self.agent_model = world, model, agent_model
+        self.prefer_late = prefer_late
+        self.estimate, self.simulate = estimate, simulate
+        self.horizon, self.depth, self.jobs = horizon, depth, max(1, jobs)
+        self._fresh = True  # the agent's plan is new: the first decision on it
+
+    def forget(self) -> None:
+        super().forget()
+        self._fresh = True
+
+    def _choose(self, state: State, removed: frozenset[int], spent: int, plan: tuple[int, ...]) -> Choice | None:
+        best = self._best(state, removed, spent, plan)
+        return best if best is not None and best.offset == 0 else None
 
     def _best(self, state: State, removed: frozenset[int], spent: int, plan: tuple[int, ...]) -> Choice | None:
         steps = plan[: self.horizon] if self.horizon else plan

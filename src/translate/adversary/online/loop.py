@@ -18,7 +18,7 @@ from ..core.removal import RemovalModel
 from ..core.spec import AdversarySpec
 from ..oracle.fd_search import SOLVED, UNSOLVABLE, PlanResult
 from ..static_facts import PddlFiles
-from .adversary import OnlineAdversary
+from .adversary import Adversary, OnlineAdversary
 from .agent import Agent, agent_config
 from .estimate import RelaxedEstimate
 from .table_adversary import TableAdversary
@@ -128,7 +128,7 @@ def run_online(task: SASTask, spec: AdversarySpec, budget: Budget, agent_search:
 
 def _adversary(task: SASTask, spec: AdversarySpec, world: World, model: RemovalModel, predictor: Predictor,
                agent_model: AgentModel, budget: Budget, domain: DomainInfo | None, log: Callable[[str], None],
-               run: OnlineRun) -> OnlineAdversary | TableAdversary:
+               run: OnlineRun) -> Adversary:
     """The strategy the SPEC asks for (strategy=table loads or builds its online window table first)."""
     options, estimate = spec.options, RelaxedEstimate(task)
     if options["strategy"] == "table":
@@ -149,7 +149,7 @@ def _plan(run: OnlineRun, agent: Agent, state: State, removed: frozenset[int], l
     return result
 
 
-def _execute(run: OnlineRun, world: World, agent: Agent, adversary: OnlineAdversary | TableAdversary,
+def _execute(run: OnlineRun, world: World, agent: Agent, adversary: Adversary,
              budget: Budget, max_steps: int, log: Callable[[str], None]) -> None:
     model, state, removed = run.model, world.initial, frozenset()
     run.final_state = state

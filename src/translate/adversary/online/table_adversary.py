@@ -10,62 +10,50 @@ not made. The predicted executed cost it reports is the relaxed estimate (h^FF) 
 from __future__ import annotations
 
 import math
-import time
 
 from ..core.removal import RemovalModel
 from ..windows.canonical import window_from_trace
 from ..windows.table import WindowTable
 from ..windows.task_view import TaskView
-from .adversary import Choice
+from .adversary import Adversary, Choice
 from .estimate import RelaxedEstimate
 from .prediction import AgentModel, Predictor
 from .world import State, World
 
 
-class TableAdversary:
+class TableAdversary(Adversary):
     def __init__(self, world: World, model: RemovalModel, predictor: Predictor, agent_model: AgentModel,
                  table: WindowTable, view: TaskView, estimate: RelaxedEstimate, initial: State) -> None:
-        self.world, self.model, self.predictor, self.agent_model = world, model, predictor, agent_model
+        super().__init__(predictor)
+        self.world, self.model, self.agent_model = world, model, agent_model
         self.table, self.view, self.estimate = table, view, estimate
         self.states: list[State] = [initial]
         self.ops: list[int] = []
-        self.seconds = 0.0
-        self.evaluations = self.relaxed_dead_ends = self.matches = 0
+        self.matches = 0
 
     def observe(self, op: int, state: State) -> None:
-        self.predictor.observe(op)
+        super().observe(op, state)
         self.ops.append(op)
         self.states.append(state)
 
-    def forget(self) -> None:
-        self.predictor.forget()
-
-    def decide(self, state: State, removed: frozenset[int], spent: int,
-               agent_plan: tuple[int, ...]) -> Choice | None:
-        start = time.monotonic()
-        try:
-            plan = self.predictor.predict(state, removed, agent_plan)
-            if not plan:
-                return None
-            op = plan[0]
-            size = self.table.window_size
-            states = [*self.states[-(size - 1):], self.world.apply(op, state)]
-            ops = [*self.ops[-(size - 2):], op] if size > 2 else [op]
-            if self.table.match(window_from_trace(self.view, states, ops)) is None:
-                return None
-            self.matches += 1
-            units = self.model.affordable(self.model.by_operator.get(op, ()), spent)
-            for unit in sorted(units, key=lambda u: (self.model.costs[u], u)):
-                gone = removed | self.model.operators_of((unit,))
-                h = self.estimate.h_ff(state, gone)
-                if self.model.keep_solvable:
-                    if h == math.inf:
-                        self.relaxed_dead_ends += 1
-                        continue
-                    self.evaluations += 1
-                    if not self.agent_model.plan(state, gone).solved:
-                        continue
-                return Choice(0, (unit,), h)
+    def _choose(self, state: State, removed: frozenset[int], spent: int, plan: tuple[int, ...]) -> Choice | None:
+        op = plan[0]
+        size = self.table.window_size
+        states = [*self.states[-(size - 1):], self.world.apply(op, state)]
+        ops = [*self.ops[-(size - 2):], op] if size > 2 else [op]
+        if self.table.match(window_from_trace(self.view, states, ops)) is None:
             return None
-        finally:
-            self.seconds += time.monotonic() - start
+        self.matches += 1
+        units = self.model.affordable(self.model.by_operator.get(op, ()), spent)
+        for unit in sorted(units, key=lambda u: (self.model.costs[u], u)):
+            gone = removed | self.model.operators_of((unit,))
+            h = self.estimate.h_ff(state, gone)
+            if self.model.keep_solvable:
+                if h == math.inf:
+                    self.relaxed_dead_ends += 1
+                    continue
+                self.evaluations += 1
+                if not self.agent_model.plan(state, gone).solved:
+                    continue
+            return Choice(0, (unit,), h)
+        return None

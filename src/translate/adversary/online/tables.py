@@ -30,8 +30,8 @@ from ..core.progress_log import ProgressLog
 from ..oracle.fd_search import Oracle
 from ..oracle.planner_config import from_text
 from ..windows.canonical import canonical_key, canonical_text, window_from_trace
-from ..windows.table import TableEntry, WindowTable, load, save
-from ..windows.table_lookup import SHIPPED, cache_dir
+from ..windows.table import TableEntry, WindowTable, load
+from ..windows.table_lookup import SHIPPED, cache_dir, cached_or_built
 from ..windows.task_search import trace
 from ..windows.task_view import TaskView
 from ..windows.training import TrainingTask, derived_tasks
@@ -150,24 +150,13 @@ def online_table(task: SASTask, domain: DomainInfo | None, params: OnlineBuildPa
     shipped = shipped_online_table(domain) if domain is not None else None
     if shipped is not None:
         return shipped, notes
+
+    def build() -> WindowTable:
+        log(f"Adversary online: no online window table for this domain; building one from {params.tasks} "
+            "derived tasks")
+        info = domain or DomainInfo("unknown", frozenset(), "unknown", "unknown")
+        return build_online_table(derived_tasks(task, params.tasks, 3, params.seed, "target"), params.tasks, info,
+                                  params, budget, log)
     path = _cache_path(domain, params) if domain is not None else None
-    if path is not None and path.is_file():
-        try:
-            table = load(path)
-            table.source = f"cache:{path}"
-            return table, notes
-        except TableError as error:
-            notes.append(f"ignored unusable cached online table ({error}); rebuilding")
-    log(f"Adversary online: no online window table for this domain; building one from {params.tasks} derived tasks")
-    info = domain or DomainInfo("unknown", frozenset(), "unknown", "unknown")
-    table = build_online_table(derived_tasks(task, params.tasks, 3, params.seed, "target"), params.tasks, info,
-                               params, budget, log)
-    table.source = "built (not cached)"
-    if path is not None and not budget.exhausted:
-        try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            save(table, path)
-            table.source = f"cache:{path}"
-        except OSError as error:
-            notes.append(f"could not cache the online table in {path.parent}: {error.strerror or error}")
-    return table, notes
+    table, built_notes = cached_or_built(path, build, budget, "online window table")
+    return table, notes + built_notes

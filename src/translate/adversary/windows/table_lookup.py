@@ -14,6 +14,7 @@ import json
 import os
 from dataclasses import asdict
 from pathlib import Path
+from typing import Callable
 
 from fast_downward.translate.sas_tasks import SASTask
 
@@ -62,31 +63,40 @@ def given_table(path: str, domain: DomainInfo | None) -> tuple[WindowTable, str 
     return table, note
 
 
-def derived_table(task: SASTask, domain: DomainInfo | None, params: BuildParameters, goal_size: int,
-                  primary: PlannerConfig, fallback: PlannerConfig | None, budget: Budget,
-                  log) -> tuple[WindowTable, list[str]]:
-    """A cached table for this domain and parameters, or one built from derived tasks now."""
+def cached_or_built(path: Path | None, build: Callable[[], WindowTable], budget: Budget,
+                    what: str = "table") -> tuple[WindowTable, list[str]]:
+    """The table cached at `path`, or `build()` now, then cached there (not when the time budget ran
+    out while building: a table built in a hurry is used once, not kept)."""
     notes: list[str] = []
-    path = cache_path(domain, params, goal_size) if domain is not None else None
     if path is not None and path.is_file():
         try:
             table = load(path)
             table.source = f"cache:{path}"
             return table, notes
         except TableError as error:
-            notes.append(f"ignored unusable cached table ({error}); rebuilding")
-    log(f"Adversary window: no table for this domain; building one from {params.tasks} derived tasks")
-    tasks = derived_tasks(task, params.tasks, goal_size, params.seed, "target")
-    info = domain or DomainInfo("unknown", frozenset(), "unknown", "unknown")
-    table = build_table(tasks, len(tasks), info, params, primary, fallback, budget, log=log)
+            notes.append(f"ignored unusable cached {what} ({error}); rebuilding")
+    table = build()
     table.source = "built (not cached)"
     if budget.exhausted:
-        notes.append("the time budget ran out while building the table; it was used but not cached")
+        notes.append(f"the time budget ran out while building the {what}; it was used but not cached")
     elif path is not None:
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             save(table, path)
             table.source = f"cache:{path}"
         except OSError as error:
-            notes.append(f"could not cache the table in {path.parent}: {error.strerror or error}")
+            notes.append(f"could not cache the {what} in {path.parent}: {error.strerror or error}")
     return table, notes
+
+
+def derived_table(task: SASTask, domain: DomainInfo | None, params: BuildParameters, goal_size: int,
+                  primary: PlannerConfig, fallback: PlannerConfig | None, budget: Budget,
+                  log) -> tuple[WindowTable, list[str]]:
+    """A cached table for this domain and parameters, or one built from derived tasks now."""
+    def build() -> WindowTable:
+        log(f"Adversary window: no table for this domain; building one from {params.tasks} derived tasks")
+        tasks = derived_tasks(task, params.tasks, goal_size, params.seed, "target")
+        info = domain or DomainInfo("unknown", frozenset(), "unknown", "unknown")
+        return build_table(tasks, len(tasks), info, params, primary, fallback, budget, log=log)
+    path = cache_path(domain, params, goal_size) if domain is not None else None
+    return cached_or_built(path, build, budget)
