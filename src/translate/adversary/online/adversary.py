@@ -15,7 +15,8 @@ to instead, which is what an adversary watching the agent could do one re-plan a
 
 Simulations are FD searches; candidates are first estimated with h^FF (estimate.py): a relaxed dead
 end is certain and needs no search, and of the look-ahead's candidates only the `simulate` best
-estimates are simulated (the fresh plan's scan is simulated whole: h^FF is often flat, as on barman).
+estimates are simulated. The fresh plan's scan is simulated whole when a quarter of the time left
+affords it (h^FF is often flat, as on barman), else screened the same way.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ import math
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
-from typing import AbstractSet, Sequence
+from typing import AbstractSet, Callable, Sequence
 
 from ..core.removal import RemovalModel
 from ..oracle.fd_search import DEFINITIVE, UNSOLVABLE, PlanResult
@@ -76,8 +77,10 @@ class Adversary:
 class OnlineAdversary(Adversary):
     def __init__(self, world: World, model: RemovalModel, predictor: Predictor, agent_model: AgentModel,
                  horizon: int | None, depth: int, jobs: int, prefer_late: bool,
-                 estimate: RelaxedEstimate | None = None, simulate: int | None = None) -> None:
+                 estimate: RelaxedEstimate | None = None, simulate: int | None = None,
+                 affordable_searches: Callable[[], float] = lambda: math.inf) -> None:
         super().__init__(predictor)
+        self.affordable_searches = affordable_searches
         self.world, self.model, self.agent_model = world, model, agent_model
         self.prefer_late = prefer_late
         self.estimate, self.simulate = estimate, simulate
@@ -100,15 +103,18 @@ class OnlineAdversary(Adversary):
             prefix.append(prefix[-1] + self.world.cost(op))
         baseline = prefix[-1]
         # at step i, the units taking away the operator applied there (screened by h^FF); for a fresh
-        # plan, also now those taking away any later operator, all simulated: the offline bruteforce scan,
-        # from where the agent stands (later, these would be new searches at every step)
+        # plan, also now those taking away any later operator, all simulated when the time budget
+        # affords it: the offline bruteforce scan, from where the agent stands (later, these would be new
+        # searches at every step)
         singles = [(i, (u,)) for i, op in enumerate(steps) for u in self._candidates(op, removed, spent)]
         values = self._values(singles, states, removed, prefix)
         if self._fresh:
             self._fresh = False
             seen = set(singles)
-            scan = list(dict.fromkeys((0, (u,)) for op in plan[1:] for u in self._candidates(op, removed, spent)))
-            values += self._values([m for m in scan if m not in seen], states, removed, prefix, screen=False)
+            scan = [m for m in dict.fromkeys((0, (u,)) for op in plan[1:] for u in self._candidates(op, removed, spent))
+                    if m not in seen]
+            whole = len(scan) <= self.jobs * self.affordable_searches()
+            values += self._values(scan, states, removed, prefix, screen=not whole)
         best = _best_of(values, baseline, self.prefer_late)
         if best is None and self.depth > 1:
             best = _best_of(self._chains(values, states, removed, spent, prefix), baseline, self.prefer_late)

@@ -4,6 +4,7 @@ limit, or when the time budget is spent."""
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from typing import Any, Callable
@@ -138,7 +139,21 @@ def _adversary(task: SASTask, spec: AdversarySpec, world: World, model: RemovalM
         return TableAdversary(world, model, predictor, agent_model, table, estimate.view, estimate, world.initial)
     return OnlineAdversary(world, model, predictor, agent_model, options["horizon"], options["depth"],
                            options.get("jobs") or available_cores(), prefer_late=options["threat"] != "blackbox",
-                           estimate=estimate, simulate=options["simulate"])
+                           estimate=estimate, simulate=options["simulate"],
+                           affordable_searches=lambda: _affordable_searches(budget, run))
+
+
+# Share of the time left that a fresh plan's whole scan may take (estimated from the agent's searches).
+SCAN_SHARE = 0.25
+
+
+def _affordable_searches(budget: Budget, run: OnlineRun) -> float:
+    """How many searches like the agent's so far fit in SCAN_SHARE of the time left (unlimited: all)."""
+    remaining = budget.remaining()
+    timed = [replan.seconds for replan in run.replans if replan.seconds > 0]
+    if remaining is None or not timed:
+        return math.inf
+    return SCAN_SHARE * remaining / (sum(timed) / len(timed))
 
 
 def _plan(run: OnlineRun, agent: Agent, state: State, removed: frozenset[int], log: Callable[[str], None]) -> PlanResult:
