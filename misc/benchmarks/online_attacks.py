@@ -4,9 +4,10 @@
   .venv/bin/python misc/benchmarks/online_attacks.py [--per-domain 2] [--stackelberg 2] [--k 1,2,3,4]
       [--keep any,solvable] [--threats informed,agent-heuristic,blackbox,blackbox-table]
       [--offline window,bruteforce]
-      [--time-limit 60] [--tsv OUT] [--markdown OUT]
+      [--time-limit 60] [--agent paper|optimal] [--domains D,...] [--tsv OUT] [--markdown OUT]
 
-The agent is the paper's (FD's lazy greedy search with h^FF and h^cea, preferred operators). Tasks:
+The agent is the paper's (FD's lazy greedy search with h^FF and h^cea, preferred operators), or with
+--agent optimal FD's A* with LM-cut, whose costs compare with `--offline exact`'s optimum. Tasks:
 the fastest instances the shared baseline sweep lists as solved by it, --per-domain per paper domain,
 and the first --stackelberg problems of each shared Stackelberg family (their leader actions are the
 units, so the surface comes from the task). Each task is translated once; every run gets a copy.
@@ -40,23 +41,26 @@ from adversarial_translate.adversary.oracle.planner_config import PlannerConfig 
 from adversarial_translate.benchmarks import family_folder, suite_problems  # noqa: E402
 from adversarial_translate.errors import AdversaryError  # noqa: E402
 
-OFFLINE = {"window": "", "bruteforce": ",method=bruteforce,planner-alias=lama-first,fallback=none,planner-time=10"}
+OFFLINE = {"window": "", "bruteforce": ",method=bruteforce,planner-alias=lama-first,fallback=none,planner-time=10",
+           "exact": ",method=exact"}
+# --agent optimal: FD's A* with LM-cut, so executed costs compare with the exact offline optimum
+AGENTS = {"paper": AGENT, "optimal": ("--search", "astar(lmcut())")}
 STACKELBERG = ("nomystery-tc1", "nomystery-tc4", "transport-tc1", "transport-tc4")
 FIELDS = ("suite", "problem", "approach", "keep", "k", "base_cost", "cost", "ending", "succeeded",
           "seconds", "adversary_s_per_step", "interventions")
 
 
-def tasks(per_domain: int, per_family: int) -> list[tuple[str, Path]]:
-    chosen = [(domain, problem) for domain in PAPER_DOMAINS for problem in solved_instances(domain, per_domain)]
+def tasks(per_domain: int, per_family: int, domains: list[str] | None = None) -> list[tuple[str, Path]]:
+    chosen = [(domain, problem) for domain in domains or PAPER_DOMAINS for problem in solved_instances(domain, per_domain)]
     root = benchmarks_root()
     for family in STACKELBERG if per_family else ():
         chosen += [(family, problem) for problem in suite_problems(family_folder(family, root))[:per_family]]
     return chosen
 
 
-def online_row(task, problem: Path, spec: str, limit: float) -> dict[str, Any]:
+def online_row(task, problem: Path, spec: str, limit: float, agent: tuple[str, ...]) -> dict[str, Any]:
     start = time.monotonic()
-    run = loop.run_online(copy.deepcopy(task), attack.parse(spec), Budget(limit), list(AGENT), log=lambda line: None,
+    run = loop.run_online(copy.deepcopy(task), attack.parse(spec), Budget(limit), list(agent), log=lambda line: None,
                           pddl=(str(domain_file(problem)), str(problem)), domain=domain_info(domain_file(problem)))
     reached = run.ending == loop.GOAL
     return {"base_cost": run.base_cost, "cost": run.executed_cost if reached else None, "ending": run.ending,
@@ -64,12 +68,13 @@ def online_row(task, problem: Path, spec: str, limit: float) -> dict[str, Any]:
             "adversary_s_per_step": round(run.adversary_seconds / max(1, len(run.trajectory)), 4)}
 
 
-def offline_row(task, problem: Path, spec: str, limit: float, base_cost: float) -> dict[str, Any]:
+def offline_row(task, problem: Path, spec: str, limit: float, base_cost: float,
+                agent_search: tuple[str, ...]) -> dict[str, Any]:
     start = time.monotonic()
     attacked = copy.deepcopy(task)
     report = attack.attack(attacked, attack.parse(spec), Budget(limit), log=lambda line: None,
-                           agent_search=list(AGENT), pddl=(str(domain_file(problem)), str(problem)))
-    agent = Oracle(attacked, PlannerConfig("ffcea", AGENT), Budget(None), jobs=1, call_time_cap=limit)
+                           agent_search=list(agent_search), pddl=(str(domain_file(problem)), str(problem)))
+    agent = Oracle(attacked, PlannerConfig("agent", agent_search), Budget(None), jobs=1, call_time_cap=limit)
     try:
         result = agent.solve()
     finally:
@@ -87,7 +92,7 @@ def _threat_keys(threat: str) -> str:
 
 def measure(args: argparse.Namespace) -> list[dict[str, Any]]:
     rows = []
-    for suite, problem in tasks(args.per_domain, args.stackelberg):
+    for suite, problem in tasks(args.per_domain, args.stackelberg, args.domains):
         task = translate_task(problem)
         base_cost = None
         for keep in args.keep:
@@ -97,10 +102,10 @@ def measure(args: argparse.Namespace) -> list[dict[str, Any]]:
                 for approach, spec in approaches:
                     try:
                         if approach.startswith("online"):
-                            row = online_row(task, problem, spec, args.time_limit)
+                            row = online_row(task, problem, spec, args.time_limit, AGENTS[args.agent])
                             base_cost = row["base_cost"] if base_cost is None else base_cost
                         else:
-                            row = offline_row(task, problem, spec, args.time_limit, base_cost)
+                            row = offline_row(task, problem, spec, args.time_limit, base_cost, AGENTS[args.agent])
                     except AdversaryError as error:
                         row = {"ending": f"error: {error}"}
                     row.update(suite=suite, problem=problem.name, approach=approach, keep=keep, k=k)
@@ -147,6 +152,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--threats", type=lambda t: t.split(","), default=["informed", "agent-heuristic", "blackbox"])
     parser.add_argument("--offline", type=lambda t: [m for m in t.split(",") if m], default=["window", "bruteforce"])
     parser.add_argument("--time-limit", type=float, default=60.0, help="seconds per run (attack and agent)")
+    parser.add_argument("--agent", choices=sorted(AGENTS), default="paper",
+                        help="paper: lazy greedy h^FF/h^cea; optimal: A* with LM-cut (compare with --offline exact)")
+    parser.add_argument("--domains", type=lambda t: t.split(","), default=None, help="paper domains to use")
     parser.add_argument("--tsv", type=Path)
     parser.add_argument("--markdown", type=Path)
     args = parser.parse_args(argv)
