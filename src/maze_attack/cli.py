@@ -27,6 +27,7 @@ from .asciimap import format_ascii, load_maze
 from .attack import run_online_attack
 from .dstar_lite import DStarLite
 from .grid import Grid, MazeError, MazeFileError, random_maze
+from .lookahead import run_lookahead_attack
 from .heuristics import NAMES as HEURISTICS
 from .movingai import Scenario, format_map, format_scen, read_scen
 from .table import WindowTable, load_table, save_table, shipped_table
@@ -116,28 +117,33 @@ def _bar(total: int, label: str) -> tqdm:
     return tqdm(total=total, desc=label, unit="maze", disable=None)
 
 
-def _table_for(threat: str, mode: str, path: str | None) -> WindowTable:
-    if path:
-        return load_table(path)
+def _table_for(threat: str, mode: str, path: str | None) -> WindowTable | None:
+    """The table of the attack; None for lookahead, which simulates the agent instead (a --table
+    is still read, so a bad file fails as for the other variants)."""
+    table = load_table(path) if path else None
+    if mode == "lookahead":
+        return None
+    if table is not None:
+        return table
     t = THREATS[threat]
     return shipped_table(t.online_table if mode == "improved" else t.table)
 
 
 def _experiment(a: argparse.Namespace) -> None:
-    from .experiment import ATTACKS, REFERENCES, Config, run_experiment
+    from .experiment import REFERENCES, Config, parse_attacks, run_experiment
     from .report import to_markdown, write_outputs
     refs = tuple(r for r in a.references.split(",") if r)
     for r in refs:
         if r not in REFERENCES:
             raise MazeError(f"unknown reference {r!r} (choose from {', '.join(REFERENCES)})")
-    if a.attack not in ATTACKS:
-        raise MazeError(f"--attack must be one of {', '.join(ATTACKS)}")
+    parse_attacks(a.attack)
     sizes, walls = _ints(a.size, "--size", 2), _ints(a.walls, "--walls", 0)
     threats, jobs = tuple(parse_threats(a.threats)), a.jobs or min(2, available_cores())
     Path(a.out).mkdir(parents=True, exist_ok=True)  # an unwritable --out fails now, not after the run
     outcomes, t0 = [], time.monotonic()
     for size in sizes:
-        cfg = Config(size, a.density, a.mazes, walls, threats, a.seed, a.heuristic, refs, a.attack)
+        cfg = Config(size, a.density, a.mazes, walls, threats, a.seed, a.heuristic, refs, a.attack,
+                     not a.same_step_walls)
         t1 = time.monotonic()
         with _bar(a.mazes, f"{size}x{size}") as bar:
             outcomes.append(run_experiment(cfg, jobs, bar.update))
@@ -203,8 +209,10 @@ def _load_grid(a: argparse.Namespace) -> Grid:
     return grid
 
 
-def _attack_one(grid: Grid, threat: str, k: int, heuristic: str, table: WindowTable, mode: str):
+def _attack_one(grid: Grid, threat: str, k: int, heuristic: str, table: WindowTable | None, mode: str):
     agent = DStarLite(grid, heuristic)
+    if mode == "lookahead":
+        return agent, run_lookahead_attack(agent, THREATS[threat], k)
     predict = THREATS[threat].predictor(heuristic, grid.width, avoid_back=mode == "improved")
     return agent, run_online_attack(agent, predict, table, k)
 
@@ -288,8 +296,11 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--threats", type=_threat_list, default="informed,agent-heuristic,blackbox")
     e.add_argument("--references", default="random,optimal",
                    help="comma list of random, optimal, optimal-upfront, optimal-online, no-table ('' for none)")
-    e.add_argument("--attack", default="improved",
-                   help="improved (online-replay tables, default), paper (Algorithm 1 tables) or both")
+    e.add_argument("--attack", default="lookahead",
+                   help="comma list of lookahead (simulates the agent, default), improved (online-replay "
+                        "tables), paper (Algorithm 1 tables); both = improved,paper; the first names the rows")
+    e.add_argument("--same-step-walls", action="store_true",
+                   help="lookahead: allow a second wall at the step of the first (as the optimal-online bound)")
     e.add_argument("--heuristic", default="euclidean", choices=HEURISTICS, help="agent heuristic")
     e.add_argument("--seed", type=_integer(), default=0)
     e.add_argument("--jobs", type=count, default=None, help="worker processes (default: min(2, CPUs))")
@@ -327,7 +338,7 @@ def build_parser() -> argparse.ArgumentParser:
             d.add_argument("--threat", type=_threat_list, default="informed,agent-heuristic,blackbox")
         d.add_argument("--walls", type=index, default=2)
         d.add_argument("--heuristic", default="euclidean", choices=HEURISTICS)
-        d.add_argument("--attack", default="improved", choices=("improved", "paper"))
+        d.add_argument("--attack", default="lookahead", choices=("lookahead", "improved", "paper"))
         d.add_argument("--table", type=_text, help="window table JSON (instead of the shipped one)")
         if name == "draw":
             d.add_argument("--size", type=size, default=15)

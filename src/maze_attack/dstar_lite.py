@@ -203,6 +203,14 @@ class DStarLite:
         self.travelled.append(nxt)
         return nxt
 
+    def move_to(self, cell: int, travelled: list[int]) -> None:
+        """Put the agent on ``cell`` with the given history (an adversary re-syncing its model
+        of the agent with where the real one went): k_m grows as for a move, then repair."""
+        self.km += self.h(self.last, cell)
+        self.last = self.start = cell
+        self.travelled = list(travelled)
+        self.compute_shortest_path()
+
     def travelled_cost(self) -> int:
         return len(self.travelled) - 1
 

@@ -11,12 +11,14 @@ from dataclasses import dataclass, field
 from .attack import AttackResult, run_online_attack
 from .dstar_lite import DStarLite
 from .grid import Grid, MazeError, random_maze
+from .lookahead import run_lookahead_attack
 from .references import optimal_online, optimal_upfront, random_walls
 from .table import WindowTable, shipped_table
 from .threats import THREATS
 
 REFERENCES = ("random", "optimal", "optimal-upfront", "optimal-online", "no-table")
-ATTACKS = ("improved", "paper", "both")
+VARIANTS = ("lookahead", "improved", "paper")
+ATTACKS = VARIANTS + ("both",)  # "both" is the older spelling of "improved,paper"
 # Paper, section "D*Lite": success rate (%) and mean cost increase (steps) for k = 1, 2.
 PAPER = {("informed", 1): (66.86, 2.48), ("informed", 2): (82.65, 4.62),
          ("agent-heuristic", 1): (57.53, 2.27), ("agent-heuristic", 2): (79.73, 4.44),
@@ -36,17 +38,38 @@ class Config:
     seed: int = 0
     heuristic: str = "euclidean"
     references: tuple[str, ...] = ("random", "optimal")
-    attack: str = "improved"
+    attack: str = "lookahead"
+    one_per_step: bool = True  # lookahead: at most one new wall per step, as in the paper
+
+    def variants(self) -> tuple[str, ...]:
+        """The attack variants to run, first one first (``attack`` is a comma list or "both")."""
+        return parse_attacks(self.attack)
 
     def methods(self) -> list[tuple[str, str]]:
-        """(row name, attack variant) for every attack row; "-paper" marks the paper-faithful one
-        when both variants run."""
-        modes = ("improved", "paper") if self.attack == "both" else (self.attack,)
-        return [(t if m == modes[0] else f"{t}-paper", m) for m in modes for t in self.threats]
+        """(row name, attack variant) for every attack row: the first variant's rows are named by
+        the threat model alone, the others' get "-<variant>" (e.g. informed-paper)."""
+        modes = self.variants()
+        return [(t if m == modes[0] else f"{t}-{m}", m) for m in modes for t in self.threats]
 
     def predictor(self, name: str, width: int):
         mode = dict(self.methods())[name]
-        return THREATS[name.removesuffix("-paper")].predictor(self.heuristic, width, mode == "improved")
+        return THREATS[threat_of(name)].predictor(self.heuristic, width, mode == "improved")
+
+
+def parse_attacks(text: str) -> tuple[str, ...]:
+    names = [v.strip() for v in text.split(",") if v.strip()]
+    names = [n for v in names for n in (("improved", "paper") if v == "both" else (v,))]
+    bad = [n for n in names if n not in VARIANTS]
+    if not names or bad or len(set(names)) != len(names):
+        raise MazeError(f"--attack must be a comma list of distinct {', '.join(ATTACKS)}, got {text!r}")
+    return tuple(names)
+
+
+def threat_of(name: str) -> str:
+    """The threat model of a row name (informed-paper -> informed)."""
+    for variant in VARIANTS:
+        name = name.removesuffix(f"-{variant}")
+    return name
 
 
 def maze_for(cfg: Config, index: int) -> Grid:
@@ -56,9 +79,17 @@ def maze_for(cfg: Config, index: int) -> Grid:
 def load_tables(cfg: Config) -> dict[str, WindowTable]:
     tables = {}
     for name, mode in cfg.methods():
-        threat = THREATS[name.removesuffix("-paper")]
-        tables[name] = shipped_table(threat.online_table if mode == "improved" else threat.table)
+        threat = THREATS[threat_of(name)]
+        if mode != "lookahead":
+            tables[name] = shipped_table(threat.online_table if mode == "improved" else threat.table)
     return tables
+
+
+def attack_with(cfg: Config, tables: dict[str, WindowTable], name: str, agent: DStarLite, k: int) -> AttackResult:
+    """Run the attack of row ``name`` (a threat model and a variant) on ``agent`` (not modified)."""
+    if dict(cfg.methods())[name] == "lookahead":
+        return run_lookahead_attack(agent, THREATS[threat_of(name)], k, cfg.one_per_step, track_predictions=True)
+    return run_online_attack(agent, cfg.predictor(name, agent.width), tables[name], k, track_predictions=True)
 
 
 def evaluate_maze(cfg: Config, tables: dict[str, WindowTable], index: int) -> dict[tuple[str, int], AttackResult]:
@@ -69,8 +100,7 @@ def evaluate_maze(cfg: Config, tables: dict[str, WindowTable], index: int) -> di
     rng = random.Random(f"random-walls:{cfg.seed}:{cfg.size}:{index}")
     for k in cfg.walls:
         for name, _ in cfg.methods():
-            predict = cfg.predictor(name, grid.width)
-            out[name, k] = run_online_attack(agent, predict, tables[name], k, track_predictions=True)
+            out[name, k] = attack_with(cfg, tables, name, agent, k)
         refs = set(cfg.references)
         if "random" in refs:
             out["random", k] = random_walls(grid, k, rng)
@@ -123,8 +153,7 @@ class Outcome:
     def rows(self) -> list[dict]:
         rows = []
         for (name, k), t in self.tallies.items():
-            base = name.removesuffix("-paper")
-            paper = PAPER.get((base, k))
+            paper = PAPER.get((threat_of(name), k))
             variant = dict(self.cfg.methods()).get(name, "")
             rows.append({
                 "threat": name, "walls": k, "size": self.cfg.size, "density": self.cfg.density, "mazes": t.n,
@@ -162,6 +191,7 @@ def _work(index: int) -> tuple[int, dict[tuple[str, int], AttackResult]]:
 def run_experiment(cfg: Config, jobs: int = 1, progress=None) -> Outcome:
     if cfg.mazes < 1:
         raise MazeError("--mazes must be >= 1")
+    cfg.variants()  # a bad --attack fails before any work
     if any(k < 0 for k in cfg.walls):
         raise MazeError("wall budgets must be >= 0")
     outcome = Outcome(cfg)

@@ -17,6 +17,7 @@ import random
 from .attack import AttackResult
 from .dstar_lite import INF, DStarLite
 from .grid import Grid
+from .schedule import best_schedule
 from .search import bfs_distance, bfs_path
 
 
@@ -51,32 +52,7 @@ def optimal_upfront(grid: Grid, k: int) -> AttackResult:
 
 
 def optimal_online(agent: DStarLite, k: int) -> AttackResult:
-    initial = int(agent.cost_to_go())
-    grid = Grid(agent.width, len(agent.walls) // agent.width, agent.walls, agent.start, agent.goal)
-
-    def best(a: DStarLite, depth: int, walls: tuple[int, ...]) -> tuple[float, tuple[int, ...]]:
-        result: tuple[float, tuple[int, ...]] = (a.travelled_cost() + a.cost_to_go(), walls)
-        if depth == 0:
-            return result
-        a = a.clone()
-        while a.start != a.goal:
-            nxt = a.next_cell()
-            if nxt != a.goal:
-                if depth == 1:  # last wall: the rest of the walk is a shortest path, BFS suffices
-                    probe = bytearray(a.walls)
-                    probe[nxt] = 1
-                    d = bfs_distance(grid, a.start, a.goal, walls=probe)
-                    cand = (INF if d is None else a.travelled_cost() + d, walls + (nxt,))
-                else:
-                    b = a.clone()
-                    b.block(nxt)
-                    cand = (INF, walls + (nxt,)) if b.cost_to_go() == INF else best(b, depth - 1, walls + (nxt,))
-                if cand[0] > result[0]:
-                    result = cand
-                    if cand[0] == INF:
-                        return result
-            a.step()
-        return result
-
-    cost, walls = best(agent, k, ())
-    return AttackResult(initial, None if cost == INF else int(cost), list(walls))
+    schedule = best_schedule(agent, k)
+    cost = schedule.value
+    return AttackResult(int(agent.cost_to_go()), None if cost == INF else int(cost),
+                        [cell for _, cell in schedule.walls])

@@ -7,9 +7,8 @@ from pathlib import Path
 
 from adversarial_translate.files import write_atomically
 
-from .attack import run_online_attack
 from .dstar_lite import DStarLite
-from .experiment import COLUMNS, Config, Outcome, load_tables, maze_for
+from .experiment import COLUMNS, Config, Outcome, attack_with, load_tables, maze_for
 from .plots import draw_maze, success_chart
 
 
@@ -59,9 +58,7 @@ def draw_showcase(cfg: Config, index: int, path: str, method: str | None = None,
     k = max(cfg.walls) if k is None else k
     grid = maze_for(cfg, index)
     agent = DStarLite(grid, cfg.heuristic)
-    table = load_tables(cfg)[name]
-    predict = cfg.predictor(name, grid.width)
-    result = run_online_attack(agent, predict, table, k)
+    result = attack_with(cfg, load_tables(cfg), name, agent, k)
     inc = "goal unreachable" if result.cost is None else f"+{result.increase} steps"
     draw_maze(grid, agent.planned_path() or [], result.path, result.walls, path,
               f"{name} attack, k={k}, maze #{index} (seed {cfg.seed}): {inc}")

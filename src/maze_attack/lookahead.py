@@ -1,0 +1,75 @@
+"""Lookahead attack: plan the walls on a simulated agent, re-plan when the real one surprises.
+
+The agent is deterministic, so an adversary that can run a copy of it knows its whole future walk
+and how it answers each wall; it plans the best schedule (schedule.best_schedule) on that model and
+follows it. The threat model decides the copy:
+
+* informed        - the agent itself (it knows the agent's current plan);
+* agent-heuristic - a D* Lite with the agent's heuristic, shown the same walls and moves (it knows
+                    the agent's search and heuristic, not its state);
+* blackbox        - a D* Lite with the adversary's own heuristic (Manhattan): a guess.
+
+Before every move the adversary compares its model's prediction with where the agent really
+went; on a surprise it moves the model there and re-plans with the walls left. No window table is
+used: the lookahead replaces the table's guess of which walls pay off.
+"""
+from __future__ import annotations
+
+from .attack import AttackResult, drive
+from .dstar_lite import DStarLite
+from .grid import Grid
+from .schedule import best_schedule
+from .threats import ThreatModel
+
+
+def agent_model(agent: DStarLite, threat: ThreatModel) -> DStarLite | None:
+    """The adversary's simulator of ``agent`` (None: it reads the agent's own plan)."""
+    if threat.informed:
+        return None
+    heuristic = agent.heuristic if threat.adversary_heuristic == "agent" else threat.adversary_heuristic
+    grid = Grid(agent.width, len(agent.walls) // agent.width, agent.walls, agent.start, agent.goal)
+    model = DStarLite(grid, heuristic)
+    model.travelled = list(agent.travelled)
+    return model
+
+
+def run_lookahead_attack(agent: DStarLite, threat: ThreatModel, k: int, one_per_step: bool = True,
+                         track_predictions: bool = False) -> AttackResult:
+    """Walk ``agent`` (cloned, never modified) to the end under the lookahead adversary.
+
+    ``one_per_step`` keeps the paper's rule of at most one new wall per step.
+    """
+    agent = agent.clone()
+    initial = int(agent.cost_to_go())
+    model = agent_model(agent, threat)
+    placed: list[int] = []
+    plan: list[tuple[int, int]] | None = None
+    predictions = correct = 0
+    while agent.start != agent.goal and len(placed) < k:
+        sim = agent if model is None else model
+        if plan is None:
+            plan = list(best_schedule(sim, k - len(placed), one_per_step).walls)
+        now = agent.travelled_cost()
+        while plan and plan[0][0] == now and len(placed) < k:
+            cell = plan.pop(0)[1]
+            if cell in (agent.start, agent.goal) or agent.walls[cell]:
+                continue
+            agent.block(cell)
+            placed.append(cell)
+            if model is not None:
+                model.block(cell)
+        guess = sim.next_cell()
+        if track_predictions and guess is not None:
+            predictions += 1
+            correct += guess == agent.next_cell()
+        if agent.step() is None:
+            break
+        if model is not None:
+            if guess == agent.start:
+                model.step()
+            else:
+                model.move_to(agent.start, agent.travelled)
+                plan = None
+    result = drive(agent, initial, placed)
+    result.predictions, result.correct_predictions = predictions, correct
+    return result
