@@ -80,3 +80,18 @@ def test_refuses_wall_on_agent_or_goal():
     agent = DStarLite(grid)
     with pytest.raises(MazeError):
         agent.block(2)
+
+
+def test_move_to_resyncs_a_model():
+    """An adversary moves its model to where the real agent went: the plan is then from there."""
+    from maze_attack.search import bfs_distance
+    for i in range(20):
+        g = random_maze(13, 0.25, random.Random(f"move:{i}"))
+        a = DStarLite(g, "manhattan")
+        free = [c for c in range(len(g.walls)) if not g.walls[c] and c != g.goal]
+        for cell in random.Random(i).sample(free, 5):
+            a.move_to(cell, [g.start, cell])
+            d = bfs_distance(g, cell, g.goal)
+            assert a.cost_to_go() == (INF if d is None else d) and a.travelled_cost() == 1
+            if d is not None:
+                assert len(a.planned_path()) - 1 == d

@@ -295,7 +295,8 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--walls", default="1,2", help="wall budgets k, e.g. 1,2")
     e.add_argument("--threats", type=_threat_list, default="informed,agent-heuristic,blackbox")
     e.add_argument("--references", default="random,optimal",
-                   help="comma list of random, optimal, optimal-upfront, optimal-online, no-table ('' for none)")
+                   help="comma list of random, optimal, optimal-upfront, optimal-online, no-table, "
+                        "exact (the proven optimum, k <= 2) ('' for none)")
     e.add_argument("--attack", default="lookahead",
                    help="comma list of lookahead (simulates the agent, default), improved (online-replay "
                         "tables), paper (Algorithm 1 tables); both = improved,paper; the first names the rows")
