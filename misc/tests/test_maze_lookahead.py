@@ -61,3 +61,18 @@ def test_models():
     assert agent_model(agent, THREATS["informed"]) is None
     assert agent_model(agent, THREATS["agent-heuristic"]).heuristic == "euclidean"
     assert agent_model(agent, THREATS["blackbox"]).heuristic == "manhattan"
+
+
+def test_blackbox_keeps_what_the_worst_case_guarantees():
+    """When every tie-breaking still lets two walls lengthen the walk, the guarded black-box
+    attack succeeds, against agents with either heuristic; unguarded it sometimes does not."""
+    from maze_attack.robust import RobustValues
+    guaranteed = lost = 0
+    for i in range(80):
+        g = random_maze(11, 0.25, random.Random(f"guard:{i}"))
+        if RobustValues(g, g.walls, g.goal).value(g.start, 2) > bfs_distance(g, g.start, g.goal):
+            guaranteed += 1
+            for h in ("euclidean", "manhattan"):
+                assert run_lookahead_attack(DStarLite(g, h), THREATS["blackbox"], 2).success
+            lost += not run_lookahead_attack(DStarLite(g), THREATS["blackbox"], 2, guard=False).success
+    assert guaranteed > 40 and lost > 0

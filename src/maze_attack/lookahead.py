@@ -10,16 +10,24 @@ follows it. The threat model decides the copy:
 * blackbox        - a D* Lite with the adversary's own heuristic (Manhattan): a guess.
 
 Before every move the adversary compares its model's prediction with where the agent really
-went; on a surprise it moves the model there and re-plans with the walls left. No window table is
-used: the lookahead replaces the table's guess of which walls pay off.
+went; on a surprise it moves the model there and re-plans with the walls left. A guessed model
+may bet on ties it breaks otherwise than the agent, so the black-box adversary also keeps a
+worst-case table (robust.py): when it shows a lengthening that no tie can take away, the model's
+move must keep it, else the worst-case best move is made instead. No window table is used: the
+lookahead replaces the table's guess of which walls pay off.
 """
 from __future__ import annotations
 
 from .attack import AttackResult, drive
 from .dstar_lite import DStarLite
 from .grid import Grid
+from .robust import RobustValues, robust_values
 from .schedule import best_schedule
 from .threats import ThreatModel
+
+
+def _grid(agent: DStarLite) -> Grid:
+    return Grid(agent.width, len(agent.walls) // agent.width, agent.walls, agent.start, agent.goal)
 
 
 def agent_model(agent: DStarLite, threat: ThreatModel) -> DStarLite | None:
@@ -33,31 +41,62 @@ def agent_model(agent: DStarLite, threat: ThreatModel) -> DStarLite | None:
     return model
 
 
+def _guarded(tab: RobustValues, c: int, r: int, wall: int | None) -> tuple[bool, int | None]:
+    """Keep the model's move (``wall`` now, or None: wait) unless it gives up a length the
+    worst case still guarantees; then take the worst-case best. Returns (overridden, wall)."""
+    base = tab.dist[c]
+    if tab.value(c, r) <= base:
+        return False, wall
+    mine = tab.wait(c, r) if wall is None else tab.wall_now(c, wall, r)
+    if mine > base:
+        return False, wall
+    best, choice = tab.wait(c, r), None
+    for w in tab.moves(c):
+        if w != tab.goal and (v := tab.wall_now(c, w, r)) > best:
+            best, choice = v, w
+    return True, choice
+
+
 def run_lookahead_attack(agent: DStarLite, threat: ThreatModel, k: int, one_per_step: bool = True,
-                         track_predictions: bool = False) -> AttackResult:
+                         track_predictions: bool = False, guard: bool = True) -> AttackResult:
     """Walk ``agent`` (cloned, never modified) to the end under the lookahead adversary.
 
-    ``one_per_step`` keeps the paper's rule of at most one new wall per step.
+    ``one_per_step`` keeps the paper's rule of at most one new wall per step. ``guard`` (for a
+    guessed model only) vetoes a planned move that gives up a lengthening the worst case over
+    the agent's ties still guarantees (robust.RobustValues).
     """
     agent = agent.clone()
     initial = int(agent.cost_to_go())
     model = agent_model(agent, threat)
+    guard = guard and model is not None and threat.adversary_heuristic != "agent"  # a guessed model
+    cache: dict = {}
     placed: list[int] = []
     plan: list[tuple[int, int]] | None = None
+    tab: RobustValues | None = None
     predictions = correct = 0
     while agent.start != agent.goal and len(placed) < k:
         sim = agent if model is None else model
         if plan is None:
             plan = list(best_schedule(sim, k - len(placed), one_per_step).walls)
         now = agent.travelled_cost()
-        while plan and plan[0][0] == now and len(placed) < k:
-            cell = plan.pop(0)[1]
-            if cell in (agent.start, agent.goal) or agent.walls[cell]:
-                continue
-            agent.block(cell)
-            placed.append(cell)
-            if model is not None:
-                model.block(cell)
+        wall = plan[0][1] if plan and plan[0][0] == now else None
+        if guard:
+            if tab is None:
+                tab = robust_values(_grid(agent), agent.walls, agent.goal, one_per_step, cache)
+            overridden, wall = _guarded(tab, agent.start, k - len(placed), wall)
+            if overridden:
+                plan = None
+        if wall is not None:
+            if plan:
+                plan.pop(0)
+            if not (wall in (agent.start, agent.goal) or agent.walls[wall]):
+                agent.block(wall)
+                placed.append(wall)
+                tab = None
+                if model is not None:
+                    model.block(wall)
+            if plan and plan[0][0] == now and not one_per_step:
+                continue  # a second wall at this step
         guess = sim.next_cell()
         if track_predictions and guess is not None:
             predictions += 1
