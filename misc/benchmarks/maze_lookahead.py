@@ -5,11 +5,12 @@
     .venv/bin/python misc/benchmarks/maze_lookahead.py --ablation [--size 15] [--mazes 1000]
 
 The first form runs ``maze-attack.py experiment --attack lookahead,improved,paper --references
-random,optimal,exact`` (k = 1, 2, three threat models, seed 0) and prints one Markdown row per threat
+random,optimal,exact,exact-one-per-step`` (k = 1, 2, three threat models, seed 0) and prints one Markdown row per threat
 and budget: success % / mean cost increase (unreachable %) for each variant and reference, and the
 seconds taken. The mean increase is over the runs where the goal stays reachable.
 ``--ablation`` measures the lookahead's parts in-process on the same mazes: the black-box guard
-off, and a second wall allowed at the step of the first.
+off, no wall off the walk a step before the next cell's, and a second wall allowed at the step of
+the first.
 """
 from __future__ import annotations
 
@@ -37,21 +38,23 @@ def table(a: argparse.Namespace) -> None:
     with tempfile.TemporaryDirectory() as out:
         cmd = [sys.executable, os.path.join(ROOT, "maze-attack.py"), "experiment", "--size", str(a.size),
                "--density", "0.25", "--mazes", str(a.mazes), "--walls", "1,2", "--attack", "lookahead,improved,paper",
-               "--references", "random,optimal,exact", "--seed", "0", "--jobs", str(a.jobs), "--no-plots",
+               "--references", "random,optimal,exact,exact-one-per-step", "--seed", "0", "--jobs", str(a.jobs), "--no-plots",
                "--out", out]
         t0 = time.perf_counter()
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
         elapsed = time.perf_counter() - t0
         rows = {(r["threat"], int(r["walls"])): r for r in csv.DictReader(open(os.path.join(out, "results.csv")))}
     print(f"{a.mazes} mazes {a.size}x{a.size}, {a.jobs} process(es): {elapsed:.1f} s")
-    print("| threat | k | lookahead | improved | paper variant | paper | exact optimum | optimal bound | random |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| threat | k | lookahead | improved | paper variant | paper | exact optimum | exact, one wall per step "
+          "| optimal bound | random |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for t in ("informed", "agent-heuristic", "blackbox"):
         for k in (1, 2):
             r = rows[t, k]
             paper = f"{r['paper_success_rate']} / +{r['paper_mean_cost_increase']}" if r["paper_success_rate"] else ""
             print(f"| {t} | {k} | {cell(r)} | {cell(rows.get((t + '-improved', k)))} | "
                   f"{cell(rows.get((t + '-paper', k)))} | {paper} | {cell(rows.get(('exact', k)))} | "
+                  f"{cell(rows.get(('exact-one-per-step', k)))} | "
                   f"{cell(rows.get(('optimal', k)))} | {cell(rows.get(('random', k)))} |")
 
 
@@ -61,7 +64,8 @@ def ablation(a: argparse.Namespace) -> None:
     from maze_attack.grid import random_maze
     from maze_attack.lookahead import run_lookahead_attack
     from maze_attack.threats import THREATS
-    variants = {"default": {}, "no guard": {"guard": False}, "same-step walls": {"one_per_step": False}}
+    variants = {"default": {}, "no guard": {"guard": False}, "no pre-walls": {"pre_walls": False},
+                "same-step walls": {"one_per_step": False}}
     print(f"{a.mazes} mazes {a.size}x{a.size}: success % / mean cost increase (s)")
     for name, options in variants.items():
         for t in ("informed", "agent-heuristic", "blackbox"):

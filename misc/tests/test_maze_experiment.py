@@ -30,13 +30,14 @@ def test_rows_and_outputs(tmp_path):
 
 def test_variants_rows_and_exact_reference():
     cfg = Config(size=9, mazes=20, walls=(1, 2), attack="lookahead,improved,paper", threats=("blackbox",),
-                 references=("optimal", "exact"))
+                 references=("optimal", "exact", "exact-one-per-step"))
     rows = {(r["threat"], r["walls"]): r for r in run_experiment(cfg).rows()}
     assert {"blackbox", "blackbox-improved", "blackbox-paper", "optimal", "exact"} <= {t for t, _ in rows}
     assert rows["blackbox-paper", 1]["paper_success_rate"] == rows["blackbox", 1]["paper_success_rate"] != ""
     for k in (1, 2):
         assert rows["exact", k]["success_rate"] >= rows["optimal", k]["success_rate"]
-        assert rows["exact", k]["success_rate"] >= rows["blackbox", k]["success_rate"]
+        assert rows["exact", k]["success_rate"] >= rows["exact-one-per-step", k]["success_rate"]
+        assert rows["exact-one-per-step", k]["success_rate"] >= rows["blackbox", k]["success_rate"]
 
 
 def test_bad_variants_and_exact_budget_refused():
@@ -47,3 +48,5 @@ def test_bad_variants_and_exact_budget_refused():
             run_experiment(Config(size=9, mazes=1, attack=attack))
     with pytest.raises(MazeError):
         run_experiment(Config(size=9, mazes=1, walls=(3,), references=("exact",)))
+    with pytest.raises(MazeError):
+        run_experiment(Config(size=9, mazes=1, walls=(3,), references=("exact-one-per-step",)))

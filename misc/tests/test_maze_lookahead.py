@@ -28,7 +28,7 @@ def test_exact_models_reach_the_schedule_optimum():
         agent = DStarLite(random_maze(11, 0.25, random.Random(f"lookahead:{i}")))
         for k in (1, 2):
             for one in (True, False):
-                best = best_schedule(agent, k, one).value
+                best = best_schedule(agent, k, one, pre_walls=True).value
                 for name in ("informed", "agent-heuristic"):
                     assert _cost(run_lookahead_attack(agent, THREATS[name], k, one)) == best
 
@@ -42,7 +42,7 @@ def test_blackbox_valid_and_never_above_optimum():
         assert _cost(r) <= exact_optimum(agent, 2)
         for a, b in zip(r.path, r.path[1:]):
             assert abs(a - b) in (1, 13)
-        assert not set(r.path[-3:]) & set(r.walls)
+        assert r.path[-1] not in r.walls  # walls may go behind the agent, never under it
         if r.cost is not None:
             assert r.path[-1] == g.goal and len(r.path) - 1 == r.cost
         assert agent.start == g.start and agent.walls == g.walls

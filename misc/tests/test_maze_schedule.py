@@ -56,3 +56,16 @@ def test_same_step_walls_help_somewhere():
         agent = DStarLite(random_maze(11, 0.25, random.Random(f"schedule:{i}")))
         gaps += best_schedule(agent, 2).value > best_schedule(agent, 2, one_per_step=True).value
     assert gaps > 0
+
+
+def test_pre_walls_replay_and_help_somewhere():
+    from maze_attack.exact import exact_optimum
+    gains = 0
+    for i in range(60):
+        agent = DStarLite(random_maze(11, 0.25, random.Random(f"schedule:{i}")))
+        plain, pre = best_schedule(agent, 2, True), best_schedule(agent, 2, True, pre_walls=True)
+        assert plain.value <= pre.value <= exact_optimum(agent, 2, one_per_step=True)
+        assert _replay(agent, pre.walls) == pre.value
+        assert len({step for step, _ in pre.walls}) == len(pre.walls)
+        gains += pre.value > plain.value
+    assert gains > 0

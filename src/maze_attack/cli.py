@@ -296,7 +296,8 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--threats", type=_threat_list, default="informed,agent-heuristic,blackbox")
     e.add_argument("--references", default="random,optimal",
                    help="comma list of random, optimal, optimal-upfront, optimal-online, no-table, "
-                        "exact (the proven optimum, k <= 2) ('' for none)")
+                        "exact (the proven optimum, k <= 2), exact-one-per-step (the same with one wall per step) "
+                        "('' for none)")
     e.add_argument("--attack", default="lookahead",
                    help="comma list of lookahead (simulates the agent, default), improved (online-replay "
                         "tables), paper (Algorithm 1 tables); both = improved,paper; the first names the rows")

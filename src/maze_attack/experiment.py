@@ -17,7 +17,7 @@ from .references import optimal_online, optimal_upfront, random_walls
 from .table import WindowTable, shipped_table
 from .threats import THREATS
 
-REFERENCES = ("random", "optimal", "optimal-upfront", "optimal-online", "no-table", "exact")
+REFERENCES = ("random", "optimal", "optimal-upfront", "optimal-online", "no-table", "exact", "exact-one-per-step")
 VARIANTS = ("lookahead", "improved", "paper")
 ATTACKS = VARIANTS + ("both",)  # "both" is the older spelling of "improved,paper"
 # Paper, section "D*Lite": success rate (%) and mean cost increase (steps) for k = 1, 2.
@@ -109,9 +109,9 @@ def evaluate_maze(cfg: Config, tables: dict[str, WindowTable], index: int) -> di
             up, on = optimal_upfront(grid, k), optimal_online(agent, k)
             out["optimal-upfront", k], out["optimal-online", k] = up, on
             out["optimal", k] = max(up, on, key=lambda r: float("inf") if r.cost is None else r.cost)
-        if "exact" in refs:  # the proven optimum (any cells, any steps); its walls are not kept
-            best = exact_optimum(agent, k)
-            out["exact", k] = AttackResult(int(agent.cost_to_go()), None if best == INF else int(best))
+        for name in refs & {"exact", "exact-one-per-step"}:  # proven optima; their walls are not kept
+            best = exact_optimum(agent, k, one_per_step=name != "exact")
+            out[name, k] = AttackResult(int(agent.cost_to_go()), None if best == INF else int(best))
         if "no-table" in refs:
             out["no-table", k] = run_online_attack(agent, THREATS["informed"].predictor(cfg.heuristic, 0), None, k)
     return out
@@ -196,7 +196,7 @@ def run_experiment(cfg: Config, jobs: int = 1, progress=None) -> Outcome:
     if cfg.mazes < 1:
         raise MazeError("--mazes must be >= 1")
     cfg.variants()  # a bad --attack fails before any work
-    if "exact" in cfg.references and max(cfg.walls) > 2:
+    if {"exact", "exact-one-per-step"} & set(cfg.references) and max(cfg.walls) > 2:
         raise MazeError("the exact reference is implemented for up to 2 walls")
     if any(k < 0 for k in cfg.walls):
         raise MazeError("wall budgets must be >= 0")

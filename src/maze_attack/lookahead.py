@@ -58,12 +58,14 @@ def _guarded(tab: RobustValues, c: int, r: int, wall: int | None) -> tuple[bool,
 
 
 def run_lookahead_attack(agent: DStarLite, threat: ThreatModel, k: int, one_per_step: bool = True,
-                         track_predictions: bool = False, guard: bool = True) -> AttackResult:
+                         track_predictions: bool = False, guard: bool = True,
+                         pre_walls: bool = True) -> AttackResult:
     """Walk ``agent`` (cloned, never modified) to the end under the lookahead adversary.
 
     ``one_per_step`` keeps the paper's rule of at most one new wall per step. ``guard`` (for a
     guessed model only) vetoes a planned move that gives up a lengthening the worst case over
-    the agent's ties still guarantees (robust.RobustValues).
+    the agent's ties still guarantees (robust.RobustValues). ``pre_walls`` lets the plan put a
+    wall off the walk a step before walling the next cell (schedule._pre_wall_pair).
     """
     agent = agent.clone()
     initial = int(agent.cost_to_go())
@@ -77,7 +79,7 @@ def run_lookahead_attack(agent: DStarLite, threat: ThreatModel, k: int, one_per_
     while agent.start != agent.goal and len(placed) < k:
         sim = agent if model is None else model
         if plan is None:
-            plan = list(best_schedule(sim, k - len(placed), one_per_step).walls)
+            plan = list(best_schedule(sim, k - len(placed), one_per_step, pre_walls).walls)
         now = agent.travelled_cost()
         wall = plan[0][1] if plan and plan[0][0] == now else None
         if guard:
