@@ -65,11 +65,11 @@ def ablation(a: argparse.Namespace) -> None:
     from maze_attack.lookahead import run_lookahead_attack
     from maze_attack.threats import THREATS
     variants = {"default": {}, "no guard": {"guard": False}, "no pre-walls": {"pre_walls": False},
-                "same-step walls": {"one_per_step": False}}
+                "neither": {"guard": False, "pre_walls": False}, "same-step walls": {"one_per_step": False}}
     print(f"{a.mazes} mazes {a.size}x{a.size}: success % / mean cost increase (s)")
     for name, options in variants.items():
         for t in ("informed", "agent-heuristic", "blackbox"):
-            if name == "no guard" and t != "blackbox":
+            if name in ("no guard", "neither") and t != "blackbox":
                 continue  # the guard is for a guessed model only
             for k in (1, 2):
                 t0, won, solvable, inc = time.perf_counter(), 0, 0, 0
