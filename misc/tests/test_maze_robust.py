@@ -53,3 +53,11 @@ def test_a_ring_late_walls():
     for one in (True, False):
         tab = RobustValues(g, g.walls, g.goal, one_per_step=one)
         assert tab.value(0, 0) == 5 and tab.value(0, 1) == 11 and tab.value(0, 2) == INF
+
+
+def test_long_paths_do_not_recurse_deeply():
+    """A 700-cell corridor: the worst-case values are computed bottom-up, not by recursion."""
+    from maze_attack.grid import Grid
+    g = Grid(700, 1, bytearray(700), 0, 699)
+    tab = RobustValues(g, g.walls, g.goal)
+    assert tab.value(0, 0) == 699 and tab.value(0, 1) == INF

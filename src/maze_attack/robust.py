@@ -69,14 +69,22 @@ class RobustValues:
             return self.dist[c] if c != self.goal else 0
         if r == 0:
             return self.dist[c]
-        key = (c, r)
-        if key not in self.memo:
-            best = self.wait(c, r)
-            for w in self.moves(c):
-                if w != self.goal and best != INF:
-                    best = max(best, self.wall_now(c, w, r))
-            self.memo[key] = best
-        return self.memo[key]
+        if (c, r) not in self.memo:
+            # Bottom-up over the cells the agent may reach (nearest to the goal first), so the
+            # recursion is only as deep as the walls left, whatever the path length.
+            todo, stack = {c}, [c]
+            while stack:
+                for n in self.moves(stack.pop()):
+                    if n != self.goal and n not in todo and (n, r) not in self.memo:
+                        todo.add(n)
+                        stack.append(n)
+            for u in sorted(todo, key=self.dist.__getitem__):
+                best = self.wait(u, r)
+                for w in self.moves(u):
+                    if w != self.goal and best != INF:
+                        best = max(best, self.wall_now(u, w, r))
+                self.memo[u, r] = best
+        return self.memo[c, r]
 
 
 def robust_values(grid: Grid, walls: bytearray, goal: int, one_per_step: bool, cache: dict) -> RobustValues:
