@@ -35,8 +35,7 @@ def agent_model(agent: DStarLite, threat: ThreatModel) -> DStarLite | None:
     if threat.informed:
         return None
     heuristic = agent.heuristic if threat.adversary_heuristic == "agent" else threat.adversary_heuristic
-    grid = Grid(agent.width, len(agent.walls) // agent.width, agent.walls, agent.start, agent.goal)
-    model = DStarLite(grid, heuristic)
+    model = DStarLite(_grid(agent), heuristic)
     model.travelled = list(agent.travelled)
     return model
 
