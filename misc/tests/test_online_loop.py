@@ -7,7 +7,7 @@ from adversarial_translate.adversary.core.budget import Budget
 from adversarial_translate.adversary.online import loop
 from adversarial_translate.adversary.online.report import build_online_report, plan_text
 from adversarial_translate.adversary.online.world import World
-from conftest import AIR_CARGO, DOMAIN, REPO, check_report, translate
+from conftest import AIR_CARGO, DOMAIN, REPO, benchmarks_root, check_report, translate
 
 AGENT = ["--search", "astar(lmcut())"]
 ROADS = REPO / "misc" / "tests" / "tasks"
@@ -52,12 +52,18 @@ def test_runs_are_executions_of_the_task_within_budget(threat, k):
     assert report["online"]["executed_cost"] == (run.executed_cost if run.ending == loop.GOAL else None)
 
 
-def test_an_informed_adversary_predicts_the_deterministic_agent_exactly():
-    """Its simulation of the agent's re-plan is the agent's own search: after the last removal the
-    executed cost is what it predicted."""
-    task, run = online(AIR_CARGO / "p04.pddl", "k=2,mode=online")
-    assert run.interventions and run.ending == loop.GOAL
-    assert run.interventions[-1].predicted_cost == run.executed_cost > run.base_cost
+@pytest.mark.parametrize("problem", ["p04.pddl", "p06.pddl", "p03-one-plane.pddl"])
+@pytest.mark.parametrize("k", [1, 2, 3])
+def test_an_informed_adversary_predicts_the_deterministic_agent_exactly(problem, k):
+    """Its simulation of the agent's re-plan is the agent's own search, under the agent's own rule (it
+    re-plans when its next operator is gone): each removal's predicted executed cost is reached, and
+    after the last one it is the executed cost."""
+    task, run = online(AIR_CARGO / problem, f"k={k},mode=online,keep=solvable")
+    assert run.ending == loop.GOAL
+    finite = [i.predicted_cost for i in run.interventions]
+    assert all(p <= run.executed_cost for p in finite) and finite == sorted(finite)
+    if run.interventions:
+        assert finite[-1] == run.executed_cost > run.base_cost
 
 
 def test_online_beats_the_offline_optimum_by_waiting_for_the_agent():
@@ -89,3 +95,15 @@ def test_fact_units_close_roads_online():
 def test_the_step_limit_ends_the_run():
     task, run = online(AIR_CARGO / "p04.pddl", "k=0,mode=online,steps=2")
     assert run.ending == loop.STEP_LIMIT and len(run.trajectory) == 2
+
+
+@pytest.mark.skipif(benchmarks_root() is None, reason="no shared benchmarks")
+def test_predictions_hold_for_the_papers_agent_on_data_network():
+    """data-network p02 with the paper's satisficing agent: a removal it was predicted to notice later
+    (its next operator still there) must be simulated from where it will notice it."""
+    problem = benchmarks_root() / "data-network-opt18-strips" / "p02.pddl"
+    agent = ["--evaluator", "hff=ff()", "--evaluator", "hcea=cea()",
+             "--search", "lazy_greedy([hff, hcea], preferred=[hff, hcea])"]
+    task, run = online(problem, "k=2,mode=online,keep=solvable", domain=problem.parent / "domain.pddl", agent=agent)
+    assert run.ending == loop.GOAL and run.interventions
+    assert run.interventions[-1].predicted_cost == run.executed_cost

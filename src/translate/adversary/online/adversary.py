@@ -1,9 +1,8 @@
 """The online adversary: before each step, look along the agent's predicted plan for the removal that
 hurts most, and spend budget only when that is now.
 
-For each step i of the predicted plan (up to `horizon`), and each affordable unit that takes away the
-operator the agent will apply there (and, on a fresh plan, for the next step any operator of the
-plan ahead: the offline bruteforce scan from where the agent stands), it simulates the agent's re-plan from the state it will
+For each step i of the predicted plan (up to `horizon`; a fresh plan whole), and each affordable unit
+that takes away the operator the agent will apply there, it simulates the agent's re-plan from the state it will
 stand in: the predicted executed cost is the cost up to step i plus the re-plan's cost (infinite when the
 agent finds no plan; with keep=solvable such removals are not allowed). The best step wins; when it
 is the next step, the unit is removed now, else the adversary waits. On ties an adversary whose
@@ -15,8 +14,8 @@ to instead, which is what an adversary watching the agent could do one re-plan a
 
 Simulations are FD searches; candidates are first estimated with h^FF (estimate.py): a relaxed dead
 end is certain and needs no search, and of the look-ahead's candidates only the `simulate` best
-estimates are simulated. The fresh plan's scan is simulated whole when a quarter of the time left
-affords it (h^FF is often flat, as on barman), else screened the same way.
+estimates are simulated. A fresh plan is simulated whole when a quarter of the time left affords it
+(h^FF is often flat, as on barman), else screened the same way.
 """
 
 from __future__ import annotations
@@ -96,25 +95,21 @@ class OnlineAdversary(Adversary):
         return best if best is not None and best.offset == 0 else None
 
     def _best(self, state: State, removed: frozenset[int], spent: int, plan: tuple[int, ...]) -> Choice | None:
-        steps = plan[: self.horizon] if self.horizon else plan
+        # a fresh plan is looked at whole, every step simulated when a quarter of the time left affords
+        # it (h^FF is often flat, as on barman): the offline bruteforce scan, with the agent's own rule
+        # (it re-plans only when its next operator is gone); later decisions look `horizon` steps ahead
+        # and simulate the best `simulate` by h^FF, and what was simulated before
+        fresh, self._fresh = self._fresh, False
+        steps = plan if fresh or not self.horizon else plan[: self.horizon]
         states = self.world.walk(state, steps)
         prefix = [0.0]
         for op in plan:
             prefix.append(prefix[-1] + self.world.cost(op))
         baseline = prefix[-1]
-        # at step i, the units taking away the operator applied there (screened by h^FF); for a fresh
-        # plan, also now those taking away any later operator, all simulated when the time budget
-        # affords it: the offline bruteforce scan, from where the agent stands (later, these would be new
-        # searches at every step)
-        singles = [(i, (u,)) for i, op in enumerate(steps) for u in self._candidates(op, removed, spent)]
-        values = self._values(singles, states, removed, prefix)
-        if self._fresh:
-            self._fresh = False
-            seen = set(singles)
-            scan = [m for m in dict.fromkeys((0, (u,)) for op in plan[1:] for u in self._candidates(op, removed, spent))
-                    if m not in seen]
-            whole = len(scan) <= self.jobs * self.affordable_searches()
-            values += self._values(scan, states, removed, prefix, screen=not whole)
+        singles = list(dict.fromkeys((i, (u,)) for i, op in enumerate(steps)
+                                     for u in self._candidates(op, removed, spent)))
+        whole = fresh and len(singles) <= self.jobs * self.affordable_searches()
+        values = self._values(singles, states, removed, prefix, screen=not whole)
         best = _best_of(values, baseline, self.prefer_late)
         if best is None and self.depth > 1:
             best = _best_of(self._chains(values, states, removed, spent, prefix), baseline, self.prefer_late)
