@@ -98,3 +98,18 @@ def test_a_failing_task_is_an_error_entry_not_a_crash(tmp_path):
     entry = json.loads((tmp_path / "out" / "broken-k1" / "manifest.json").read_text())["tasks"]["p01.pddl"]
     assert entry["status"] == "error" and entry["error"]
     assert not (tmp_path / "out" / "broken-k1" / "p01.pddl").exists()
+
+
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_a_memory_limit_above_a_stricter_outside_limit_keeps_the_outside_one(tmp_path, jobs):
+    """Under `ulimit -v` (or Slurm) below --memory-limit the run goes on under the stricter limit; no
+    process may raise its own hard limit, and asking to is no reason for a traceback."""
+    import resource
+
+    def outside() -> None:
+        resource.setrlimit(resource.RLIMIT_AS, (3 * 1024 ** 3, 3 * 1024 ** 3))
+    done = subprocess.run([sys.executable, str(REPO / "make-robustness-suite.py"), str(AIR_CARGO), "--k", "1",
+                           "--out", str(tmp_path / "out"), "--memory-limit", "4096", "--only", "p02.pddl",
+                           "--jobs", jobs], capture_output=True, text=True, timeout=120, preexec_fn=outside)
+    assert done.returncode == 0 and "Traceback" not in done.stderr, done.stderr[-500:]
+    assert (tmp_path / "out" / "air-cargo-k1" / "p02.pddl").is_file()

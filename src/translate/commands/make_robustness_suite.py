@@ -75,8 +75,13 @@ def _check_out(out: Path, suites: list[Path], ks: tuple[int, ...], keys: str) ->
 
 
 def _limit_memory(mebibytes: int | None) -> None:
+    """The address-space limit of this process (and the workers); a stricter hard limit set from
+    outside (ulimit, Slurm) stays, since no process may raise its own hard limit."""
     if mebibytes is not None:
         limit = mebibytes * 1024 * 1024
+        hard = resource.getrlimit(resource.RLIMIT_AS)[1]
+        if hard != resource.RLIM_INFINITY:
+            limit = min(limit, hard)
         resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 
 
