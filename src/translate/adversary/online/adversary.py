@@ -2,9 +2,9 @@
 hurts most, and spend budget only when that is now.
 
 For each step i of the predicted plan (up to `horizon`; a fresh plan whole), and each affordable unit
-that takes away the operator the agent will apply there, it simulates the agent's re-plan from the state it will
-stand in: the predicted executed cost is the cost up to step i plus the re-plan's cost (infinite when the
-agent finds no plan; with keep=solvable such removals are not allowed). The best step wins; when it
+that takes away the operator the agent will apply there, it simulates the agent's re-plan from the
+state it will stand in: the predicted executed cost is the cost up to step i plus the re-plan's cost
+(infinite when the agent finds no plan; with keep=solvable such removals are not allowed). The best step wins; when it
 is the next step, the unit is removed now, else the adversary waits. On ties an adversary whose
 prediction is the agent's own search (informed, agent-heuristic) waits for the latest step: the agent
 is then further from any detour and the budget left can strike again; a blackbox adversary, whose
