@@ -51,7 +51,8 @@ FIELDS = ("suite", "problem", "approach", "keep", "k", "base_cost", "cost", "end
 
 
 def tasks(per_domain: int, per_family: int, domains: list[str] | None = None) -> list[tuple[str, Path]]:
-    chosen = [(domain, problem) for domain in domains or PAPER_DOMAINS for problem in solved_instances(domain, per_domain)]
+    chosen = [(domain, problem) for domain in domains or PAPER_DOMAINS
+              for problem in solved_instances(domain, per_domain)]
     root = benchmarks_root()
     for family in STACKELBERG if per_family else ():
         chosen += [(family, problem) for problem in suite_problems(family_folder(family, root))[:per_family]]

@@ -156,7 +156,8 @@ def _affordable_searches(budget: Budget, run: OnlineRun) -> float:
     return SCAN_SHARE * remaining / (sum(timed) / len(timed))
 
 
-def _plan(run: OnlineRun, agent: Agent, state: State, removed: frozenset[int], log: Callable[[str], None]) -> PlanResult:
+def _plan(run: OnlineRun, agent: Agent, state: State, removed: frozenset[int],
+          log: Callable[[str], None]) -> PlanResult:
     result = agent.plan(state, removed)
     run.replans.append(Replan(len(run.trajectory), result.status, _whole(result.cost), result.time_s))
     log(f"Adversary online: step {len(run.trajectory)}: the agent plans: {result.status}"

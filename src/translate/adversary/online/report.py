@@ -31,7 +31,8 @@ def build_online_report(spec: AdversarySpec, run: OnlineRun, operator_names: lis
             label = "" if model.is_plain else f" (unit {model.units[unit].name}, cost {model.costs[unit]})"
             for op in sorted(model.units[unit].operators):
                 removals.append(Removal(op, operator_names[op], predicted_cost=_finite(intervention.predicted_cost),
-                                        makes_unsolvable=math.isinf(intervention.predicted_cost), reason=f"online, before step {intervention.step}{label}"))
+                                        makes_unsolvable=math.isinf(intervention.predicted_cost),
+                                        reason=f"online, before step {intervention.step}{label}"))
     result = AttackResult(removals=removals, timed_out=run.ending == "out-of-time",
                           attacked_unsolvable=run.ending == "unsolvable", base_cost=run.base_cost,
                           notes=[*model.notes, *run.notes])
