@@ -136,11 +136,11 @@ def markdown(rows: list[dict[str, Any]]) -> str:
         rises = [r["cost"] - r["base_cost"] for r in judged if r["cost"] is not None]
         steps = [r["adversary_s_per_step"] for r in judged if r.get("adversary_s_per_step") is not None]
         rate = f"{100 * sum(r['succeeded'] for r in judged) / len(judged):.1f}" if judged else "-"
-        lines.append(f"| {suite} | {keep} | {k} | {approach} | {len(judged)}/{len(group)} | {rate} | "
-                     f"{statistics.mean(rises):.2f} | " if rises else f"| {suite} | {keep} | {k} | {approach} | "
-                     f"{len(judged)}/{len(group)} | {rate} | - | ")
-        lines[-1] += (f"{statistics.median(r['seconds'] for r in judged):.2f} | " if judged else "- | ") + \
-            (f"{statistics.median(steps):.4f} |" if steps else "- |")
+        rise = f"{statistics.mean(rises):.2f}" if rises else "-"
+        seconds = f"{statistics.median(r['seconds'] for r in judged):.2f}" if judged else "-"
+        per_step = f"{statistics.median(steps):.4f}" if steps else "-"
+        lines.append(f"| {suite} | {keep} | {k} | {approach} | {len(judged)}/{len(group)} | {rate} | {rise} | "
+                     f"{seconds} | {per_step} |")
     return "\n".join(lines) + "\n"
 
 
