@@ -132,8 +132,7 @@ def make_run_translate(options: AdversaryOptions) -> Callable:
             cmd += ["--adversary-time-limit", str(time_limit)]
         if options.pddl_dir is not None:
             cmd += ["--adversary-pddl", str(options.pddl_dir)]
-        if options.online:  # the execution loop writes the plan file; old plans go first, as in FD's search
-            fd_install.driver_module("plan_manager").PlanManager(args.plan_file).delete_existing_plans()
+        if options.online:  # the execution loop writes the plan file (and removes older ones when it does)
             cmd += ["--adversary-plan-file", str(args.plan_file)]
             search_limit = limits.get_time_limit(args.search_time_limit, None)
             if search_limit is not None:

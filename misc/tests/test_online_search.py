@@ -26,9 +26,10 @@ def test_an_agent_left_without_a_plan_ends_unsolvable_and_stale_plans_go(fast_do
     """output.sas is the world at the end (the agent's state, the roads closed): FD proves it unsolvable,
     though the task minus the same roads from the start is not (a-b-c ... the truck stood at d)."""
     (tmp_path / "sas_plan").write_text("(stale)\n")
+    (tmp_path / "sas_plan.2").write_text("(stale)\n")
     run = fast_downward("--keep-sas-file", "--adversary", "k=3,mode=online", *ROADS, *SEARCH)
     assert run.returncode == code("SEARCH_UNSOLVABLE"), run.stderr
-    assert not (tmp_path / "sas_plan").exists()
+    assert not (tmp_path / "sas_plan").exists() and not (tmp_path / "sas_plan.2").exists()
     again = fast_downward("output.sas", *SEARCH, fd=True)
     assert again.returncode == code("SEARCH_UNSOLVABLE")
     online = run.report()["online"]
@@ -58,3 +59,10 @@ def test_bad_online_requests_are_one_line_and_fds_codes(fast_downward, tmp_path)
     problem.write_text("(define (problem p) (:domain derived) (:init) (:goal (done)))")
     run = fast_downward("--adversary", "k=1,mode=online", axioms, problem, *SEARCH)
     assert run.returncode == code("SEARCH_UNSUPPORTED") and "axioms" in run.stderr
+
+
+def test_a_refused_online_run_leaves_the_old_plan(fast_downward, tmp_path):
+    (tmp_path / "sas_plan").write_text("(old)\n")
+    run = fast_downward("--translate", "--adversary", "k=1,mode=online", *ROADS)
+    assert run.returncode == code("DRIVER_INPUT_ERROR") and "search options" in run.stderr
+    assert (tmp_path / "sas_plan").read_text() == "(old)\n"

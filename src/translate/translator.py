@@ -155,6 +155,17 @@ def _run_online(args: argparse.Namespace, spec, sas_task, budget: Budget, timer)
     sas_task.init.values = list(run_.final_state)
     plan = {args.adversary_plan_file: online_report.plan_text(run_, names)} if run_.ending == loop.GOAL else {}
     _write_outputs(args, sas_task, report, plan, timer)
+    _remove_old_plans(args.adversary_plan_file, keep=bool(plan))
+
+
+def _remove_old_plans(plan_file: Path, keep: bool) -> None:
+    """FD's search removes older plan files when it starts; the online run does once its outputs are
+    written (a run that fails touches nothing): the numbered ones, and the plain one unless it is new."""
+    for old in plan_file.parent.glob(plan_file.name + ".*"):
+        if old.suffix[1:].isdigit():
+            old.unlink(missing_ok=True)
+    if not keep:
+        plan_file.unlink(missing_ok=True)
 
 
 def main(argv: list[str] | None = None) -> None:
