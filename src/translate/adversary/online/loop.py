@@ -17,7 +17,7 @@ from ..core.budget import Budget
 from ..core.domain import DomainInfo
 from ..core.removal import RemovalModel
 from ..core.spec import AdversarySpec
-from ..oracle.fd_search import SOLVED, UNSOLVABLE, PlanResult
+from ..oracle.fd_search import UNSOLVABLE, PlanResult
 from ..static_facts import PddlFiles
 from .adversary import Adversary, OnlineAdversary
 from .agent import Agent, agent_config
