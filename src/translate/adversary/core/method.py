@@ -5,7 +5,7 @@ from __future__ import annotations
 import random
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
-from typing import Any, Callable, ClassVar
+from typing import Any, Callable, ClassVar, Iterable, Sequence
 
 from fast_downward.translate.sas_tasks import SASTask
 
@@ -34,8 +34,13 @@ class Removal:
 
 def removals_of_units(context: "AttackContext", units: list[int], reason: str, **figures: Any) -> list[Removal]:
     """One Removal per operator of the chosen units (in unit order), the unit named in the reason."""
-    model, names = context.model, [op.name for op in context.task.operators]
-    removals, seen = [], set()
+    return unit_removals(context.model, [op.name for op in context.task.operators], units, reason, set(), **figures)
+
+
+def unit_removals(model: RemovalModel, names: Sequence[str], units: Iterable[int], reason: str,
+                  seen: set[int], **figures: Any) -> list[Removal]:
+    """removals_of_units for a model and operator names; operators in `seen` are left out (and added)."""
+    removals = []
     for unit in units:
         label = "" if model.is_plain else f" (unit {model.units[unit].name}, cost {model.costs[unit]})"
         for op in sorted(model.units[unit].operators):

@@ -22,12 +22,11 @@ from __future__ import annotations
 
 import math
 import time
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import AbstractSet, Callable, Sequence
 
 from ..core.removal import RemovalModel
-from ..oracle.fd_search import DEFINITIVE, UNSOLVABLE, PlanResult
+from ..oracle.fd_search import DEFINITIVE, UNSOLVABLE, PlanResult, parallel_map
 from .estimate import RelaxedEstimate
 from .prediction import AgentModel, Predictor
 from .world import State, World
@@ -178,10 +177,7 @@ class OnlineAdversary(Adversary):
 
     def _plans(self, queries: list[tuple[State, frozenset[int]]]) -> list[PlanResult]:
         self.evaluations += len(queries)
-        if self.jobs == 1 or len(queries) <= 1:
-            return [self.agent_model.plan(s, r) for s, r in queries]
-        with ThreadPoolExecutor(max_workers=self.jobs) as pool:
-            return list(pool.map(lambda query: self.agent_model.plan(*query), queries))
+        return parallel_map(self.agent_model.plan, queries, self.jobs)
 
 
 def _best_of(scored: list[tuple[Choice, PlanResult]], baseline: float, prefer_late: bool) -> Choice | None:

@@ -10,16 +10,16 @@ from __future__ import annotations
 
 from typing import AbstractSet
 
-from fast_downward.translate.sas_tasks import SASTask
-
 from ..windows.search_heuristics import RelaxedExploration
 from ..windows.task_view import TaskView
 from .world import State
 
 
 class RelaxedEstimate:
-    def __init__(self, task: SASTask) -> None:
-        self.view = TaskView(task)
+    """h^FF of a state without some operators, over `view` (its operators are switched off and on)."""
+
+    def __init__(self, view: TaskView) -> None:
+        self.view = view
         self.exploration = RelaxedExploration(self.view)
         self._cache: dict[tuple[State, frozenset[int]], float] = {}
 

@@ -131,12 +131,12 @@ def _adversary(task: SASTask, spec: AdversarySpec, world: World, model: RemovalM
                agent_model: AgentModel, budget: Budget, domain: DomainInfo | None, log: Callable[[str], None],
                run: OnlineRun) -> Adversary:
     """The strategy the SPEC asks for (strategy=table loads or builds its online window table first)."""
-    options, estimate = spec.options, RelaxedEstimate(task)
+    options, estimate = spec.options, RelaxedEstimate(world.view)
     if options["strategy"] == "table":
         table, notes = online_table(task, domain, OnlineBuildParameters(), budget, log, options.get("table"))
         run.notes += notes
         run.table_source = table.source
-        return TableAdversary(world, model, predictor, agent_model, table, estimate.view, estimate, world.initial)
+        return TableAdversary(world, model, predictor, agent_model, table, estimate, world.initial)
     return OnlineAdversary(world, model, predictor, agent_model, options["horizon"], options["depth"],
                            options.get("jobs") or available_cores(), prefer_late=options["threat"] != "blackbox",
                            estimate=estimate, simulate=options["simulate"],

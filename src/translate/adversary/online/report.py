@@ -8,7 +8,7 @@ from typing import Any
 
 from ...errors import code
 from ..core.attack_report import LOG_PREFIX, build_report
-from ..core.method import AttackResult, Removal
+from ..core.method import AttackResult, unit_removals
 from ..core.spec import AdversarySpec
 from .loop import EXIT_CODE_NAMES, GOAL, OnlineRun
 
@@ -25,14 +25,11 @@ def _finite(value: float) -> float | None:
 
 def build_online_report(spec: AdversarySpec, run: OnlineRun, operator_names: list[str]) -> dict[str, Any]:
     model = run.model
-    removals = []
+    removals, seen = [], set()
     for intervention in run.interventions:
-        for unit in intervention.units:
-            label = "" if model.is_plain else f" (unit {model.units[unit].name}, cost {model.costs[unit]})"
-            for op in sorted(model.units[unit].operators):
-                removals.append(Removal(op, operator_names[op], predicted_cost=_finite(intervention.predicted_cost),
-                                        makes_unsolvable=math.isinf(intervention.predicted_cost),
-                                        reason=f"online, before step {intervention.step}{label}"))
+        removals += unit_removals(model, operator_names, intervention.units, f"online, before step {intervention.step}",
+                                  seen, predicted_cost=_finite(intervention.predicted_cost),
+                                  makes_unsolvable=math.isinf(intervention.predicted_cost))
     result = AttackResult(removals=removals, timed_out=run.ending == "out-of-time",
                           attacked_unsolvable=run.ending == "unsolvable", base_cost=run.base_cost,
                           notes=[*model.notes, *run.notes])

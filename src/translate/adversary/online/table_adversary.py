@@ -14,7 +14,6 @@ import math
 from ..core.removal import RemovalModel
 from ..windows.canonical import window_from_trace
 from ..windows.table import WindowTable
-from ..windows.task_view import TaskView
 from .adversary import Adversary, Choice
 from .estimate import RelaxedEstimate
 from .prediction import AgentModel, Predictor
@@ -23,10 +22,10 @@ from .world import State, World
 
 class TableAdversary(Adversary):
     def __init__(self, world: World, model: RemovalModel, predictor: Predictor, agent_model: AgentModel,
-                 table: WindowTable, view: TaskView, estimate: RelaxedEstimate, initial: State) -> None:
+                 table: WindowTable, estimate: RelaxedEstimate, initial: State) -> None:
         super().__init__(predictor)
         self.world, self.model, self.agent_model = world, model, agent_model
-        self.table, self.view, self.estimate = table, view, estimate
+        self.table, self.estimate = table, estimate
         self.states: list[State] = [initial]
         self.ops: list[int] = []
         self.matches = 0
@@ -41,7 +40,7 @@ class TableAdversary(Adversary):
         size = self.table.window_size
         states = [*self.states[-(size - 1):], self.world.apply(op, state)]
         ops = [*self.ops[-(size - 2):], op] if size > 2 else [op]
-        if self.table.match(window_from_trace(self.view, states, ops)) is None:
+        if self.table.match(window_from_trace(self.world.view, states, ops)) is None:
             return None
         self.matches += 1
         units = self.model.affordable(self.model.by_operator.get(op, ()), spent)

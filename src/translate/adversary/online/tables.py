@@ -29,7 +29,8 @@ from ..core.domain import DomainInfo
 from ..core.progress_log import ProgressLog
 from ..oracle.fd_search import Oracle
 from ..oracle.planner_config import from_text
-from ..windows.canonical import canonical_key, canonical_text, window_from_trace
+from ..windows.canonical import canonical_key, canonical_text
+from ..windows.table_builder import extract_window
 from ..windows.table import TableEntry, WindowTable, load
 from ..windows.table_lookup import SHIPPED, cache_dir, cached_or_built
 from ..windows.task_search import trace
@@ -63,34 +64,26 @@ def damaging_steps(item: TrainingTask, params: OnlineBuildParameters, budget: Bu
             return []
         view = TaskView(item.task)
         states = trace(view, base.plan)
-        estimate = RelaxedEstimate(item.task)
-        rest = [sum(view.cost(op) for op in base.plan[t:]) for t in range(len(base.plan))]
-        asks = [t for t in range(len(base.plan)) if estimate.h_ff(states[t], {base.plan[t]}) < math.inf]
-        dead = set(range(len(base.plan))) - set(asks)
-        answers = dict(zip(asks, _solve_all(oracle, [(frozenset({base.plan[t]}), states[t]) for t in asks])))
+        estimate = RelaxedEstimate(view)
+        steps = range(len(base.plan))
+        rest = [sum(view.cost(op) for op in base.plan[t:]) for t in steps]
+        asks = [t for t in steps if estimate.h_ff(states[t], {base.plan[t]}) < math.inf]  # others: dead ends
+        answers = dict(zip(asks, oracle.solve_many([frozenset({base.plan[t]}) for t in asks],
+                                                   initials=[states[t] for t in asks])))
         found = []
-        for t in range(len(base.plan)):
-            if t in dead:
+        for t in steps:
+            answer = answers.get(t)
+            if answer is None or answer.unsolvable:
                 damage = math.inf
-            elif answers[t].solved:
-                damage = answers[t].cost - rest[t]
-            elif answers[t].unsolvable:
-                damage = math.inf
+            elif answer.solved:
+                damage = answer.cost - rest[t]
             else:
                 continue
             if damage > 0:
-                first = max(0, t - (params.window - 2))
-                found.append((window_from_trace(view, states[first: t + 2], base.plan[first: t + 1]), damage))
+                found.append((extract_window(view, base.plan, t, params.window, states), damage))
         return found
     finally:
         oracle.close()
-
-
-def _solve_all(oracle: Oracle, queries: list[tuple[frozenset[int], tuple[int, ...]]]):
-    from concurrent.futures import ThreadPoolExecutor
-
-    with ThreadPoolExecutor(max_workers=max(1, oracle.jobs)) as pool:
-        return list(pool.map(lambda q: oracle.solve(q[0], initial=q[1]), queries))
 
 
 def build_online_table(tasks: Iterable[TrainingTask], total: int, domain: DomainInfo,

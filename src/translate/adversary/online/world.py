@@ -9,38 +9,35 @@ from __future__ import annotations
 from fast_downward.translate.sas_tasks import SASTask
 
 from ...errors import UnsupportedTask
+from ..windows.task_view import TaskView
 
 State = tuple[int, ...]
 
 
 class World:
+    """The task's compiled operators (through the adversary's TaskView, which every stage shares) as
+    the rules of the world; also the view the adversary's estimates and windows read."""
+
     def __init__(self, task: SASTask) -> None:
         if task.axioms:
             raise UnsupportedTask("mode=online does not execute tasks with axioms (derived predicates) yet")
-        self.operators = task.operators
+        self.view = TaskView(task)
         self.initial: State = tuple(task.init.values)
-        self.goal = tuple(task.goal.pairs)
         self.unit_cost = not task.metric
 
     def cost(self, op: int) -> int:
         """FD's cost of the operator (1 each when the task has no action costs)."""
-        return 1 if self.unit_cost else self.operators[op].cost
+        return self.view.cost(op)
 
     def applicable(self, op: int, state: State) -> bool:
-        operator = self.operators[op]
-        return (all(state[var] == value for var, value in operator.prevail)
-                and all(pre == -1 or state[var] == pre for var, pre, _, _ in operator.pre_post))
+        return all(state[var] == value for var, value in self.view.operators[op].pre)
 
     def apply(self, op: int, state: State) -> State:
         """The successor state; effects whose conditions hold in `state` fire."""
-        successor = list(state)
-        for var, _, post, condition in self.operators[op].pre_post:
-            if all(state[c_var] == c_value for c_var, c_value in condition):
-                successor[var] = post
-        return tuple(successor)
+        return self.view.successor(state, op)
 
     def is_goal(self, state: State) -> bool:
-        return all(state[var] == value for var, value in self.goal)
+        return self.view.is_goal(state)
 
     def walk(self, state: State, plan: tuple[int, ...]) -> list[State]:
         """The states along `plan` from `state`, `state` first (a plan FD found is applicable)."""

@@ -217,19 +217,21 @@ class Oracle:
                 self._cache[key] = result
         return result
 
-    def cached(self, removed: AbstractSet[int] = frozenset(), initial: Sequence[int] | None = None) -> PlanResult | None:
+    def cached(self, removed: AbstractSet[int] = frozenset(),
+               initial: Sequence[int] | None = None) -> PlanResult | None:
         """The definitive answer `solve` already has for this question with the oracle's planner, if any."""
         key = (frozenset(removed), None, self.planner.search_args, None if initial is None else tuple(initial))
         with self._lock:
             return self._cache.get(key)
 
     def solve_many(self, removal_sets: Sequence[AbstractSet[int]], bound: float | None = None,
-                   time_limit: float | None = None) -> list[PlanResult]:
-        """`solve` for each removal set, `jobs` calls at a time, results in input order."""
-        if self.jobs == 1 or len(removal_sets) <= 1:
-            return [self.solve(r, bound, time_limit) for r in removal_sets]
-        with ThreadPoolExecutor(max_workers=self.jobs) as pool:
-            return list(pool.map(lambda r: self.solve(r, bound, time_limit), removal_sets))
+                   time_limit: float | None = None,
+                   initials: Sequence[Sequence[int] | None] | None = None) -> list[PlanResult]:
+        """`solve` for each removal set (from its initial state in `initials`, when given), `jobs`
+        calls at a time, results in input order."""
+        starts = list(initials) if initials is not None else [None] * len(removal_sets)
+        return parallel_map(lambda r, s: self.solve(r, bound, time_limit, initial=s),
+                            list(zip(removal_sets, starts)), self.jobs)
 
     def _search_args(self, bound: float | None, planner: PlannerConfig) -> list[str]:
         args = list(planner.search_args)
@@ -297,6 +299,15 @@ class Oracle:
         plan_file.unlink()
         plan, cost = parse_plan(plan_text, self.index_by_name, removed)
         return PlanResult(SOLVED, cost=cost, plan=plan, time_s=elapsed, planner=planner.name)
+
+
+def parallel_map(call, arguments: Sequence[tuple], jobs: int) -> list:
+    """`call(*a)` for each argument tuple, `jobs` at a time in threads (planner calls wait on FD's
+    processes), results in input order."""
+    if jobs <= 1 or len(arguments) <= 1:
+        return [call(*a) for a in arguments]
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        return list(pool.map(lambda a: call(*a), arguments))
 
 
 def _latest_plan(path: Path) -> Path:

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import asdict, dataclass
-from typing import Callable, Iterable
+from typing import Callable, Iterable, Sequence
 
 from ..core.budget import Budget
 from ..core.domain import DomainInfo
@@ -24,7 +24,7 @@ from ..oracle.session import PlanningSession
 from ..oracle.planner_config import PlannerConfig
 from ..relaxed.reachability import RelaxedTask, unsupported_features
 from .task_search import trace
-from .task_view import TaskView
+from .task_view import State, TaskView
 from .training import TrainingTask
 from .table import TableEntry, WindowTable
 from .canonical import canonical_key, canonical_text, window_from_trace
@@ -53,9 +53,11 @@ class TaskOutcome:
     damage: float | None = None
 
 
-def extract_window(view: TaskView, plan: tuple[int, ...], position: int, size: int):
-    """The window of `size` states ending just after plan step `position`."""
-    states = trace(view, plan[: position + 1])
+def extract_window(view: TaskView, plan: tuple[int, ...], position: int, size: int,
+                   states: Sequence[State] | None = None):
+    """The window of `size` states ending just after plan step `position` (`states`: the plan's
+    trace, when the caller has it)."""
+    states = states if states is not None else trace(view, plan[: position + 1])
     first = max(0, position - (size - 2))
     return window_from_trace(view, states[first: position + 2], plan[first: position + 1])
 
