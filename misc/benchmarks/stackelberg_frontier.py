@@ -3,9 +3,13 @@
 
   .venv/bin/python misc/benchmarks/stackelberg_frontier.py [--suite FAMILY[:PROBLEM] ...]
       [--time-limit 300] [--memory-limit 4096] [--no-peer] [--json OUT.json [--resume]]
+      [--concurrent] [--interleave]
 
 For each task, ours runs first, then the peer (Torralba et al. AAAI'21, built by
 ../shared/peers/stackelberg/build.sh; see stackelberg_peer.py), so both see the same machine state.
+With --concurrent both run at once, each pinned to a core of its own (ours then plans with one job,
+like the peer's single-threaded search), which halves a long sweep's wall clock on a 2-core machine.
+--interleave takes the tasks round-robin over the families, so a stopped sweep covers all of them.
 Ours is the user's command, `./robustness-curve.py DOMAIN PROBLEM --out DIR` (the Stackelberg task
 detected, its leader actions the units, the frontier to the end); the peer runs its recommended
 search. Both run in their own process group under the same wall-clock and memory limits, measured
@@ -18,29 +22,33 @@ The table gives the time ratio ours/peer where both completed and whether the fr
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
+import os
 import signal
 import statistics
 import sys
 import tempfile
 from dataclasses import asdict
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any, Sequence
 
-from stackelberg_peer import (_exit_on_sigterm, _save, add_sweep_arguments, peer_script, resumed_rows, run_command,
-                              run_peer, search_config, sweep_tasks, unfinished)
+from stackelberg_peer import (_exit_on_sigterm, _save, add_sweep_arguments, kill_live_groups, peer_script,
+                              resumed_rows, run_command, run_peer, search_config, sweep_tasks, unfinished)
 
 REPO = Path(__file__).resolve().parents[2]
 
 
-def run_ours(domain: Path, problem: Path, time_limit: float, memory_mb: int) -> dict[str, Any]:
-    """`./robustness-curve.py` on one task under the limits: status, seconds, peak MB, frontier."""
+def run_ours(domain: Path, problem: Path, time_limit: float, memory_mb: int,
+             cpus: set[int] | None = None) -> dict[str, Any]:
+    """`./robustness-curve.py` on one task under the limits (on `cpus`): status, seconds, peak MB, frontier."""
     with tempfile.TemporaryDirectory(prefix="stackelberg-ours-") as folder:
         cwd = Path(folder)
         # Our own time limit a little below the hard one, so an unfinished frontier is reported, not killed.
         command = [sys.executable, str(REPO / "robustness-curve.py"), str(domain.resolve()), str(problem.resolve()),
                    "--time-limit", str(max(1.0, time_limit - 5)), "--out", str(cwd / "out")]
-        ended, returncode, seconds, peak_mb = run_command(command, cwd, time_limit, memory_mb)
+        ended, returncode, seconds, peak_mb = run_command(command, cwd, time_limit, memory_mb, cpus)
         written = cwd / "out" / "frontier.json"
         frontier, status, message = None, ended, ""
         if ended == "exited":
@@ -53,6 +61,32 @@ def run_ours(domain: Path, problem: Path, time_limit: float, memory_mb: int) -> 
                 status, message = "error", f"exit code {returncode}: {log[-1] if log else ''}"
     return {"status": status, "seconds": round(seconds, 2), "peak_mb": round(peak_mb, 1),
             "frontier": frontier, "returncode": returncode, "message": message}
+
+
+def run_both(domain: Path, problem: Path, args: argparse.Namespace, cores: list[int]) -> tuple[dict, dict | None]:
+    """Ours and (unless --no-peer) the peer on one task: one after the other, or at once on two cores."""
+    if args.no_peer:
+        return run_ours(domain, problem, args.time_limit, args.memory_limit), None
+    if not args.concurrent:
+        ours = run_ours(domain, problem, args.time_limit, args.memory_limit)
+        return ours, asdict(run_peer(domain, problem, args.time_limit, args.memory_limit))
+    with ThreadPoolExecutor(2) as pool:
+        ours = pool.submit(run_ours, domain, problem, args.time_limit, args.memory_limit, {cores[0]})
+        peer = pool.submit(run_peer, domain, problem, args.time_limit, args.memory_limit, cpus={cores[1]})
+        try:
+            return ours.result(), asdict(peer.result())
+        except BaseException:  # interrupted: stop both runs, so the threads end and the pool can close
+            kill_live_groups()
+            raise
+
+
+def interleaved(tasks: list[tuple[str, Path, Path]]) -> list[tuple[str, Path, Path]]:
+    """The tasks round-robin over their families, each family's problems in their own order."""
+    families: dict[str, list] = {}
+    for task in tasks:
+        families.setdefault(task[0].split(":")[0], []).append(task)
+    rounds = itertools.zip_longest(*families.values())
+    return [task for round_ in rounds for task in round_ if task is not None]
 
 
 def points(frontier: list[dict] | None) -> list[tuple[int, int | None]] | None:
@@ -117,19 +151,28 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     add_sweep_arguments(parser)
     parser.add_argument("--no-peer", action="store_true", help="run ours only")
+    parser.add_argument("--concurrent", action="store_true",
+                        help="run ours and the peer at once, each pinned to a core of its own")
+    parser.add_argument("--interleave", action="store_true", help="take the tasks round-robin over the families")
     args = parser.parse_args(argv)
     root, tasks = sweep_tasks(parser, args)
+    if args.interleave:
+        tasks = interleaved(tasks)
     if not args.no_peer and not peer_script().is_file():
         parser.error(f"no Stackelberg peer at {peer_script()} (set STACKELBERG_PEER, or --no-peer)")
+    cores = sorted(os.sched_getaffinity(0))
+    if args.concurrent and (args.no_peer or len(cores) < 2):
+        parser.error("--concurrent needs the peer and at least 2 cores")
     settings = {"time_limit": args.time_limit, "memory_limit_mb": args.memory_limit, "benchmarks": str(root),
                 "peer": None if args.no_peer else str(peer_script()),
-                "search": None if args.no_peer else search_config()}
+                "search": None if args.no_peer else search_config(),
+                "concurrent": {"ours_core": cores[0], "peer_core": cores[1]} if args.concurrent else None}
     rows = resumed_rows(args)
     for name, domain, problem in unfinished(tasks, rows):
-        row: dict[str, Any] = {"task": name, "problem": str(problem),
-                               "ours": run_ours(domain, problem, args.time_limit, args.memory_limit)}
-        if not args.no_peer:
-            row["peer"] = asdict(run_peer(domain, problem, args.time_limit, args.memory_limit))
+        ours, peer_run = run_both(domain, problem, args, cores)
+        row: dict[str, Any] = {"task": name, "problem": str(problem), "ours": ours}
+        if peer_run is not None:
+            row["peer"] = peer_run
         row["same_frontier"] = same_frontier(row["ours"], row.get("peer"))
         rows.append(row)
         peer = row.get("peer") or {}

@@ -43,6 +43,9 @@ PEER_OUT_OF_MEMORY = 6
 MEMORY_WORDS = ("memory limit has been reached", "failed to allocate memory", "bad_alloc", "memoryerror")
 SHARED_SUITES = tuple(SHORT_NAMES)
 POLL_SECONDS = 0.05
+# Process groups started by run_command and not yet reaped, so a sweep that runs two at once
+# (stackelberg_frontier.py --concurrent, one per thread) can stop both when it is interrupted.
+LIVE_GROUPS: set[int] = set()
 
 Frontier = list[dict[str, int | None]]
 
@@ -129,11 +132,19 @@ def _kill_group(group: int, sig: int = signal.SIGKILL) -> None:
         pass
 
 
-def _limit_address_space(megabytes: int) -> Callable[[], None]:
-    """For the child before it starts: at most `megabytes` of address space per process."""
+def kill_live_groups() -> None:
+    """Stop every process group run_command is still watching."""
+    for group in list(LIVE_GROUPS):
+        _kill_group(group)
+
+
+def _prepare_child(megabytes: int, cpus: set[int] | None) -> Callable[[], None]:
+    """For the child before it starts: at most `megabytes` of address space per process, on `cpus`."""
     def apply() -> None:
         limit = megabytes * 1024 * 1024
         resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+        if cpus:
+            os.sched_setaffinity(0, cpus)
     return apply
 
 
@@ -150,9 +161,9 @@ def _reap(pid: int, group: int, block: bool = False) -> tuple[int, resource.stru
     return status, usage
 
 
-def run_command(command: Sequence[str], cwd: Path, time_limit: float,
-                memory_mb: int) -> tuple[str, int | None, float, float]:
-    """Run `command` in its own process group under both limits.
+def run_command(command: Sequence[str], cwd: Path, time_limit: float, memory_mb: int,
+                cpus: set[int] | None = None) -> tuple[str, int | None, float, float]:
+    """Run `command` in its own process group under both limits (on the cores `cpus`, if given).
 
     Returns (how it ended: exited / timeout / memory, exit code, seconds, peak MB). Memory is enforced
     twice: each process gets an address-space limit of `memory_mb`, and the whole group is killed when
@@ -163,8 +174,9 @@ def run_command(command: Sequence[str], cwd: Path, time_limit: float,
         started = time.monotonic()
         process = subprocess.Popen(list(command), cwd=cwd, stdout=log, stderr=subprocess.STDOUT,
                                    stdin=subprocess.DEVNULL, start_new_session=True,
-                                   preexec_fn=_limit_address_space(memory_mb))
+                                   preexec_fn=_prepare_child(memory_mb, cpus))
     group, ended, peak_kb = process.pid, "exited", 0
+    LIVE_GROUPS.add(group)
     try:
         while True:
             reaped = _reap(process.pid, group)
@@ -193,6 +205,8 @@ def run_command(command: Sequence[str], cwd: Path, time_limit: float,
         except ChildProcessError:
             pass  # already reaped
         raise
+    finally:
+        LIVE_GROUPS.discard(group)
     status, usage = reaped
     seconds = time.monotonic() - started
     process.returncode = os.waitstatus_to_exitcode(status)
@@ -228,8 +242,9 @@ def classify(ended: str, returncode: int | None, log_text: str,
 
 
 def run_peer(domain: Path, problem: Path, time_limit: float = 300, memory_mb: int = 4096,
-             peer: Path | None = None, search: str | None = None, python: str | None = None) -> PeerRun:
-    """Run the peer on one task in a fresh temporary directory and read its frontier."""
+             peer: Path | None = None, search: str | None = None, python: str | None = None,
+             cpus: set[int] | None = None) -> PeerRun:
+    """Run the peer on one task in a fresh temporary directory (on `cpus`, if given) and read its frontier."""
     peer = peer or peer_script()
     if not peer.is_file():
         raise FileNotFoundError(f"no Stackelberg peer at {peer} (set STACKELBERG_PEER)")
@@ -237,7 +252,7 @@ def run_peer(domain: Path, problem: Path, time_limit: float = 300, memory_mb: in
                str(Path(domain).resolve()), str(Path(problem).resolve()), "--search", search or search_config()]
     with tempfile.TemporaryDirectory(prefix="stackelberg-peer-") as folder:
         cwd = Path(folder)
-        ended, returncode, seconds, peak_mb = run_command(command, cwd, time_limit, memory_mb)
+        ended, returncode, seconds, peak_mb = run_command(command, cwd, time_limit, memory_mb, cpus)
         log_text = (cwd / "peer.log").read_text(errors="replace")
         written = cwd / "pareto_frontier.json"
         written_text = written.read_text() if written.is_file() else None
