@@ -7,7 +7,8 @@
 For each domain, up to --per-domain instances (those the shared baseline sweep lists as solved by
 the paper's agent, fastest first, or the smallest when it lists none; round by round: the first of
 every domain, then the second, ...), each budget k = 1..K and each method (window, bruteforce,
-random-plan, exact; all with keep=solvable and jobs=1), one attack on the in-memory task with a fresh --attack-limit
+random-plan, exact, window-printed = Algorithm 2 as printed, and any --variant; all with keep=solvable
+and jobs=1), one attack on the in-memory task with a fresh --attack-limit
 budget (not reused across k: with keep=solvable the first j removals of k=4 need not be what k=j
 removes). Then each agent, the paper's (lazy greedy with h^FF and h^cea) and an optimal one
 (astar(lmcut())), plans for the attacked task within --agent-limit. A row per attack and agent: the
@@ -44,8 +45,10 @@ from adversarial_translate.adversary.oracle.planner_config import PlannerConfig 
 
 AGENTS = {"paper": AGENT, "optimal": ("--search", "astar(lmcut())")}
 # The methods as users call them, with keep=solvable and one planner call at a time.
-METHODS = {"window": "method=window,jobs=1", "bruteforce": "method=bruteforce,jobs=1",
-           "random-plan": "method=random-plan,jobs=1", "exact": "method=exact"}
+# window-printed is Algorithm 2 as printed (every match during the search, no relaxed damage check).
+METHODS = {"window": "method=window,jobs=1", "window-printed": "method=window,select=first,damage=none,jobs=1",
+           "bruteforce": "method=bruteforce,jobs=1", "random-plan": "method=random-plan,jobs=1",
+           "exact": "method=exact"}
 
 
 def instances(domain: str, count: int) -> list[Path]:
@@ -201,11 +204,19 @@ def main() -> None:
     parser.add_argument("--agent-limit", type=float, default=60.0, help="seconds per agent run")
     parser.add_argument("--attack-limit", type=float, default=60.0, help="seconds per attack")
     parser.add_argument("--methods", nargs="+", default=list(METHODS), choices=list(METHODS))
+    parser.add_argument("--variant", action="append", default=[], metavar="NAME=KEYS",
+                        help="one more method to measure, e.g. window-verify1=method=window,verify=1,jobs=1")
     parser.add_argument("--exact-stop", action="store_true",
                         help="skip exact at larger k on an instance once it did not prove a smaller k")
     parser.add_argument("--tsv", type=Path, required=True, help="rows (appended; a rerun resumes)")
     parser.add_argument("--md", type=Path, default=None, help="Markdown summary")
     args = parser.parse_args()
+    for variant in args.variant:
+        name, _, keys = variant.partition("=")
+        if not name or not keys or name in METHODS:
+            parser.error(f"--variant {variant!r}: give NAME=KEYS with a new NAME")
+        METHODS[name] = keys
+        args.methods.append(name)
     start = time.monotonic()
     bench = Bench(args)
     chosen = {domain: instances(domain, args.per_domain) for domain in args.domains}

@@ -14,7 +14,7 @@ from pathlib import Path
 FIELDS = ("domain", "problem", "method", "k", "agent", "base_status", "base_cost", "status", "cost",
           "outcome", "increase", "rel_increase", "solvable", "removed", "removed_ops", "witness_cost",
           "attack_s", "timed_out", "exact_proved", "exact_optimum", "agent_s", "note")
-METHOD_ORDER = ("window", "bruteforce", "random-plan", "exact")
+METHOD_ORDER = ("window", "window-printed", "bruteforce", "random-plan", "exact")
 AGENT_ORDER = ("paper", "optimal")
 
 
@@ -94,15 +94,16 @@ def gaps(rows: list[dict[str, str]]) -> list[str]:
     optimal = {(r["domain"], r["problem"], r["method"], r["k"]): r for r in rows if r["agent"] == "optimal"}
     proved = [r for key, r in optimal.items() if key[2] == "exact" and r["exact_proved"] == "True"
               and r["base_cost"] != ""]
+    methods = [m for m in _order({r["method"] for r in rows}, METHOD_ORDER) if m != "exact"]
     lines = ["| domain | k | tasks | optimum increase | " + " | ".join(
-        f"{m} increase | {m} gap | {m} = optimum" for m in METHOD_ORDER[:3]) + " |",
-        "|---|---|---|---|" + "---|---|---|" * 3]
+        f"{m} increase | {m} gap | {m} = optimum" for m in methods) + " |",
+        "|---|---|---|---|" + "---|---|---|" * len(methods)]
     keys = sorted({(r["domain"], r["k"]) for r in proved}, key=lambda dk: (dk[0], int(dk[1])))
     for domain, k in keys + [("all", str(k)) for k in sorted({r["k"] for r in proved}, key=int)]:
         mine = [r for r in proved if r["k"] == k and domain in ("all", r["domain"])]
         optimum = [float(r["exact_optimum"]) - float(r["base_cost"]) for r in mine]
         line = f"| {domain} | {k} | {len(mine)} | {_mean(optimum)} |"
-        for method in METHOD_ORDER[:3]:
+        for method in methods:
             pairs = [(float(r["exact_optimum"]) - float(r["base_cost"]), optimal.get(key)) for r in mine
                      for key in [(r["domain"], r["problem"], method, k)]]
             pairs = [(best, other) for best, other in pairs if other is not None and other["increase"] != ""]
@@ -110,6 +111,38 @@ def gaps(rows: list[dict[str, str]]) -> list[str]:
                      f" {_mean([best - float(o['increase']) for best, o in pairs])} |"
                      f" {sum(best == float(o['increase']) for best, o in pairs)}/{len(pairs)} |")
         lines.append(line)
+    return lines
+
+
+def against_bruteforce(rows: list[dict[str, str]]) -> list[str]:
+    """Per method and agent, over attacks both it and bruteforce ran (task, k): how often its attacked
+    cost is at least bruteforce's (both solved), the median ratio of attack seconds to bruteforce's, and
+    its mean increase over the exact optimum's mean increase where exact proved it (optimal agent)."""
+    index = {(r["domain"], r["problem"], r["method"], r["k"], r["agent"]): r for r in rows
+             if r["outcome"] not in ("skipped", "no-base")}
+    lines = ["| method | agent | attacks | cost >= bruteforce | median attack s / bruteforce's "
+             "| increase / exact increase (tasks) |", "|---|---|---|---|---|---|"]
+    methods = [m for m in _order({r["method"] for r in rows}, METHOD_ORDER) if m not in ("bruteforce", "exact")]
+    for method in methods:
+        for agent in AGENT_ORDER:
+            pairs = [(r, index.get((d, p, "bruteforce", k, a))) for (d, p, m, k, a), r in index.items()
+                     if m == method and a == agent]
+            pairs = [(r, b) for r, b in pairs if b is not None]
+            if not pairs:
+                continue
+            costs = [(r, b) for r, b in pairs if r["cost"] != "" and b["cost"] != ""]
+            at_least = sum(float(r["cost"]) >= float(b["cost"]) for r, b in costs)
+            times = [float(r["attack_s"]) / float(b["attack_s"]) for r, b in pairs if float(b["attack_s"]) > 0]
+            exact = [(r, index.get((r["domain"], r["problem"], "exact", r["k"], agent))) for r, _ in pairs]
+            exact = [(r, e) for r, e in exact if e is not None and e["exact_proved"] == "True"
+                     and r["increase"] != "" and e["base_cost"] != ""]
+            best = sum(float(e["exact_optimum"]) - float(e["base_cost"]) for _, e in exact)
+            share = (f"{sum(float(r['increase']) for r, _ in exact) / best:.2f} ({len(exact)})" if best > 0
+                     else f"- ({len(exact)})")
+            lines.append(f"| {method} | {agent} | {len(pairs)} | "
+                         f"{f'{100 * at_least / len(costs):.0f} %' if costs else '-'} ({len(costs)}) | "
+                         f"{f'{statistics.median(times):.2f}' if times else '-'} | "
+                         f"{share if agent == 'optimal' else '-'} |")
     return lines
 
 
@@ -128,6 +161,8 @@ def summary(rows: list[dict[str, str]]) -> str:
     text += grid(rows, domains + ["all"])
     text += ["", "## Gap to the proved optimum (optimal agent; gap = optimum increase - method's increase)", ""]
     text += gaps(rows)
+    text += ["", "## Against bruteforce, and against the proved optimum", ""]
+    text += against_bruteforce(rows)
     if skipped:
         text += ["", "## Skipped", ""] + [f"- {d} {p} ({note})" for d, p, note in
                                            sorted({(d, p, n) for d, p, n in skipped})]

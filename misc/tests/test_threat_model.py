@@ -163,7 +163,8 @@ _ENUMERATED: dict[tuple[str, int], dict] = {}  # (threat, k) -> {"best": best ov
 CONTRACT_SPECS = ["surface=(fly * * *)", "keep=solvable,surface=(fly * * *)", "UNITS"]
 
 
-@pytest.mark.parametrize("method", ["random", "random-plan", "bruteforce", "landmark", "exact", "window", "window-plan"])
+@pytest.mark.parametrize("method", ["random", "random-plan", "bruteforce", "landmark", "exact", "window", "window-plan",
+                                    "window-damage"])
 @pytest.mark.parametrize("threat", CONTRACT_SPECS)
 def test_every_method_keeps_the_contract(method, threat, units_file):
     threat = threat.replace("UNITS", f"units-file={units_file}")
@@ -171,7 +172,8 @@ def test_every_method_keeps_the_contract(method, threat, units_file):
         return  # refused: test_bad_threat_model_input_is_one_line
     task = translate(DOMAIN, DETOURS)
     for k in (1, 2):
-        spec = f"k={k},method={method},{threat}".replace("method=window-plan", "method=window,select=plan,cut=none")
+        spec = (f"k={k},method={method},{threat}".replace("method=window-plan", "method=window,select=plan,cut=none")
+                .replace("method=window-damage", "method=window,select=damage,cut=none"))
         assert_contract(task, spec, _ENUMERATED.setdefault((threat, k), {}))
 
 

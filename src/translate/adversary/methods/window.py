@@ -16,12 +16,13 @@ from ...errors import SpecError
 from ...resources import available_cores
 from ..oracle import planner_config
 from ..oracle.session import PLANNING_KEYS
-from ..windows.task_search import ALGORITHMS, EXHAUSTED, GOAL, Search, trace
+from ..windows.task_search import ALGORITHMS, EXHAUSTED, GOAL, Search
+from ..windows.plan_windows import matches_along
 from ..windows.damage import RelaxedDamage
 from ..windows.search_heuristics import HEURISTICS, is_native
 from ..core.spec import Key, choice, positive_float, positive_int, window_size
 from ..windows.table_builder import BuildParameters
-from ..windows.table_lookup import derived_table, given_table, shipped_table
+from ..windows.table_lookup import cache_path, derived_table, given_table, shipped_table
 from ..windows.task_view import TaskView
 from ..windows.threat import agent_model
 from ...translation import is_trivially_unsolvable
@@ -31,6 +32,7 @@ from ..core.method import AttackContext, AttackResult, Method, Removal, removals
 from .window_units import UnitPicker
 from ..relaxed.cut import certified_cut
 from .fill import FILL_KEY, complete
+from .window_damage import DEFAULT_VERIFY, damage_ranked
 
 DEFAULT_SEARCH, DEFAULT_H = "astar", "add"
 DEFAULT_EXPANSIONS = 200_000
@@ -47,9 +49,11 @@ class WindowMethod(Method):
         Key("search", choice(*ALGORITHMS), None, f"adversary's search (table's choice, else {DEFAULT_SEARCH})"),
         Key("h", choice(*HEURISTICS), None, f"adversary's heuristic (table's choice, else {DEFAULT_H})"),
         Key("window", window_size, None, "states per window, n (the table's; 4 when building one)"),
-        Key("select", choice("first", "plan"), "first",
+        Key("select", choice("first", "plan", "damage"), "first",
             "first: every match during the search (Algorithm 2); plan: matches on the adversary's own plan "
-            "first (stronger on some domains, slower: it searches to the goal)"),
+            "first (stronger on some domains, slower: it searches to the goal); damage: units breaking the "
+            "planner's plan, ranked by relaxed damage and table count, the best verify= re-planned"),
+        Key("verify", positive_int, DEFAULT_VERIFY, "select=damage: best-ranked candidates re-planned per removal"),
         Key("cut", choice("landmark", "none"), "landmark",
             "landmark: when the delete relaxation has a landmark of at most k operators, remove it "
             "(certified unsolvable, no table needed); none: the window search alone"),
@@ -88,7 +92,8 @@ class WindowMethod(Method):
             result.extra.update({"cut": "landmark", "table": None, "matches": 0})
             return result
         result.extra["cut"] = "none"
-        table, table_notes = given or self._table(context)
+        select = context.spec.options.get("select", "first")
+        table, table_notes = given or self._table(context, build=select != "damage")
         result.notes += table_notes
         algorithm, heuristic, threat_note = self._search_choice(context, table)
         if threat_note:
@@ -98,7 +103,11 @@ class WindowMethod(Method):
                              "search": algorithm, "h": heuristic,
                              "threat": context.spec.options.get("threat"),
                              "select": context.spec.options.get("select", "first")})
-        if context.spec.options.get("select", "first") == "plan":
+        if select == "damage":
+            damage_ranked(context, table, view, result, context.spec.options.get("verify", DEFAULT_VERIFY))
+            result.extra["matches"] = result.extra["damage"]["table_ranked"]
+            return complete(context, result)
+        if select == "plan":
             self._plan_guided(context, table, algorithm, heuristic, result, view)
         if not self._full(context, result) and result.attacked_unsolvable is None:
             self._search(context, table, algorithm, heuristic, result, view)
@@ -119,8 +128,10 @@ class WindowMethod(Method):
                             f"{table.window_size} states")
         return table, [note] if note else []
 
-    def _table(self, context: AttackContext) -> tuple[WindowTable, list[str]]:
-        """A shipped table for the domain, else one derived from the target problem (cached)."""
+    def _table(self, context: AttackContext, build: bool = True) -> tuple[WindowTable, list[str]]:
+        """A shipped table for the domain, else one derived from the target problem (cached). Without
+        `build` (select=damage, where the table only breaks ties) a table not yet cached is not built:
+        the attack goes on without one, as fast on a new domain as on a known one."""
         options, domain = context.spec.options, context.domain
         window = options.get("window")
         if domain is not None:
@@ -132,6 +143,10 @@ class WindowMethod(Method):
                                  planner=primary.name, fallback=fallback.name if fallback else "none",
                                  call_time=options.get("planner-time") or DERIVED_CALL_TIME,
                                  jobs=options.get("jobs") or min(2, available_cores()), source="derived from the target problem")
+        if not build and (domain is None or not cache_path(domain, params, options["goal-size"]).is_file()):
+            empty = WindowTable({}, {"window": window or 4}, source="none")
+            return empty, ["select=damage: no shipped or cached table for this domain; candidates are ranked "
+                           "by relaxed damage alone (build-window-table.py or table= adds table counts)"]
         return derived_table(context.task, domain, params, options["goal-size"], primary, fallback,
                              context.budget, context.log)
 
@@ -157,8 +172,6 @@ class WindowMethod(Method):
                      result: AttackResult, view: TaskView) -> None:
         """Slide the table's windows along the adversary's own plan, its guess of where the agent goes;
         remove the best-supported match (highest count, earliest step), re-plan, repeat up to k."""
-        size = table.window_size
-        schema_of = [schema for schema, _ in view.schemas]
         deadline = self._deadline(context)  # one search-time for all the re-planning
         while not self._full(context, result) and time.monotonic() < deadline:
             outcome = Search(view, algorithm, heuristic, max_expansions=context.spec.options["expansions"],
@@ -169,15 +182,9 @@ class WindowMethod(Method):
                 return
             if outcome.status != GOAL:
                 return
-            states = trace(view, outcome.plan)
             best = None
-            for step, op in enumerate(outcome.plan):
-                first = max(0, step - (size - 2))
-                ops = outcome.plan[first: step + 1]
-                if tuple(schema_of[o] for o in ops) not in table.schema_sequences:
-                    continue
-                entry = table.match(window_from_trace(view, states[first: step + 2], ops))
-                if entry is not None and (best is None or entry.count > best[0].count):
+            for _, op, entry in matches_along(view, table, outcome.plan):
+                if best is None or entry.count > best[0].count:
                     best = (entry, op)
             if best is None:
                 return

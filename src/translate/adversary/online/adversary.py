@@ -27,7 +27,7 @@ from typing import AbstractSet, Callable, Sequence
 
 from ..core.removal import RemovalModel
 from ..oracle.fd_search import DEFINITIVE, UNSOLVABLE, PlanResult, parallel_map
-from .estimate import RelaxedEstimate
+from ..windows.estimate import RelaxedEstimate
 from .prediction import AgentModel, Predictor
 from .world import State, World
 

@@ -21,7 +21,7 @@ from ..oracle.fd_search import UNSOLVABLE, PlanResult
 from ..static_facts import PddlFiles
 from .adversary import Adversary, OnlineAdversary
 from .agent import Agent, agent_config
-from .estimate import RelaxedEstimate
+from ..windows.estimate import RelaxedEstimate
 from .table_adversary import TableAdversary
 from .tables import OnlineBuildParameters, online_table
 from .prediction import AgentModel, Predictor, model_planner

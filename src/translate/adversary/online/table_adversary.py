@@ -15,7 +15,7 @@ from ..core.removal import RemovalModel
 from ..windows.canonical import window_from_trace
 from ..windows.table import WindowTable
 from .adversary import Adversary, Choice
-from .estimate import RelaxedEstimate
+from ..windows.estimate import RelaxedEstimate
 from .prediction import AgentModel, Predictor
 from .world import State, World
 

@@ -36,7 +36,7 @@ from ..windows.table_lookup import SHIPPED, cache_dir, cached_or_built
 from ..windows.task_search import trace
 from ..windows.task_view import TaskView
 from ..windows.training import TrainingTask, derived_tasks
-from .estimate import RelaxedEstimate
+from ..windows.estimate import RelaxedEstimate
 
 KIND = "online"
 SHIPPED_ONLINE = SHIPPED / "online"

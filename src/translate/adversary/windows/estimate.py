@@ -1,18 +1,18 @@
-"""A cheap first look at a removal: h^FF from the agent's future state without the removed operators.
+"""A cheap first look at a removal: h^FF from a state of the agent without the removed operators.
 
 Simulating the agent's re-plan is one FD search per candidate (seconds on barman or floortile); the
 relaxed estimate is a C++ exploration (milliseconds). An infinite estimate proves the agent has no
 plan left (the relaxation only adds plans), so dead ends need no search; the others are ranked by
-the estimate and only the best few are simulated.
+the estimate and only the best few are simulated (the online look-ahead, the window method's
+select=damage).
 """
 
 from __future__ import annotations
 
 from typing import AbstractSet
 
-from ..windows.search_heuristics import RelaxedExploration
-from ..windows.task_view import TaskView
-from .world import State
+from .search_heuristics import RelaxedExploration
+from .task_view import State, TaskView
 
 
 class RelaxedEstimate:

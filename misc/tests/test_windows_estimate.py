@@ -1,7 +1,7 @@
 """The relaxed first look: an infinite h^FF is a dead end FD's search confirms; removals are undone."""
 
 from adversarial_translate.adversary.core.budget import Budget
-from adversarial_translate.adversary.online.estimate import RelaxedEstimate
+from adversarial_translate.adversary.windows.estimate import RelaxedEstimate
 from adversarial_translate.adversary.oracle.fd_search import Oracle
 from adversarial_translate.adversary.oracle.planner_config import from_text
 from adversarial_translate.adversary.windows.task_view import TaskView

@@ -1,0 +1,73 @@
+"""select=damage (methods/window_damage.py): with every candidate re-planned it is bruteforce's greedy step;
+with fewer it asks the planner only `verify` times per removal; it never breaks keep=solvable."""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import pytest
+
+from adversarial_translate.adversary.attack import attack, parse
+from adversarial_translate.adversary.core.budget import Budget
+from adversarial_translate.adversary.oracle.fd_search import Oracle
+from adversarial_translate.adversary.oracle.planner_config import from_text
+from conftest import AIR_CARGO, DOMAIN, REPO, check_report, translate
+
+DETOURS = REPO / "misc" / "tests" / "tasks" / "air-cargo-detours.pddl"
+
+
+def attacked_optimum(task, spec: str) -> tuple[dict, float]:
+    """The report of `spec` on a copy of `task` and the attacked task's optimal cost (inf: unsolvable)."""
+    attacked = copy.deepcopy(task)
+    report = check_report(attack(attacked, parse(spec), Budget(None), log=lambda line: None))
+    oracle = Oracle(attacked, from_text("astar(lmcut())"), Budget(None), jobs=1)
+    answer = oracle.solve()
+    oracle.close()
+    return report, math.inf if answer.unsolvable else answer.cost
+
+
+@pytest.mark.parametrize("problem", [DETOURS, AIR_CARGO / "p02.pddl"], ids=["detours", "p02"])
+@pytest.mark.parametrize("keep", ["keep=solvable", "keep=any"])
+def test_verifying_every_candidate_is_bruteforces_first_step(problem, keep):
+    """The same plan, the same candidates, each re-planned: the removal is as damaging as bruteforce's."""
+    task = translate(DOMAIN, problem)
+    _, brute = attacked_optimum(task, f"k=1,method=bruteforce,{keep}")
+    report, damage = attacked_optimum(task, f"k=1,method=window,select=damage,cut=none,verify=1000,{keep}")
+    assert damage == brute, report["removed"]
+    assert report["damage"]["planner_calls"] <= 1 + report["damage"]["candidates"]
+
+
+def test_planner_calls_per_removal_are_bounded_by_verify():
+    task = translate(DOMAIN, DETOURS)
+    report, cost = attacked_optimum(task, "k=2,method=window,select=damage,cut=none,verify=1,keep=solvable")
+    figures = report["damage"]
+    assert len(report["removed"]) == 2 and figures["rounds"] == 2
+    assert figures["planner_calls"] == 1 + 2 * 1  # the first plan, then one re-plan per removal
+    assert math.isfinite(cost) and cost >= report["base_cost"]
+    # each removal records the cost of the re-plan that chose it, and the last one is the attacked optimum
+    assert report["removals"][-1]["predicted_cost"] == cost
+
+
+def test_a_relaxed_dead_end_is_taken_without_a_planner_call_unless_keep_solvable():
+    """k=1 on p03-one-plane: a single operator cuts the goal off in the relaxation (the landmark cut finds it);
+    keep=any takes it, proved by the relaxation; keep=solvable passes it over and stays solvable."""
+    task = translate(DOMAIN, AIR_CARGO / "p03-one-plane.pddl")
+    report, cost = attacked_optimum(task, "k=1,method=window,select=damage,cut=none")
+    assert report["damage"]["relaxed_dead_ends"] > 0
+    assert report["attacked_unsolvable"] is True and math.isinf(cost)
+    assert report["damage"]["planner_calls"] == 1
+    report, cost = attacked_optimum(task, "k=1,method=window,select=damage,cut=none,keep=solvable")
+    assert report["attacked_unsolvable"] is not True and math.isfinite(cost)
+    assert report["witness_cost"] is not None
+
+
+def test_it_builds_no_table_on_a_new_domain(tmp_path, monkeypatch):
+    """Where no table is shipped or cached, select=damage ranks by relaxed damage alone and says so."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    task = translate(REPO / "misc" / "tests" / "tasks" / "roads-domain.pddl",
+                     REPO / "misc" / "tests" / "tasks" / "roads.pddl")
+    report, _ = attacked_optimum(task, "k=1,method=window,select=damage,cut=none,keep=solvable")
+    assert report["table"] == "none"
+    assert any("no shipped or cached table" in note for note in report["notes"])
+    assert not any(tmp_path.rglob("*.json"))

@@ -1,0 +1,146 @@
+"""select=damage: the window method aimed at the agent's plan, for where no certificate answers.
+
+Algorithm 2 removes what its own search happens to match. Under keep=solvable, a surface or units,
+most of those matches end in operators the agent cannot do without (forbidden) or can do without
+at no cost, and the attack removes nothing (floortile, openstacks). This selection aims where the
+agent goes instead, and asks the planner only about a few candidates, where bruteforce asks about
+every one:
+1. predict the agent's plan with the adversary's planner (the planner keys, as bruteforce);
+2. every affordable unit that breaks that plan is a candidate; h^FF without it (C++, milliseconds),
+   from the initial state and from the state where the plan first needs it, estimates its damage;
+   an infinite estimate is a relaxed dead end (passed over under keep=solvable, else it is a cut);
+3. rank the candidates by estimated damage, then by the table count of the window the plan ends in
+   at that unit's operator (the paper's table as prior), then by plan step;
+4. re-plan without each of the best `verify=` candidates (in parallel) and remove the one whose plan
+   is dearest; repeat from 2 on that plan until the budget is spent.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..core.method import AttackContext, AttackResult, removals_of_units
+from ..oracle.fd_search import UNSOLVABLE, PlanResult
+from ..oracle.session import PlanningSession
+from ..windows.estimate import RelaxedEstimate
+from ..windows.plan_windows import matches_along
+from ..windows.table import WindowTable
+from ..windows.task_search import trace
+from ..windows.task_view import TaskView
+
+DEFAULT_VERIFY = 3
+
+
+@dataclass(order=True)
+class Candidate:
+    """A unit that breaks the predicted plan, ordered by how promising it looks (largest first)."""
+
+    damage: float  # h^FF increase from the initial state
+    local: float  # h^FF increase from the state where the plan first uses the unit's operators
+    count: int  # table count of the window ending there (0: no match)
+    late: int  # minus the plan step, so earlier steps win ties
+    unit: int
+
+
+def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, result: AttackResult,
+                  verify: int) -> None:
+    """The selection above; fills `result` (units, removals, extra["damage"])."""
+    model = context.model
+    estimate = RelaxedEstimate(view)
+    session = PlanningSession.for_attack(context)
+    figures = {"rounds": 0, "candidates": 0, "relaxed_dead_ends": 0, "planner_calls": 1, "table_ranked": 0}
+    chosen: list[int] = []
+    costs: list[float | None] = []  # the re-plan's cost after each removal (None: unsolvable)
+    spent = 0
+    try:
+        base = session.plan()
+        result.base_cost = base.cost
+        while not context.budget.expired():
+            if base.unsolvable:
+                result.attacked_unsolvable = True
+                break
+            if not base.solved or not base.plan:
+                result.notes.append("window (select=damage): " + (
+                    f"the adversary's planner found no plan ({base.status})" if not base.solved
+                    else "the adversary's plan is empty; nothing to remove"))
+                break
+            removed = model.operators_of(chosen)
+            ranked = _ranked(context, table, view, estimate, base.plan, chosen, spent, figures)
+            if not ranked:
+                break
+            figures["rounds"] += 1
+            if math.isinf(ranked[0].damage):  # a relaxed dead end, allowed: a certified cut
+                pick, base = ranked[0], PlanResult(UNSOLVABLE)
+            else:
+                trial = ranked[:verify]
+                answers = session.plan_many([removed | model.units[c.unit].operators for c in trial])
+                figures["planner_calls"] += len(trial)
+                picked = _dearest(trial, answers, model.keep_solvable)
+                if picked is None:
+                    break
+                pick, base = picked
+            chosen.append(pick.unit)
+            costs.append(None if base.unsolvable else base.cost)
+            spent += model.costs[pick.unit]
+            figures["table_ranked"] += pick.count > 0
+            context.log(f"Adversary window (damage) removal {len(chosen)}: {model.units[pick.unit].name} -> "
+                        f"{'unsolvable' if base.unsolvable else base.cost}")
+        if base.unsolvable and chosen:
+            result.attacked_unsolvable = True
+    finally:
+        figures["planner"] = session.report()
+        session.close()
+    result.timed_out = context.budget.expired()
+    if not model.is_plain:
+        result.units = list(chosen)
+    for unit, cost in zip(chosen, costs):
+        result.removals += removals_of_units(context, [unit], "window (select=damage): dearest of the best-ranked",
+                                             predicted_cost=cost, makes_unsolvable=cost is None)
+    result.extra["damage"] = figures
+
+
+def _ranked(context: AttackContext, table: WindowTable, view: TaskView, estimate: RelaxedEstimate,
+            plan: list[int], chosen: list[int], spent: int, figures: dict) -> list[Candidate]:
+    """The affordable units breaking `plan`, most promising first (relaxed dead ends dropped under keep=solvable)."""
+    model = context.model
+    removed = model.operators_of(chosen)
+    states = trace(view, plan)
+    counts = {op: entry.count for _, op, entry in matches_along(view, table, plan)}
+    first_step: dict[int, int] = {}
+    for step, op in enumerate(plan):
+        first_step.setdefault(op, step)
+    before = estimate.h_ff(view.init, removed)
+    candidates = []
+    for unit in model.affordable(sorted(model.units_meeting(plan)), spent):
+        if unit in chosen:
+            continue
+        ops = model.units[unit].operators
+        without = removed | ops
+        after = estimate.h_ff(view.init, without)
+        figures["candidates"] += 1
+        if math.isinf(after):
+            figures["relaxed_dead_ends"] += 1
+            if model.keep_solvable:
+                continue
+        step = min(first_step[op] for op in ops if op in first_step)
+        state = states[step]
+        local = estimate.h_ff(state, without) - estimate.h_ff(state, removed)
+        count = max((counts.get(op, 0) for op in ops), default=0)
+        candidates.append(Candidate(after - before, local, count, -step, unit))
+    candidates.sort(key=lambda c: (c.damage, c.local, c.count, c.late, -c.unit), reverse=True)
+    return candidates
+
+
+def _dearest(trial: list[Candidate], answers: list[PlanResult],
+             keep_solvable: bool) -> tuple[Candidate, PlanResult] | None:
+    """The candidate whose re-plan costs most (unsolvable: most of all, unless forbidden); the
+    better-ranked on ties; None when no re-plan gave an answer that counts."""
+    best = None
+    for candidate, answer in zip(trial, answers):
+        if answer.unsolvable and keep_solvable:
+            continue
+        value = math.inf if answer.unsolvable else answer.cost if answer.solved else None
+        if value is not None and (best is None or value > best[0]):
+            best = (value, candidate, answer)
+    return None if best is None else (best[1], best[2])
