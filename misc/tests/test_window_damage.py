@@ -33,20 +33,36 @@ def test_verifying_every_candidate_is_bruteforces_first_step(problem, keep):
     """The same plan, the same candidates, each re-planned: the removal is as damaging as bruteforce's."""
     task = translate(DOMAIN, problem)
     _, brute = attacked_optimum(task, f"k=1,method=bruteforce,{keep}")
-    report, damage = attacked_optimum(task, f"k=1,method=window,select=damage,cut=none,verify=1000,{keep}")
+    report, damage = attacked_optimum(
+        task, f"k=1,method=window,select=damage,cut=none,verify=1000,planner=astar(lmcut()),{keep}")
     assert damage == brute, report["removed"]
     assert report["damage"]["planner_calls"] <= 1 + report["damage"]["candidates"]
 
 
 def test_planner_calls_per_removal_are_bounded_by_verify():
     task = translate(DOMAIN, DETOURS)
-    report, cost = attacked_optimum(task, "k=2,method=window,select=damage,cut=none,verify=1,keep=solvable")
+    report, cost = attacked_optimum(
+        task, "k=2,method=window,select=damage,cut=none,verify=1,planner=astar(lmcut()),keep=solvable")
     figures = report["damage"]
     assert len(report["removed"]) == 2 and figures["rounds"] == 2
     assert figures["planner_calls"] == 1 + 2 * 1  # the first plan, then one re-plan per removal
     assert math.isfinite(cost) and cost >= report["base_cost"]
-    # each removal records the cost of the re-plan that chose it, and the last one is the attacked optimum
+    # each removal records the cost of the re-plan that chose it (optimal here), the last one the attacked
+    # optimum; that re-plan is a plan of the attacked task, so it is the witness and no search is needed
     assert report["removals"][-1]["predicted_cost"] == cost
+    assert report["witness_cost"] == cost
+    assert figures["planner"]["planner_calls"] == figures["planner_calls"]
+
+
+def test_the_prediction_planner(monkeypatch):
+    """lama-first unless planner keys are given; the agent's own search under threat=agent-heuristic."""
+    task = translate(DOMAIN, DETOURS)
+    agent = ["--search", "astar(blind())"]
+    for keys, expected in (("", "lama-first"), (",planner-alias=lama-first", "lama-first"),
+                           (",planner=astar(lmcut())", "astar(lmcut())"), (",threat=agent-heuristic", "agent")):
+        report = check_report(attack(copy.deepcopy(task), parse(f"k=1,method=window,select=damage,cut=none{keys}"),
+                                     Budget(None), log=lambda line: None, agent_search=agent))
+        assert report["damage"]["planner"]["planner_primary"] == expected, keys
 
 
 def test_a_relaxed_dead_end_is_taken_without_a_planner_call_unless_keep_solvable():
@@ -71,3 +87,24 @@ def test_it_builds_no_table_on_a_new_domain(tmp_path, monkeypatch):
     assert report["table"] == "none"
     assert any("no shipped or cached table" in note for note in report["notes"])
     assert not any(tmp_path.rglob("*.json"))
+
+
+def test_verify_0_asks_the_planner_once():
+    """The estimate alone decides: one planner call (the predicted plan) for any budget."""
+    task = translate(DOMAIN, DETOURS)
+    report, cost = attacked_optimum(task, "k=2,method=window,select=damage,cut=none,verify=0,keep=solvable")
+    assert report["damage"]["planner_calls"] == 1 and len(report["removed"]) == 2
+    assert all(removal["predicted_cost"] is None for removal in report["removals"])
+    assert math.isfinite(cost)
+
+
+def test_a_known_plan_is_a_witness_only_if_it_avoids_every_removal():
+    from adversarial_translate.adversary.core.method import AttackResult, Removal
+    from adversarial_translate.adversary.witness import known_witness
+
+    result = AttackResult(removals=[Removal(3, "op3")], plans=[((1, 2), 2.0), ((1, 3), 1.0), ((4, 5, 6), 3.0)])
+    assert known_witness(result) == ((1, 2), 2.0)  # the cheapest plan, (1, 3), uses the removed operator 3
+    result.removals.append(Removal(2, "op2"))
+    assert known_witness(result) == ((4, 5, 6), 3.0)
+    result.removals.append(Removal(4, "op4"))
+    assert known_witness(result) is None  # the witness search of witness.py then looks for one

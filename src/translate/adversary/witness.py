@@ -3,10 +3,11 @@
 Every unit-aware method avoids removals that cut the goal off, by the delete relaxation or by its
 planner; this is the last word: a satisficing planner looks for a plan of the attacked task, and when
 it finds none, the method's last removal is undone until it does. So "solvable" is what is
-checked, not "solved by the agent". The method runs without the last share of the time budget
-(`witness_reserve`), and the witness search has at least that share even when the method overran
-its own (parallel planner calls charge their CPU time together): with no time left, every check
-would be skipped, read as "no plan", and every removal undone.
+checked, not "solved by the agent". A plan the method's own planner found that avoids every
+removal is such a plan already, and is taken without a search. The method runs without the last
+share of the time budget (`witness_reserve`), and the witness search has at least that share even
+when the method overran its own (parallel planner calls charge their CPU time together): with no
+time left, every check would be skipped, read as "no plan", and every removal undone.
 """
 
 from __future__ import annotations
@@ -36,9 +37,21 @@ def witness_budget(budget: Budget, reserve: float) -> Budget:
     return Budget(None if remaining is None else max(remaining, reserve))
 
 
+def known_witness(result: AttackResult) -> tuple[tuple[int, ...], float] | None:
+    """The cheapest plan the method found that uses no removed operator: a plan of the task, so of the
+    attacked task too (removals only take operators away)."""
+    removed = set(result.indices)
+    fitting = [(cost, plan) for plan, cost in result.plans if removed.isdisjoint(plan)]
+    return None if not fitting else min(fitting)[::-1]
+
+
 def keep_solvable(context: AttackContext, result: AttackResult, budget: Budget | None = None) -> dict[str, Any]:
     """Find a witness plan of the attacked task within `budget` (default: the attack's), undoing
-    removals until there is one; report keys."""
+    removals until there is one; report keys. A plan the method found that fits is taken as it is."""
+    names = [op.name for op in context.task.operators]
+    known = known_witness(result)
+    if known is not None:
+        return {"witness_cost": known[1], "witness": [names[op] for op in known[0]]}
     oracle = Oracle(context.task, from_text(WITNESS_PLANNER), budget or context.budget, jobs=1,
                     call_time_cap=WITNESS_TIME_CAP_S)
     undone, statuses = [], []
@@ -60,7 +73,6 @@ def keep_solvable(context: AttackContext, result: AttackResult, budget: Budget |
     if answer.status != SOLVED:
         result.notes.append(f"keep=solvable: no witness plan found ({answer.status})")
         return {"witness_cost": None, "witness": None}
-    names = [op.name for op in context.task.operators]
     return {"witness_cost": answer.cost, "witness": [names[op] for op in answer.plan]}
 
 

@@ -59,10 +59,18 @@ class AttackResult:
     notes: list[str] = field(default_factory=list)
     extra: dict[str, Any] = field(default_factory=dict)
     units: list[int] | None = None  # the removal units chosen (indices into the model), when unit-aware
+    # plans of the task (operator indices, cost) the method's planner found; one that avoids the removals
+    # is a plan of the attacked task, so keep=solvable's witness needs no search of its own
+    plans: list[tuple[tuple[int, ...], float]] = field(default_factory=list)
 
     @property
     def indices(self) -> list[int]:
         return [removal.index for removal in self.removals]
+
+    def remember(self, answer: Any) -> None:
+        """Keep the plan of a planner answer (a PlanResult) that found one, as a possible witness."""
+        if answer.solved:
+            self.plans.append((tuple(answer.plan), answer.cost))
 
 
 @dataclass

@@ -20,6 +20,7 @@ def greedy_units(context: AttackContext, session: PlanningSession) -> AttackResu
     result = AttackResult(units=[])
     base = session.plan()
     result.base_cost = base.cost
+    result.remember(base)
     relaxed = None if unsupported_features(context.task) else RelaxedTask(context.task)
     chosen: list[int] = []
     spent = calls = 0
@@ -50,6 +51,7 @@ def greedy_units(context: AttackContext, session: PlanningSession) -> AttackResu
         if best is None:
             break
         _, unit, base = best
+        result.remember(base)
         chosen.append(unit)
         spent += model.costs[unit]
         context.log(f"Adversary bruteforce step {len(chosen)}: {model.units[unit].name} -> "

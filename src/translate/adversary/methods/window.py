@@ -20,7 +20,7 @@ from ..windows.task_search import ALGORITHMS, EXHAUSTED, GOAL, Search
 from ..windows.plan_windows import matches_along
 from ..windows.damage import RelaxedDamage
 from ..windows.search_heuristics import HEURISTICS, is_native
-from ..core.spec import Key, choice, positive_float, positive_int, window_size
+from ..core.spec import Key, choice, non_negative_int, positive_float, positive_int, window_size
 from ..windows.table_builder import BuildParameters
 from ..windows.table_lookup import cache_path, derived_table, given_table, shipped_table
 from ..windows.task_view import TaskView
@@ -49,11 +49,13 @@ class WindowMethod(Method):
         Key("search", choice(*ALGORITHMS), None, f"adversary's search (table's choice, else {DEFAULT_SEARCH})"),
         Key("h", choice(*HEURISTICS), None, f"adversary's heuristic (table's choice, else {DEFAULT_H})"),
         Key("window", window_size, None, "states per window, n (the table's; 4 when building one)"),
-        Key("select", choice("first", "plan", "damage"), "first",
+        Key("select", choice("auto", "first", "plan", "damage"), "auto",
             "first: every match during the search (Algorithm 2); plan: matches on the adversary's own plan "
             "first (stronger on some domains, slower: it searches to the goal); damage: units breaking the "
-            "planner's plan, ranked by relaxed damage and table count, the best verify= re-planned"),
-        Key("verify", positive_int, DEFAULT_VERIFY, "select=damage: best-ranked candidates re-planned per removal"),
+            "planner's plan, ranked by relaxed damage and table count, the best verify= re-planned; auto: "
+            "damage under keep=solvable, a surface, units or a Stackelberg task, else first"),
+        Key("verify", non_negative_int, DEFAULT_VERIFY,
+            "select=damage: best-ranked candidates re-planned per removal (0: none, the estimate decides)"),
         Key("cut", choice("landmark", "none"), "landmark",
             "landmark: when the delete relaxation has a landmark of at most k operators, remove it "
             "(certified unsolvable, no table needed); none: the window search alone"),
@@ -92,7 +94,9 @@ class WindowMethod(Method):
             result.extra.update({"cut": "landmark", "table": None, "matches": 0})
             return result
         result.extra["cut"] = "none"
-        select = context.spec.options.get("select", "first")
+        select = context.spec.options.get("select", "auto")
+        if select == "auto":
+            select = "first" if context.model.is_plain else "damage"
         table, table_notes = given or self._table(context, build=select != "damage")
         result.notes += table_notes
         algorithm, heuristic, threat_note = self._search_choice(context, table)
@@ -102,7 +106,7 @@ class WindowMethod(Method):
         result.extra.update({"table": table.source, "table_windows": len(table.entries),
                              "search": algorithm, "h": heuristic,
                              "threat": context.spec.options.get("threat"),
-                             "select": context.spec.options.get("select", "first")})
+                             "select": select})
         if select == "damage":
             damage_ranked(context, table, view, result, context.spec.options.get("verify", DEFAULT_VERIFY))
             result.extra["matches"] = result.extra["damage"]["table_ranked"]

@@ -5,14 +5,16 @@ most of those matches end in operators the agent cannot do without (forbidden) o
 at no cost, and the attack removes nothing (floortile, openstacks). This selection aims where the
 agent goes instead, and asks the planner only about a few candidates, where bruteforce asks about
 every one:
-1. predict the agent's plan with the adversary's planner (the planner keys, as bruteforce);
+1. predict the agent's plan: with the planner keys when given, the agent's own search under
+   threat=agent-heuristic, else lama-first (a satisficing plan, found fast);
 2. every affordable unit that breaks that plan is a candidate; h^FF without it (C++, milliseconds),
    from the initial state and from the state where the plan first needs it, estimates its damage;
    an infinite estimate is a relaxed dead end (passed over under keep=solvable, else it is a cut);
 3. rank the candidates by estimated damage, then by the table count of the window the plan ends in
    at that unit's operator (the paper's table as prior), then by plan step;
 4. re-plan without each of the best `verify=` candidates (in parallel) and remove the one whose plan
-   is dearest; repeat from 2 on that plan until the budget is spent.
+   is dearest; repeat from 2 on that plan until the budget is spent. With verify=0 the best-ranked
+   goes without a planner call, and the next is ranked on the same plan (one planner call in all).
 """
 
 from __future__ import annotations
@@ -21,7 +23,9 @@ import math
 from dataclasses import dataclass
 
 from ..core.method import AttackContext, AttackResult, removals_of_units
+from ..oracle import planner_config
 from ..oracle.fd_search import UNSOLVABLE, PlanResult
+from ..oracle.planner_config import PlannerConfig
 from ..oracle.session import PlanningSession
 from ..windows.estimate import RelaxedEstimate
 from ..windows.plan_windows import matches_along
@@ -48,14 +52,15 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     """The selection above; fills `result` (units, removals, extra["damage"])."""
     model = context.model
     estimate = RelaxedEstimate(view)
-    session = PlanningSession.for_attack(context)
+    session = prediction_session(context)
     figures = {"rounds": 0, "candidates": 0, "relaxed_dead_ends": 0, "planner_calls": 1, "table_ranked": 0}
     chosen: list[int] = []
-    costs: list[float | None] = []  # the re-plan's cost after each removal (None: unsolvable)
+    outcomes: list[PlanResult | None] = []  # the re-plan after each removal (None: verify=0, not re-planned)
     spent = 0
     try:
         base = session.plan()
         result.base_cost = base.cost
+        result.remember(base)
         while not context.budget.expired():
             if base.unsolvable:
                 result.attacked_unsolvable = True
@@ -72,20 +77,24 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
             figures["rounds"] += 1
             if math.isinf(ranked[0].damage):  # a relaxed dead end, allowed: a certified cut
                 pick, base = ranked[0], PlanResult(UNSOLVABLE)
+            elif verify == 0:  # the estimate alone; the next pick is ranked on the same predicted plan
+                pick = ranked[0]
             else:
                 trial = ranked[:verify]
                 answers = session.plan_many([removed | model.units[c.unit].operators for c in trial])
                 figures["planner_calls"] += len(trial)
+                for answer in answers:
+                    result.remember(answer)
                 picked = _dearest(trial, answers, model.keep_solvable)
                 if picked is None:
                     break
                 pick, base = picked
             chosen.append(pick.unit)
-            costs.append(None if base.unsolvable else base.cost)
+            outcomes.append(None if verify == 0 and not base.unsolvable else base)
             spent += model.costs[pick.unit]
             figures["table_ranked"] += pick.count > 0
-            context.log(f"Adversary window (damage) removal {len(chosen)}: {model.units[pick.unit].name} -> "
-                        f"{'unsolvable' if base.unsolvable else base.cost}")
+            after = "unsolvable" if base.unsolvable else base.cost if outcomes[-1] else f"h^FF +{pick.damage:g}"
+            context.log(f"Adversary window (damage) removal {len(chosen)}: {model.units[pick.unit].name} -> {after}")
         if base.unsolvable and chosen:
             result.attacked_unsolvable = True
     finally:
@@ -94,10 +103,27 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     result.timed_out = context.budget.expired()
     if not model.is_plain:
         result.units = list(chosen)
-    for unit, cost in zip(chosen, costs):
-        result.removals += removals_of_units(context, [unit], "window (select=damage): dearest of the best-ranked",
-                                             predicted_cost=cost, makes_unsolvable=cost is None)
+    for unit, outcome in zip(chosen, outcomes):
+        reason = "best-ranked by relaxed damage" if outcome is None else "dearest re-plan of the best-ranked"
+        result.removals += removals_of_units(
+            context, [unit], f"window (select=damage): {reason}", predicted_cost=outcome and outcome.cost,
+            makes_unsolvable=bool(outcome and outcome.unsolvable))
     result.extra["damage"] = figures
+
+
+def prediction_session(context: AttackContext) -> PlanningSession:
+    """The planner that predicts the agent's plan: the planner keys when given; the agent's own search
+    under threat=agent-heuristic; else lama-first (fast, and its plans are what satisficing agents find)."""
+    options = context.spec.options
+    if options.get("planner") or options.get("planner-alias"):
+        return PlanningSession.for_attack(context)
+    satisficing = planner_config.from_text(planner_config.DEFAULT_FALLBACK)
+    primary, fallback = satisficing, None
+    if options.get("threat") == "agent-heuristic" and "--search" in context.agent_search:
+        args = tuple(context.agent_search)
+        primary, fallback = PlannerConfig("agent", args, optimal=planner_config.is_optimal(args)), satisficing
+    return PlanningSession(context.task, primary, fallback, context.budget, jobs=options.get("jobs"),
+                           call_time_cap=options.get("planner-time"), log=context.log)
 
 
 def _ranked(context: AttackContext, table: WindowTable, view: TaskView, estimate: RelaxedEstimate,
