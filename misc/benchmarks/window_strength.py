@@ -47,7 +47,11 @@ def outcome(base_cost: float, result) -> str:
     return "raised" if result.cost > base_cost else ("lowered" if result.cost < base_cost else "same")
 
 
-def attack_instance(problem: Path, agent_limit: float, attack_limit: float, methods: list[str]) -> list[dict]:
+def attack_instance(problem: Path, agent_limit: float, attack_limit: float, methods: list[str],
+                    specs: dict[str, str] | None = None) -> list[dict]:
+    """Each method (a SPEC from `specs`, default METHODS) attacks once with its k; the agent plans with
+    the first j removals, j = 1..4: a row per method and j."""
+    specs = specs or METHODS
     task = translate_task(problem)
     domain = read_domain(domain_file(problem))
     agent = Oracle(task, PlannerConfig("ffcea", AGENT), Budget(None), jobs=2, call_time_cap=agent_limit)
@@ -61,7 +65,7 @@ def attack_instance(problem: Path, agent_limit: float, attack_limit: float, meth
             attacked = copy.copy(task)
             attacked.operators = list(task.operators)
             with contextlib.redirect_stdout(io.StringIO()):
-                report = run.attack(attacked, run.parse(METHODS[method]), Budget(attack_limit),
+                report = run.attack(attacked, run.parse(specs[method]), Budget(attack_limit),
                                     log=lambda line: None, agent_search=list(AGENT), domain=domain)
             removed = [index[name] for name in report["removed"]]
             prefixes = [frozenset(removed[:j]) for j in range(1, 5)]
