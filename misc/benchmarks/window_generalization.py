@@ -27,8 +27,8 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from tasks import PAPER_DOMAINS, REPO, domain_file, solved_instances  # noqa: E402
-from window_strength import PAPER, attack_instance  # noqa: E402
+from tasks import REPO, domain_file, solved_instances  # noqa: E402
+from window_strength import PAPER, add_attack_arguments, attack_instance  # noqa: E402
 
 SHIPPED = REPO / "src" / "translate" / "tables"
 SUCCESS = ("raised", "unsolvable", "no-plan")
@@ -51,10 +51,7 @@ def build_table(domain: str, source: Path, out: Path, limit: float) -> tuple[Pat
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--domains", nargs="+", default=list(PAPER_DOMAINS))
-    parser.add_argument("--per-domain", type=int, default=8)
-    parser.add_argument("--agent-limit", type=float, default=60.0)
-    parser.add_argument("--attack-limit", type=float, default=60.0)
+    add_attack_arguments(parser)
     parser.add_argument("--build-limit", type=float, default=280.0, help="seconds per table build")
     parser.add_argument("--out", type=Path, default=Path("window-generalization"))
     args = parser.parse_args()

@@ -103,12 +103,17 @@ def summarize(domain: str, rows: list[dict], methods: list[str]) -> list[str]:
     return lines
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def add_attack_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of an attack grid against the paper's agent (this script and window_generalization.py)."""
     parser.add_argument("--domains", nargs="+", default=list(PAPER_DOMAINS))
     parser.add_argument("--per-domain", type=int, default=8)
     parser.add_argument("--agent-limit", type=float, default=60.0)
     parser.add_argument("--attack-limit", type=float, default=60.0)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_attack_arguments(parser)
     parser.add_argument("--methods", nargs="+", default=list(METHODS), choices=list(METHODS))
     parser.add_argument("--tsv", type=Path, default=None)
     args = parser.parse_args()
