@@ -34,8 +34,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from keep_solvable_summary import FIELDS, read_rows, summary  # noqa: E402
-from tasks import (AGENT, PAPER_DOMAINS, domain_file, smallest_problems, solved_instances,  # noqa: E402
-                   translate_task)
+from tasks import (AGENT, PAPER_DOMAINS, add_variants, domain_file, smallest_problems,  # noqa: E402
+                   solved_instances, translate_task)
 
 from adversarial_translate.adversary import attack as run  # noqa: E402
 from adversarial_translate.adversary.core.budget import Budget  # noqa: E402
@@ -211,12 +211,7 @@ def main() -> None:
     parser.add_argument("--tsv", type=Path, required=True, help="rows (appended; a rerun resumes)")
     parser.add_argument("--md", type=Path, default=None, help="Markdown summary")
     args = parser.parse_args()
-    for variant in args.variant:
-        name, _, keys = variant.partition("=")
-        if not name or not keys or name in METHODS:
-            parser.error(f"--variant {variant!r}: give NAME=KEYS with a new NAME")
-        METHODS[name] = keys
-        args.methods.append(name)
+    add_variants(parser, args.variant, METHODS, args.methods)
     start = time.monotonic()
     bench = Bench(args)
     chosen = {domain: instances(domain, args.per_domain) for domain in args.domains}

@@ -60,3 +60,13 @@ def translate_task(problem: Path):
     from adversarial_translate.translation import translate
 
     return translate(domain_file(problem), problem)
+
+
+def add_variants(parser, variants: list[str], methods: dict[str, str], chosen: list[str]) -> None:
+    """--variant NAME=KEYS: one more method to measure, added to `methods` and to the `chosen` list."""
+    for variant in variants:
+        name, _, keys = variant.partition("=")
+        if not name or not keys or name in methods:
+            parser.error(f"--variant {variant!r}: give NAME=KEYS with a new NAME")
+        methods[name] = keys
+        chosen.append(name)

@@ -24,7 +24,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from tasks import AGENT, PAPER_DOMAINS, domain_file, solved_instances, translate_task  # noqa: E402
+from tasks import AGENT, PAPER_DOMAINS, add_variants, domain_file, solved_instances, translate_task  # noqa: E402
 
 from adversarial_translate.adversary import attack as run  # noqa: E402
 from adversarial_translate.adversary.core.budget import Budget  # noqa: E402
@@ -115,8 +115,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     add_attack_arguments(parser)
     parser.add_argument("--methods", nargs="+", default=list(METHODS), choices=list(METHODS))
+    parser.add_argument("--variant", action="append", default=[], metavar="NAME=SPEC",
+                        help="one more attack, e.g. window-none=k=4,cut=none")
     parser.add_argument("--tsv", type=Path, default=None)
     args = parser.parse_args()
+    add_variants(parser, args.variant, METHODS, args.methods)
     all_rows, summary = [], []
     for domain in args.domains:
         rows = []
