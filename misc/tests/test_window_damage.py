@@ -55,10 +55,10 @@ def test_planner_calls_per_removal_are_bounded_by_verify():
 
 
 def test_the_prediction_planner(monkeypatch):
-    """lama-first unless planner keys are given; the agent's own search under threat=agent-heuristic."""
+    """The planner keys (default astar(lmcut())); the agent's own search under threat=agent-heuristic."""
     task = translate(DOMAIN, DETOURS)
     agent = ["--search", "astar(blind())"]
-    for keys, expected in (("", "lama-first"), (",planner-alias=lama-first", "lama-first"),
+    for keys, expected in (("", "astar(lmcut())"), (",planner-alias=lama-first", "lama-first"),
                            (",planner=astar(lmcut())", "astar(lmcut())"), (",threat=agent-heuristic", "agent")):
         report = check_report(attack(copy.deepcopy(task), parse(f"k=1,method=window,select=damage,cut=none{keys}"),
                                      Budget(None), log=lambda line: None, agent_search=agent))
@@ -108,3 +108,18 @@ def test_a_known_plan_is_a_witness_only_if_it_avoids_every_removal():
     assert known_witness(result) == ((4, 5, 6), 3.0)
     result.removals.append(Removal(4, "op4"))
     assert known_witness(result) is None  # the witness search of witness.py then looks for one
+
+
+def test_the_primary_cap_hands_over_to_the_fallback():
+    """A primary planner that cannot answer within primary_cap gives way to the fallback for good."""
+    from adversarial_translate.adversary.oracle.session import PlanningSession
+
+    task = translate(DOMAIN, AIR_CARGO / "p06.pddl")
+    session = PlanningSession(task, from_text("astar(blind())"), from_text("lama-first"), Budget(None),
+                              jobs=1, primary_cap=0.001)
+    try:
+        answer = session.plan()
+        assert answer.solved and session.fallback_used and session.oracle.planner.name == "lama-first"
+        assert session.fallback_reason in ("astar(blind()): timeout", "astar(blind()): skipped")
+    finally:
+        session.close()

@@ -5,8 +5,8 @@ most of those matches end in operators the agent cannot do without (forbidden) o
 at no cost, and the attack removes nothing (floortile, openstacks). This selection aims where the
 agent goes instead, and asks the planner only about a few candidates, where bruteforce asks about
 every one:
-1. predict the agent's plan: with the planner keys when given, the agent's own search under
-   threat=agent-heuristic, else lama-first (a satisficing plan, found fast);
+1. predict the agent's plan: the agent's own search under threat=agent-heuristic, else the planner
+   keys (astar(lmcut()) for at most 5 s a call, then lama-first);
 2. every affordable unit that breaks that plan is a candidate; h^FF without it (C++, milliseconds),
    from the initial state and from the state where the plan first needs it, estimates its damage;
    an infinite estimate is a relaxed dead end (passed over under keep=solvable, else it is a cut);
@@ -34,6 +34,7 @@ from ..windows.task_search import trace
 from ..windows.task_view import TaskView
 
 DEFAULT_VERIFY = 3
+PRIMARY_CAP_S = 5.0  # seconds per call for the optimal prediction before lama-first takes over
 
 
 @dataclass(order=True)
@@ -112,18 +113,20 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
 
 
 def prediction_session(context: AttackContext) -> PlanningSession:
-    """The planner that predicts the agent's plan: the planner keys when given; the agent's own search
-    under threat=agent-heuristic; else lama-first (fast, and its plans are what satisficing agents find)."""
+    """The planner that predicts the agent's plan: the agent's own search under threat=agent-heuristic;
+    else the planner keys (default astar(lmcut()), falling back to lama-first), the primary with at most
+    PRIMARY_CAP_S per call unless planner-time= says otherwise. An optimal plan is the better guess (on
+    tetris, lama-first's plans cost three times the optimum and breaking them costs the agent nothing);
+    where the optimal search is slow (barman), the cap keeps the attack fast."""
     options = context.spec.options
-    if options.get("planner") or options.get("planner-alias"):
-        return PlanningSession.for_attack(context)
-    satisficing = planner_config.from_text(planner_config.DEFAULT_FALLBACK)
-    primary, fallback = satisficing, None
+    primary, fallback = planner_config.from_options(options)
     if options.get("threat") == "agent-heuristic" and "--search" in context.agent_search:
         args = tuple(context.agent_search)
-        primary, fallback = PlannerConfig("agent", args, optimal=planner_config.is_optimal(args)), satisficing
+        primary = PlannerConfig("agent", args, optimal=planner_config.is_optimal(args))
+        fallback = fallback or planner_config.from_text(planner_config.DEFAULT_FALLBACK)
+    cap = options.get("planner-time")
     return PlanningSession(context.task, primary, fallback, context.budget, jobs=options.get("jobs"),
-                           call_time_cap=options.get("planner-time"), log=context.log)
+                           call_time_cap=cap, log=context.log, primary_cap=None if cap else PRIMARY_CAP_S)
 
 
 def _ranked(context: AttackContext, table: WindowTable, view: TaskView, estimate: RelaxedEstimate,

@@ -29,8 +29,9 @@ class PlanningSession:
 
     def __init__(self, task: SASTask, primary: PlannerConfig, fallback: PlannerConfig | None,
                  budget: Budget, jobs: int | None = None, call_time_cap: float | None = None,
-                 log: Callable[[str], None] | None = None) -> None:
+                 log: Callable[[str], None] | None = None, primary_cap: float | None = None) -> None:
         self.primary, self.fallback = primary, fallback
+        self.primary_cap = primary_cap  # seconds per call the primary gets before the fallback takes over
         self.budget = budget
         self.log = log or (lambda line: None)
         self.oracle = Oracle(task, primary, budget, jobs=jobs, call_time_cap=call_time_cap)
@@ -53,6 +54,7 @@ class PlanningSession:
         remaining = self.budget.remaining()
         if cap is None and remaining is not None and self.fallback and not self.fallback_used:
             cap = remaining / 3  # leave the fallback time to work
+        cap = self._primary_limit(cap)
         result = self.oracle.solve(removed, time_limit=cap)
         if result.status not in DEFINITIVE and self.fallback and not self.fallback_used:
             self.fallback_used = True
@@ -64,7 +66,13 @@ class PlanningSession:
         return result
 
     def plan_many(self, removal_sets: Sequence[AbstractSet[int]]) -> list[PlanResult]:
-        return self.oracle.solve_many(removal_sets)
+        return self.oracle.solve_many(removal_sets, time_limit=self._primary_limit(None))
+
+    def _primary_limit(self, cap: float | None) -> float | None:
+        """`cap`, or the primary's own cap while the primary still plans, whichever is smaller."""
+        if self.primary_cap is None or self.fallback_used or not self.fallback:
+            return cap
+        return self.primary_cap if cap is None else min(cap, self.primary_cap)
 
     def report(self) -> dict[str, Any]:
         stats = self.oracle.stats
