@@ -6,7 +6,7 @@ at no cost, and the attack removes nothing (floortile, openstacks). This selecti
 agent goes instead, and asks the planner only about a few candidates, where bruteforce asks about
 every one:
 1. predict the agent's plan: the agent's own search under threat=agent-heuristic, else the planner
-   keys (astar(lmcut()) for at most 5 s a call, then lama-first);
+   keys (astar(lmcut()) for at most 2 s a call, then lama-first);
 2. every affordable unit that breaks that plan is a candidate; h^FF without it (C++, milliseconds),
    from the initial state and from the state where the plan first needs it, estimates its damage;
    an infinite estimate is a relaxed dead end (passed over under keep=solvable, else it is a cut);
@@ -34,7 +34,7 @@ from ..windows.task_search import trace
 from ..windows.task_view import TaskView
 
 DEFAULT_VERIFY = 3
-PRIMARY_CAP_S = 5.0  # seconds per call for the optimal prediction before lama-first takes over
+PRIMARY_CAP_S = 2.0  # seconds per call for the optimal prediction before lama-first takes over (as in table builds)
 
 
 @dataclass(order=True)
