@@ -123,3 +123,33 @@ def test_the_primary_cap_hands_over_to_the_fallback():
         assert session.fallback_reason in ("astar(blind()): timeout", "astar(blind()): skipped")
     finally:
         session.close()
+
+
+def test_when_no_re_plan_answers_the_estimate_decides(monkeypatch):
+    from adversarial_translate.adversary.oracle.fd_search import TIMEOUT, PlanResult
+    from adversarial_translate.adversary.oracle.session import PlanningSession
+
+    monkeypatch.setattr(PlanningSession, "plan_many", lambda self, sets: [PlanResult(TIMEOUT) for _ in sets])
+    task = translate(DOMAIN, DETOURS)
+    report, cost = attacked_optimum(task, "k=2,method=window,select=damage,cut=none,keep=solvable")
+    assert report["damage"]["unverified"] == 2 and len(report["removed"]) == 2
+    assert all(removal["predicted_cost"] is None for removal in report["removals"])
+    assert math.isfinite(cost)
+
+
+def test_under_keep_solvable_units_that_leave_no_plan_are_passed_over(monkeypatch):
+    """The first re-plans all say "no plan": those units are excluded, and the next best are tried."""
+    from adversarial_translate.adversary.oracle.fd_search import UNSOLVABLE, PlanResult
+    from adversarial_translate.adversary.oracle.session import PlanningSession
+
+    real, calls = PlanningSession.plan_many, []
+
+    def first_unsolvable(self, sets):
+        calls.append(len(sets))
+        return [PlanResult(UNSOLVABLE) for _ in sets] if len(calls) == 1 else real(self, sets)
+
+    monkeypatch.setattr(PlanningSession, "plan_many", first_unsolvable)
+    task = translate(DOMAIN, DETOURS)
+    report, cost = attacked_optimum(task, "k=1,method=window,select=damage,cut=none,keep=solvable,verify=2")
+    assert calls[0] == 2 and len(calls) == 2 and len(report["removed"]) == 1 and math.isfinite(cost)
+    assert report["removals"][0]["predicted_cost"] is not None

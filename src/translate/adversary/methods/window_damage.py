@@ -13,8 +13,8 @@ every one:
 3. rank the candidates by estimated damage, then by the table count of the window the plan ends in
    at that unit's operator (the paper's table as prior), then by plan step;
 4. re-plan without each of the best `verify=` candidates (in parallel) and remove the one whose plan
-   is dearest; repeat from 2 on that plan until the budget is spent. With verify=0 the best-ranked
-   goes without a planner call, and the next is ranked on the same plan (one planner call in all).
+   is dearest; repeat from 2 on that plan until the budget is spent. With verify=0, or when no
+   re-plan answers in time, the best-ranked goes without one, and the next is ranked on the same plan.
 """
 
 from __future__ import annotations
@@ -54,8 +54,10 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     model = context.model
     estimate = RelaxedEstimate(view)
     session = prediction_session(context)
-    figures = {"rounds": 0, "candidates": 0, "relaxed_dead_ends": 0, "planner_calls": 1, "table_ranked": 0}
+    figures = {"rounds": 0, "candidates": 0, "relaxed_dead_ends": 0, "planner_calls": 1, "table_ranked": 0,
+               "unverified": 0}
     chosen: list[int] = []
+    excluded: set[int] = set()  # units whose removal now leaves no plan (keep=solvable)
     outcomes: list[PlanResult | None] = []  # the re-plan after each removal (None: verify=0, not re-planned)
     spent = 0
     try:
@@ -72,14 +74,16 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                     else "the adversary's plan is empty; nothing to remove"))
                 break
             removed = model.operators_of(chosen)
-            ranked = _ranked(context, table, view, estimate, base.plan, chosen, spent, figures)
+            ranked = _ranked(context, table, view, estimate, base.plan, chosen, excluded, spent, figures)
             if not ranked:
                 break
             figures["rounds"] += 1
             if math.isinf(ranked[0].damage):  # a relaxed dead end, allowed: a certified cut
                 pick, base = ranked[0], PlanResult(UNSOLVABLE)
+                outcomes.append(base)
             elif verify == 0:  # the estimate alone; the next pick is ranked on the same predicted plan
                 pick = ranked[0]
+                outcomes.append(None)
             else:
                 trial = ranked[:verify]
                 answers = session.plan_many([removed | model.units[c.unit].operators for c in trial])
@@ -87,11 +91,17 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                 for answer in answers:
                     result.remember(answer)
                 picked = _dearest(trial, answers, model.keep_solvable)
-                if picked is None:
-                    break
-                pick, base = picked
+                if picked is None and all(a.unsolvable for a in answers):  # keep=solvable forbids them all
+                    excluded.update(c.unit for c in trial)
+                    continue
+                if picked is None:  # no re-plan answered in time: the estimate decides, as with verify=0
+                    figures["unverified"] += 1
+                    pick = trial[0]
+                    outcomes.append(None)
+                else:
+                    pick, base = picked
+                    outcomes.append(base)
             chosen.append(pick.unit)
-            outcomes.append(None if verify == 0 and not base.unsolvable else base)
             spent += model.costs[pick.unit]
             figures["table_ranked"] += pick.count > 0
             after = "unsolvable" if base.unsolvable else base.cost if outcomes[-1] else f"h^FF +{pick.damage:g}"
@@ -130,8 +140,9 @@ def prediction_session(context: AttackContext) -> PlanningSession:
 
 
 def _ranked(context: AttackContext, table: WindowTable, view: TaskView, estimate: RelaxedEstimate,
-            plan: list[int], chosen: list[int], spent: int, figures: dict) -> list[Candidate]:
-    """The affordable units breaking `plan`, most promising first (relaxed dead ends dropped under keep=solvable)."""
+            plan: list[int], chosen: list[int], excluded: set[int], spent: int, figures: dict) -> list[Candidate]:
+    """The affordable units breaking `plan`, not chosen or excluded, most promising first (relaxed dead ends
+    dropped under keep=solvable)."""
     model = context.model
     removed = model.operators_of(chosen)
     states = trace(view, plan)
@@ -142,7 +153,7 @@ def _ranked(context: AttackContext, table: WindowTable, view: TaskView, estimate
     before = estimate.h_ff(view.init, removed)
     candidates = []
     for unit in model.affordable(sorted(model.units_meeting(plan)), spent):
-        if unit in chosen:
+        if unit in chosen or unit in excluded:
             continue
         ops = model.units[unit].operators
         without = removed | ops
