@@ -37,9 +37,9 @@ DEFAULT_VERIFY = 3
 PRIMARY_CAP_S = 2.0  # seconds per call for the optimal prediction before lama-first takes over (as in table builds)
 
 
-@dataclass(order=True)
+@dataclass
 class Candidate:
-    """A unit that breaks the predicted plan, ordered by how promising it looks (largest first)."""
+    """A unit that breaks the predicted plan, and how promising it looks (_ranked sorts by these fields)."""
 
     damage: float  # h^FF increase from the initial state
     local: float  # h^FF increase from the state where the plan first uses the unit's operators
@@ -58,7 +58,7 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                "unverified": 0}
     chosen: list[int] = []
     excluded: set[int] = set()  # units whose removal now leaves no plan (keep=solvable)
-    outcomes: list[PlanResult | None] = []  # the re-plan after each removal (None: verify=0, not re-planned)
+    outcomes: list[PlanResult | None] = []  # the re-plan after each removal (None: not re-planned)
     spent = 0
     try:
         base = session.plan()
