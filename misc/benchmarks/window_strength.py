@@ -7,6 +7,8 @@ The agent is FD with `--evaluator hff=ff() --evaluator hcea=cea()
 --search "lazy_greedy([hff, hcea], preferred=[hff, hcea])"`. Instances: the ones the shared
 baseline sweep lists as solved by that configuration, fastest first, up to --per-domain per domain
 (the unattacked agent is re-run here and instances it does not solve within the limit are skipped).
+`--agent lama-first` attacks lama-first instead, on the smallest instances (it solves openstacks,
+where the paper's agent solves none).
 Each method attacks once with k=4; the agent then runs on the task minus the first j removals for
 j = 1..4 (greedy bruteforce and window choose in order, so the first j are what k=j chooses).
 Success: the agent's cost rises or it finds no plan; "unsolvable" (exit 11) and "no plan"
@@ -24,13 +26,14 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from tasks import AGENT, PAPER_DOMAINS, add_variants, domain_file, solved_instances, translate_task  # noqa: E402
+from tasks import (AGENT, PAPER_DOMAINS, add_variants, domain_file, smallest_problems, solved_instances,  # noqa: E402
+                   translate_task)
 
 from adversarial_translate.adversary import attack as run  # noqa: E402
 from adversarial_translate.adversary.core.budget import Budget  # noqa: E402
 from adversarial_translate.adversary.core.domain import read_domain  # noqa: E402
 from adversarial_translate.adversary.oracle.fd_search import Oracle  # noqa: E402
-from adversarial_translate.adversary.oracle.planner_config import PlannerConfig  # noqa: E402
+from adversarial_translate.adversary.oracle.planner_config import PlannerConfig, from_text  # noqa: E402
 
 METHODS = {"window": "k=4", "random-plan": "k=4,method=random-plan,jobs=2",
            "bruteforce": "k=4,method=bruteforce,jobs=2,planner-alias=lama-first,fallback=none,planner-time=10"}
@@ -47,14 +50,24 @@ def outcome(base_cost: float, result) -> str:
     return "raised" if result.cost > base_cost else ("lowered" if result.cost < base_cost else "same")
 
 
+# The agents: the paper's (lazy greedy, h^FF and h^cea preferred) and lama-first, which solves openstacks.
+AGENTS = {"paper": ("ffcea", AGENT), "lama-first": ("lama-first", ("--alias", "lama-first"))}
+
+
+def agent_planner(name: str) -> PlannerConfig:
+    label, args = AGENTS[name]
+    return PlannerConfig(label, args) if args[0] != "--alias" else from_text(args[1])
+
+
 def attack_instance(problem: Path, agent_limit: float, attack_limit: float, methods: list[str],
-                    specs: dict[str, str] | None = None) -> list[dict]:
+                    specs: dict[str, str] | None = None, agent_name: str = "paper") -> list[dict]:
     """Each method (a SPEC from `specs`, default METHODS) attacks once with its k; the agent plans with
     the first j removals, j = 1..4: a row per method and j."""
     specs = specs or METHODS
+    planner = agent_planner(agent_name)
     task = translate_task(problem)
     domain = read_domain(domain_file(problem))
-    agent = Oracle(task, PlannerConfig("ffcea", AGENT), Budget(None), jobs=2, call_time_cap=agent_limit)
+    agent = Oracle(task, planner, Budget(None), jobs=2, call_time_cap=agent_limit)
     rows = []
     try:
         base = agent.solve()
@@ -66,7 +79,7 @@ def attack_instance(problem: Path, agent_limit: float, attack_limit: float, meth
             attacked.operators = list(task.operators)
             with contextlib.redirect_stdout(io.StringIO()):
                 report = run.attack(attacked, run.parse(specs[method]), Budget(attack_limit),
-                                    log=lambda line: None, agent_search=list(AGENT), domain=domain)
+                                    log=lambda line: None, agent_search=list(planner.search_args), domain=domain)
             removed = [index[name] for name in report["removed"]]
             prefixes = [frozenset(removed[:j]) for j in range(1, 5)]
             results = agent.solve_many(prefixes)
@@ -115,6 +128,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     add_attack_arguments(parser)
     parser.add_argument("--methods", nargs="+", default=list(METHODS), choices=list(METHODS))
+    parser.add_argument("--agent", choices=list(AGENTS), default="paper",
+                        help="the agent attacked: the paper's (its solved instances) or lama-first (the smallest)")
     parser.add_argument("--variant", action="append", default=[], metavar="NAME=SPEC",
                         help="one more attack, e.g. window-none=k=4,cut=none")
     parser.add_argument("--tsv", type=Path, default=None)
@@ -123,8 +138,11 @@ def main() -> None:
     all_rows, summary = [], []
     for domain in args.domains:
         rows = []
-        for problem in solved_instances(domain, args.per_domain):
-            for row in attack_instance(problem, args.agent_limit, args.attack_limit, args.methods):
+        chosen = (solved_instances(domain, args.per_domain) if args.agent == "paper"
+                  else smallest_problems(domain, args.per_domain))
+        for problem in chosen:
+            for row in attack_instance(problem, args.agent_limit, args.attack_limit, args.methods,
+                                       agent_name=args.agent):
                 row["domain"] = domain
                 rows.append(row)
                 print("\t".join(f"{key}={value}" for key, value in row.items()), flush=True)
