@@ -74,7 +74,8 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                     else "the adversary's plan is empty; nothing to remove"))
                 break
             removed = model.operators_of(chosen)
-            ranked = _ranked(context, table, view, estimate, base.plan, chosen, excluded, spent, figures)
+            ranked = _ranked(context, table, view, estimate, base.plan, removed, {*chosen, *excluded}, spent,
+                             figures)
             if not ranked:
                 break
             figures["rounds"] += 1
@@ -140,11 +141,11 @@ def prediction_session(context: AttackContext) -> PlanningSession:
 
 
 def _ranked(context: AttackContext, table: WindowTable, view: TaskView, estimate: RelaxedEstimate,
-            plan: list[int], chosen: list[int], excluded: set[int], spent: int, figures: dict) -> list[Candidate]:
-    """The affordable units breaking `plan`, not chosen or excluded, most promising first (relaxed dead ends
-    dropped under keep=solvable)."""
+            plan: list[int], removed: frozenset[int], skip: set[int], spent: int,
+            figures: dict) -> list[Candidate]:
+    """The affordable units breaking `plan` (with `removed` gone), not in `skip` (chosen or excluded), most
+    promising first (relaxed dead ends dropped under keep=solvable)."""
     model = context.model
-    removed = model.operators_of(chosen)
     states = trace(view, plan)
     counts = {op: entry.count for _, op, entry in matches_along(view, table, plan)}
     first_step: dict[int, int] = {}
@@ -153,7 +154,7 @@ def _ranked(context: AttackContext, table: WindowTable, view: TaskView, estimate
     before = estimate.h_ff(view.init, removed)
     candidates = []
     for unit in model.affordable(sorted(model.units_meeting(plan)), spent):
-        if unit in chosen or unit in excluded:
+        if unit in skip:
             continue
         ops = model.units[unit].operators
         without = removed | ops
