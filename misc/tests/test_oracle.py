@@ -47,3 +47,17 @@ def test_parallel_answers_match_serial_ones(translated):
 def test_parse_plan_prefers_operators_not_removed():
     plan, cost = parse_plan("(a x)\n(b y)\n; cost = 2 (unit cost)\n", {"(a x)": [0, 3], "(b y)": [1]}, {0})
     assert plan == (3, 1) and cost == 2
+
+
+def test_a_cpu_limit_ends_a_call_that_has_no_wall_clock_limit():
+    """cpu_limit (RLIMIT_CPU on the child) stops a blind search the task is too large for: status
+    timeout, after about a CPU second, whatever else runs on the machine."""
+    from adversarial_translate.adversary.oracle.fd_search import TIMEOUT
+    from conftest import AIR_CARGO, DOMAIN, translate
+
+    oracle = Oracle(translate(DOMAIN, AIR_CARGO / "p06.pddl"), from_text("astar(blind())"), Budget(None), jobs=1)
+    try:
+        answer = oracle.solve(cpu_limit=1)
+        assert answer.status == TIMEOUT and answer.time_s >= 0.9
+    finally:
+        oracle.close()

@@ -34,7 +34,7 @@ from ..windows.task_search import trace
 from ..windows.task_view import TaskView
 
 DEFAULT_VERIFY = 3
-PRIMARY_CAP_S = 2.0  # seconds per call for the optimal prediction before lama-first takes over (as in table builds)
+PRIMARY_CAP_S = 2.0  # CPU seconds per call for the optimal prediction before lama-first takes over (as in table builds)
 
 
 @dataclass

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import resource
 import shutil
 import signal
 import subprocess
@@ -53,13 +54,16 @@ class _LiveCalls:
         self.processes: set[subprocess.Popen] = set()
         self.workdirs: set[str] = set()
 
-    def start(self, cmd: list[str]) -> subprocess.Popen | None:
-        """Popen for one planner call; None once stopping (no new call starts then)."""
+    def start(self, cmd: list[str], cpu_limit: float | None = None) -> subprocess.Popen | None:
+        """Popen for one planner call, with at most `cpu_limit` CPU seconds; None once stopping (no new
+        call starts then)."""
         if self.stopping:
             return None
         process = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                    stderr=subprocess.PIPE, text=True)
         self.processes.add(process)
+        if cpu_limit is not None:
+            _limit_cpu(process, cpu_limit)
         if self.stopping:  # a signal came while it started: the handler may have missed it
             process.kill()
         return process
@@ -93,6 +97,15 @@ class _LiveCalls:
 
 
 _LIVE = _LiveCalls()
+
+
+def _limit_cpu(process: subprocess.Popen, seconds: float) -> None:
+    """RLIMIT_CPU on a started child (the CPU it used before counts too, so setting it just after the
+    start is exact): an effort cap that does not shrink when other processes share the cores, as a
+    wall-clock cap does. The child gets SIGXCPU at the soft limit (read as a timeout)."""
+    soft = max(1, round(seconds))
+    with contextlib.suppress(OSError, ValueError):  # the child has ended already
+        resource.prlimit(process.pid, resource.RLIMIT_CPU, (soft, soft + 1))
 
 
 def stop_all_calls() -> None:
@@ -193,10 +206,12 @@ class Oracle:
 
     def solve(self, removed: AbstractSet[int] = frozenset(), bound: float | None = None,
               time_limit: float | None = None, planner: PlannerConfig | None = None,
-              cancel: threading.Event | None = None, initial: Sequence[int] | None = None) -> PlanResult:
+              cancel: threading.Event | None = None, initial: Sequence[int] | None = None,
+              cpu_limit: float | None = None) -> PlanResult:
         """FD's answer on the task without `removed`; `bound` is FD's exclusive cost bound. `planner`
         overrides the oracle's own for this call; setting `cancel` stops the call (status skipped);
-        `initial` (a value per variable) replaces the task's initial state."""
+        `initial` (a value per variable) replaces the task's initial state; `cpu_limit` caps the
+        call's CPU seconds (`time_limit` is wall-clock)."""
         planner = planner or self.planner
         initial = None if initial is None else tuple(initial)
         key = (frozenset(removed), bound, planner.search_args, initial)
@@ -208,7 +223,7 @@ class Oracle:
         if limit is not None and limit <= MIN_CALL_S:
             self.budget.exhausted = True
             return PlanResult(SKIPPED, planner=planner.name, message="time budget exhausted")
-        result = self._run(frozenset(removed), bound, limit, planner, cancel, initial)
+        result = self._run(frozenset(removed), bound, limit, planner, cancel, initial, cpu_limit)
         with self._lock:
             self.stats.calls += 1
             self.stats.seconds += result.time_s
@@ -226,11 +241,12 @@ class Oracle:
 
     def solve_many(self, removal_sets: Sequence[AbstractSet[int]], bound: float | None = None,
                    time_limit: float | None = None,
-                   initials: Sequence[Sequence[int] | None] | None = None) -> list[PlanResult]:
+                   initials: Sequence[Sequence[int] | None] | None = None,
+                   cpu_limit: float | None = None) -> list[PlanResult]:
         """`solve` for each removal set (from its initial state in `initials`, when given), `jobs`
         calls at a time, results in input order."""
         starts = list(initials) if initials is not None else [None] * len(removal_sets)
-        return parallel_map(lambda r, s: self.solve(r, bound, time_limit, initial=s),
+        return parallel_map(lambda r, s: self.solve(r, bound, time_limit, initial=s, cpu_limit=cpu_limit),
                             list(zip(removal_sets, starts)), self.jobs)
 
     def _search_args(self, bound: float | None, planner: PlannerConfig) -> list[str]:
@@ -242,14 +258,15 @@ class Oracle:
         return args
 
     def run_binary(self, removed: AbstractSet[int], args: Sequence[str], limit: float | None,
-                   cancel: threading.Event | None = None, initial: Sequence[int] | None = None) -> BinaryRun:
+                   cancel: threading.Event | None = None, initial: Sequence[int] | None = None,
+                   cpu_limit: float | None = None) -> BinaryRun:
         """FD's search binary with `args` on the task without `removed`: the one place a call starts.
 
         Setting `cancel` kills the call (a watcher thread looks every CANCEL_POLL_S): communicate()
         must write all of stdin in one call, since a retry after its timeout sends no more input."""
         text = self.text.render(frozenset(removed), initial)
         start = time.monotonic()
-        process = _LIVE.start([str(self.binary), *args])
+        process = _LIVE.start([str(self.binary), *args], cpu_limit)
         if process is None:
             return BinaryRun(None, "", "", 0.0, stopped=True)
         finished = threading.Event()
@@ -274,12 +291,12 @@ class Oracle:
 
     def _run(self, removed: frozenset[int], bound: float | None, limit: float | None,
              planner: PlannerConfig, cancel: threading.Event | None = None,
-             initial: tuple[int, ...] | None = None) -> PlanResult:
+             initial: tuple[int, ...] | None = None, cpu_limit: float | None = None) -> PlanResult:
         handle, plan_path = tempfile.mkstemp(dir=self._workdir.name, suffix=".plan")
         os.close(handle)
         os.unlink(plan_path)
         args = [*self._search_args(bound, planner), "--internal-plan-file", plan_path]
-        run = self.run_binary(removed, args, limit, cancel, initial)
+        run = self.run_binary(removed, args, limit, cancel, initial, cpu_limit)
         exit_code, stdout, stderr, elapsed = run.exit_code, run.stdout, run.stderr, run.seconds
         if run.stopped:
             return PlanResult(SKIPPED, planner=planner.name, message="the call was stopped")

@@ -31,7 +31,9 @@ class PlanningSession:
                  budget: Budget, jobs: int | None = None, call_time_cap: float | None = None,
                  log: Callable[[str], None] | None = None, primary_cap: float | None = None) -> None:
         self.primary, self.fallback = primary, fallback
-        self.primary_cap = primary_cap  # seconds per call the primary gets before the fallback takes over
+        # CPU seconds per call the primary gets before the fallback takes over: CPU, not wall-clock, so
+        # that what the attack finds does not depend on what else runs on the machine
+        self.primary_cap = primary_cap
         self.budget = budget
         self.log = log or (lambda line: None)
         self.oracle = Oracle(task, primary, budget, jobs=jobs, call_time_cap=call_time_cap)
@@ -54,8 +56,7 @@ class PlanningSession:
         remaining = self.budget.remaining()
         if cap is None and remaining is not None and self.fallback and not self.fallback_used:
             cap = remaining / 3  # leave the fallback time to work
-        cap = self._primary_limit(cap)
-        result = self.oracle.solve(removed, time_limit=cap)
+        result = self.oracle.solve(removed, time_limit=cap, cpu_limit=self._primary_cpu())
         if result.status not in DEFINITIVE and self.fallback and not self.fallback_used:
             self.fallback_used = True
             self.fallback_reason = f"{self.primary.name}: {result.status}"
@@ -66,13 +67,13 @@ class PlanningSession:
         return result
 
     def plan_many(self, removal_sets: Sequence[AbstractSet[int]]) -> list[PlanResult]:
-        return self.oracle.solve_many(removal_sets, time_limit=self._primary_limit(None))
+        return self.oracle.solve_many(removal_sets, cpu_limit=self._primary_cpu())
 
-    def _primary_limit(self, cap: float | None) -> float | None:
-        """`cap`, or the primary's own cap while the primary still plans, whichever is smaller."""
+    def _primary_cpu(self) -> float | None:
+        """The primary's own CPU cap while the primary still plans and a fallback is there to take over."""
         if self.primary_cap is None or self.fallback_used or not self.fallback:
-            return cap
-        return self.primary_cap if cap is None else min(cap, self.primary_cap)
+            return None
+        return self.primary_cap
 
     def report(self) -> dict[str, Any]:
         stats = self.oracle.stats
