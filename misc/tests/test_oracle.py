@@ -51,7 +51,8 @@ def test_parse_plan_prefers_operators_not_removed():
 
 def test_a_cpu_limit_ends_a_call_that_has_no_wall_clock_limit():
     """cpu_limit (RLIMIT_CPU on the child) stops a blind search the task is too large for: status
-    timeout, after about a CPU second, whatever else runs on the machine."""
+    timeout, after about a CPU second, whatever else runs on the machine; the last f-layer A* reached
+    is a lower bound on the optimum (17, as lmcut proves)."""
     from adversarial_translate.adversary.oracle.fd_search import TIMEOUT
     from conftest import AIR_CARGO, DOMAIN, translate
 
@@ -59,5 +60,24 @@ def test_a_cpu_limit_ends_a_call_that_has_no_wall_clock_limit():
     try:
         answer = oracle.solve(cpu_limit=1)
         assert answer.status == TIMEOUT and answer.time_s >= 0.9
+        assert answer.lower_bound is not None and 0 < answer.lower_bound <= 17
+        walled = oracle.solve(time_limit=0.5)  # cut off by the wall clock: the bound is read all the same
+        assert walled.status == TIMEOUT and walled.lower_bound is not None and walled.lower_bound <= 17
+    finally:
+        oracle.close()
+
+
+def test_only_an_optimal_search_reports_a_lower_bound():
+    from adversarial_translate.adversary.oracle.fd_search import _f_layer
+
+    log = "[t=0.01s, 10552 KB] f = 15, 1 evaluated, 0 expanded\n[t=0.02s, 10552 KB] f = 16, 260 evaluated\n"
+    assert _f_layer(log) == 16 and _f_layer("Solution found!") is None
+    from conftest import AIR_CARGO, DOMAIN, translate
+
+    oracle = Oracle(translate(DOMAIN, AIR_CARGO / "p06.pddl"), from_text("lazy_greedy([goalcount()])"),
+                    Budget(None), jobs=1)
+    try:
+        answer = oracle.solve(time_limit=0.001)
+        assert not answer.solved and answer.lower_bound is None
     finally:
         oracle.close()

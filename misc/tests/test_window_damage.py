@@ -153,3 +153,46 @@ def test_under_keep_solvable_units_that_leave_no_plan_are_passed_over(monkeypatc
     report, cost = attacked_optimum(task, "k=1,method=window,select=damage,cut=none,keep=solvable,verify=2")
     assert calls[0] == 2 and len(calls) == 2 and len(report["removed"]) == 1 and math.isfinite(cost)
     assert report["removals"][0]["predicted_cost"] is not None
+
+
+def test_a_bounded_re_plan_wins_when_its_bound_reaches_the_dearest_finished_one():
+    """An A* cut off at f-layer b has optimum >= b: it beats finished re-plans below b, and ties too
+    (A* had found no plan at b yet); an unsolvable re-plan is forbidden under keep=solvable."""
+    from adversarial_translate.adversary.methods.window_damage import Candidate, _dearest
+    from adversarial_translate.adversary.oracle.fd_search import SOLVED, TIMEOUT, UNSOLVABLE, PlanResult
+
+    trial = [Candidate(0, 0, 0, -step, step) for step in range(4)]
+    finished = [PlanResult(SOLVED, cost=12.0), PlanResult(SOLVED, cost=13.0)]
+    assert _dearest(trial, [PlanResult(TIMEOUT, lower_bound=13.0), *finished], True)[0].unit == 0
+    assert _dearest(trial, [PlanResult(TIMEOUT, lower_bound=12.5), *finished], True)[0].unit == 2
+    assert _dearest(trial, [PlanResult(TIMEOUT), *finished], True)[0].unit == 2  # no bound: no claim
+    assert _dearest(trial, [PlanResult(UNSOLVABLE), *finished], True)[0].unit == 2
+    assert _dearest(trial, [PlanResult(UNSOLVABLE), *finished], False)[0].unit == 0
+    assert _dearest(trial, [PlanResult(TIMEOUT), PlanResult(TIMEOUT)], True) is None
+
+
+def test_a_removal_chosen_by_its_bound_leaves_a_solvable_task_and_says_so(monkeypatch):
+    """The best-ranked re-plan is cut off (as A* is when its cap ends it) with a bound tied with the
+    dearest finished one: it is removed, lama-first's plan of the attacked task is the witness, and
+    the report says why."""
+    from adversarial_translate.adversary.oracle.fd_search import TIMEOUT, PlanResult
+    from adversarial_translate.adversary.oracle.session import PlanningSession
+
+    real = PlanningSession.plan_many
+    first_trial: list = []
+
+    def cut_off_first(self, sets):
+        answers = real(self, sets)
+        if not first_trial:
+            first_trial.extend(sets)
+            dearest = max(a.cost for a in answers if a.solved)
+            answers[0] = PlanResult(TIMEOUT, lower_bound=dearest)
+        return answers
+
+    monkeypatch.setattr(PlanningSession, "plan_many", cut_off_first)
+    task = translate(DOMAIN, DETOURS)
+    report, cost = attacked_optimum(task, "k=1,method=window,select=damage,cut=none,keep=solvable,jobs=1")
+    removed = {task.operators[i].name for i in first_trial[0]}
+    assert report["damage"]["bounded"] == 1 and set(report["removed"]) == removed
+    assert "optimum at least" in report["removals"][0]["reason"]
+    assert report["witness_cost"] is not None and math.isfinite(cost)

@@ -55,7 +55,7 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     estimate = RelaxedEstimate(view)
     session = prediction_session(context)
     figures = {"rounds": 0, "candidates": 0, "relaxed_dead_ends": 0, "planner_calls": 1, "table_ranked": 0,
-               "unverified": 0}
+               "unverified": 0, "bounded": 0}
     chosen: list[int] = []
     excluded: set[int] = set()  # units whose removal now leaves no plan (keep=solvable)
     outcomes: list[PlanResult | None] = []  # the re-plan after each removal (None: not re-planned)
@@ -100,12 +100,21 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                     pick = trial[0]
                     outcomes.append(None)
                 else:
-                    pick, base = picked
-                    outcomes.append(base)
+                    pick, answer = picked
+                    follow = answer
+                    if not (answer.solved or answer.unsolvable):  # bounded only: a plan to go on from
+                        figures["planner_calls"] += 1
+                        follow = _plan_beyond_bound(session, result, removed | model.units[pick.unit].operators)
+                    if follow is None or (follow.unsolvable and model.keep_solvable):
+                        excluded.add(pick.unit)  # no plan to go on from, or none at all: try the others
+                        continue
+                    figures["bounded"] += not answer.solved
+                    outcomes.append(answer)
+                    base = follow
             chosen.append(pick.unit)
             spent += model.costs[pick.unit]
             figures["table_ranked"] += pick.count > 0
-            after = "unsolvable" if base.unsolvable else base.cost if outcomes[-1] else f"h^FF +{pick.damage:g}"
+            after = _after_text(outcomes[-1], pick)
             context.log(f"Adversary window (damage) removal {len(chosen)}: {model.units[pick.unit].name} -> {after}")
         if base.unsolvable and chosen:
             result.attacked_unsolvable = True
@@ -116,7 +125,9 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     if not model.is_plain:
         result.units = list(chosen)
     for unit, outcome in zip(chosen, outcomes):
-        reason = "best-ranked by relaxed damage" if outcome is None else "dearest re-plan of the best-ranked"
+        reason = ("best-ranked by relaxed damage" if outcome is None else "dearest re-plan of the best-ranked"
+                  if outcome.solved or outcome.unsolvable else
+                  f"dearest re-plan of the best-ranked: optimum at least {outcome.lower_bound:g} (A*'s f-layer at its cap)")
         result.removals += removals_of_units(
             context, [unit], f"window (select=damage): {reason}", predicted_cost=outcome and outcome.cost,
             makes_unsolvable=bool(outcome and outcome.unsolvable))
@@ -176,12 +187,40 @@ def _ranked(context: AttackContext, table: WindowTable, view: TaskView, estimate
 def _dearest(trial: list[Candidate], answers: list[PlanResult],
              keep_solvable: bool) -> tuple[Candidate, PlanResult] | None:
     """The candidate whose re-plan costs most (unsolvable: most of all, unless forbidden); the
-    better-ranked on ties; None when no re-plan gave an answer that counts."""
+    better-ranked on ties; None when no re-plan gave an answer that counts.
+
+    An optimal search cut off by its cap still proves its last f-layer a lower bound: the candidate
+    wins when that bound is at least every re-plan that finished (its optimum is no lower, and A* had
+    not yet found a plan at that cost). These are often the dearest candidates, since A* takes longer
+    the costlier the task becomes (tetris p03-4: bound 13, tied with the dearest finished re-plan;
+    optimum 16)."""
     best = None
     for candidate, answer in zip(trial, answers):
         if answer.unsolvable and keep_solvable:
             continue
-        value = math.inf if answer.unsolvable else answer.cost if answer.solved else None
-        if value is not None and (best is None or value > best[0]):
+        value = math.inf if answer.unsolvable else answer.cost if answer.solved else answer.lower_bound
+        if value is None:
+            continue
+        if best is None or value > best[0] or (value == best[0] and best[2].solved and not answer.solved):
             best = (value, candidate, answer)
     return None if best is None else (best[1], best[2])
+
+
+def _plan_beyond_bound(session: PlanningSession, result: AttackResult, removed: frozenset[int]) -> PlanResult | None:
+    """A plan without `removed`, whose optimum the primary only bounded: the fallback's (the next
+    round's prediction and, under keep=solvable, the proof that the task stays solvable). None when
+    the fallback finds none and proves nothing."""
+    follow = session.plan_fallback(removed)
+    if follow is None or not (follow.solved or follow.unsolvable):
+        return None
+    result.remember(follow)
+    return follow
+
+
+def _after_text(outcome: PlanResult | None, pick: Candidate) -> str:
+    """What a removal did, for the log line."""
+    if outcome is None:
+        return f"h^FF +{pick.damage:g}"
+    if outcome.unsolvable:
+        return "unsolvable"
+    return f"{outcome.cost:g}" if outcome.solved else f">= {outcome.lower_bound:g} (A* bound)"

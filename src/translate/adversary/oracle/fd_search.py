@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 import resource
 import shutil
 import signal
@@ -129,6 +130,7 @@ class PlanResult:
     time_s: float = 0.0
     planner: str = ""
     message: str = ""
+    lower_bound: float | None = None  # an optimal search that gave up: the last f-layer it reached
 
     @property
     def solved(self) -> bool:
@@ -281,7 +283,9 @@ class Oracle:
         try:
             stdout, stderr = process.communicate(text, timeout=None if limit is None else limit + 0.5)
         except subprocess.TimeoutExpired:
-            return BinaryRun(None, "", "", time.monotonic() - start)
+            process.kill()
+            stdout, stderr = process.communicate()  # what it printed before: the f-layers it reached
+            return BinaryRun(None, stdout or "", stderr or "", time.monotonic() - start)
         finally:
             finished.set()
             _LIVE.finish(process)
@@ -301,10 +305,14 @@ class Oracle:
         if run.stopped:
             return PlanResult(SKIPPED, planner=planner.name, message="the call was stopped")
         if exit_code is None:
-            return PlanResult(TIMEOUT, time_s=elapsed, planner=planner.name)
+            return PlanResult(TIMEOUT, time_s=elapsed, planner=planner.name,
+                              lower_bound=_f_layer(stdout) if planner.optimal else None)
         status = _status_by_exit_code().get(exit_code, ERROR)
         if exit_code < 0:
             status = TIMEOUT if -exit_code in (signal.SIGKILL, signal.SIGXCPU) else ERROR
+        if status in (TIMEOUT, MEMORY) and planner.optimal:
+            return PlanResult(status, time_s=elapsed, planner=planner.name, message=f"exit code {exit_code}",
+                              lower_bound=_f_layer(stdout))
         if status == ERROR:  # never read as "no plan": the attack stops and says why
             tail = (stderr or stdout).strip().splitlines()[-1:]
             raise OracleError(f"FD's search ({planner.name}) failed on a modified task: exit code "
@@ -316,6 +324,16 @@ class Oracle:
         plan_file.unlink()
         plan, cost = parse_plan(plan_text, self.index_by_name, removed)
         return PlanResult(SOLVED, cost=cost, plan=plan, time_s=elapsed, planner=planner.name)
+
+
+_F_LAYER = re.compile(r"\] f = (\d+(?:\.\d+)?)\b")
+
+
+def _f_layer(log: str) -> float | None:
+    """The last f-layer FD's A* reported ("f = N, ..." each time it rises): with an admissible
+    heuristic, every node A* expands has f <= the optimum, so this is a lower bound on the optimum."""
+    layers = _F_LAYER.findall(log)
+    return float(layers[-1]) if layers else None
 
 
 def parallel_map(call, arguments: Sequence[tuple], jobs: int) -> list:

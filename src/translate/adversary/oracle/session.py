@@ -69,6 +69,13 @@ class PlanningSession:
     def plan_many(self, removal_sets: Sequence[AbstractSet[int]]) -> list[PlanResult]:
         return self.oracle.solve_many(removal_sets, cpu_limit=self._primary_cpu())
 
+    def plan_fallback(self, removed: AbstractSet[int]) -> PlanResult | None:
+        """One call of the fallback planner (no cap of the primary's), the session's planner left as
+        it is: a plan where the primary only bounded the cost. None without a fallback."""
+        if not self.fallback:
+            return None
+        return self.oracle.solve(removed, planner=self.fallback)
+
     def _primary_cpu(self) -> float | None:
         """The primary's own CPU cap while the primary still plans and a fallback is there to take over."""
         if self.primary_cap is None or self.fallback_used or not self.fallback:
