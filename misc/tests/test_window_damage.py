@@ -55,14 +55,27 @@ def test_planner_calls_per_removal_are_bounded_by_verify():
 
 
 def test_the_prediction_planner(monkeypatch):
-    """The planner keys (default astar(lmcut())); the agent's own search under threat=agent-heuristic."""
+    """The planner keys (default astar(lmcut()), capped at 2 CPU seconds a call unless planner-time= is
+    given); the agent's own search under threat=agent-heuristic, uncapped (its plans are the prediction)."""
+    from adversarial_translate.adversary.oracle.session import PlanningSession
+
+    caps = []
+    real_init = PlanningSession.__init__
+
+    def recording_init(self, *args, **kwargs):
+        caps.append(kwargs.get("primary_cap"))
+        real_init(self, *args, **kwargs)
+
+    monkeypatch.setattr(PlanningSession, "__init__", recording_init)
     task = translate(DOMAIN, DETOURS)
     agent = ["--search", "astar(blind())"]
-    for keys, expected in (("", "astar(lmcut())"), (",planner-alias=lama-first", "lama-first"),
-                           (",planner=astar(lmcut())", "astar(lmcut())"), (",threat=agent-heuristic", "agent")):
+    for keys, expected, cap in (("", "astar(lmcut())", 2.0), (",planner-alias=lama-first", "lama-first", 2.0),
+                                (",planner=astar(lmcut()),planner-time=5", "astar(lmcut())", None),
+                                (",threat=agent-heuristic", "agent", None)):
         report = check_report(attack(copy.deepcopy(task), parse(f"k=1,method=window,select=damage,cut=none{keys}"),
                                      Budget(None), log=lambda line: None, agent_search=agent))
         assert report["damage"]["planner"]["planner_primary"] == expected, keys
+        assert caps[-1] == cap, keys
 
 
 def test_a_relaxed_dead_end_is_taken_without_a_planner_call_unless_keep_solvable():

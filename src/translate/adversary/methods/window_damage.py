@@ -135,20 +135,22 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
 
 
 def prediction_session(context: AttackContext) -> PlanningSession:
-    """The planner that predicts the agent's plan: the agent's own search under threat=agent-heuristic;
-    else the planner keys (default astar(lmcut()), falling back to lama-first), the primary with at most
-    PRIMARY_CAP_S per call unless planner-time= says otherwise. An optimal plan is the better guess (on
+    """The planner that predicts the agent's plan: the agent's own search under threat=agent-heuristic
+    (uncapped); else the planner keys (default astar(lmcut()), falling back to lama-first), the primary
+    with at most PRIMARY_CAP_S of CPU per call unless planner-time= says otherwise. An optimal plan is the better guess (on
     tetris, lama-first's plans cost three times the optimum and breaking them costs the agent nothing);
     where the optimal search is slow (barman), the cap keeps the attack fast."""
     options = context.spec.options
     primary, fallback = planner_config.from_options(options)
+    cap = options.get("planner-time")
+    primary_cap = None if cap else PRIMARY_CAP_S
     if options.get("threat") == "agent-heuristic" and "--search" in context.agent_search:
         args = tuple(context.agent_search)
         primary = PlannerConfig("agent", args, optimal=planner_config.is_optimal(args))
         fallback = fallback or planner_config.from_text(planner_config.DEFAULT_FALLBACK)
-    cap = options.get("planner-time")
+        primary_cap = None  # the agent's own plans are the prediction: no cap takes them away
     return PlanningSession(context.task, primary, fallback, context.budget, jobs=options.get("jobs"),
-                           call_time_cap=cap, log=context.log, primary_cap=None if cap else PRIMARY_CAP_S)
+                           call_time_cap=cap, log=context.log, primary_cap=primary_cap)
 
 
 def _ranked(context: AttackContext, table: WindowTable, view: TaskView, estimate: RelaxedEstimate,
