@@ -55,15 +55,17 @@ def test_planner_calls_per_removal_are_bounded_by_verify():
 
 
 def test_the_prediction_planner(monkeypatch):
-    """The planner keys (default astar(lmcut()), capped at 2 CPU seconds a call unless planner-time= is
-    given); the agent's own search under threat=agent-heuristic, uncapped (its plans are the prediction)."""
+    """The planner keys (by default the race of lmcut, ipdb and blind), capped at 2 CPU seconds a call
+    unless planner-time= is given; the agent's own search under threat=agent-heuristic, uncapped (its
+    plans are the prediction)."""
     from adversarial_translate.adversary.oracle.session import PlanningSession
 
-    caps = []
+    caps, races = [], []
     real_init = PlanningSession.__init__
 
     def recording_init(self, *args, **kwargs):
         caps.append(kwargs.get("primary_cap"))
+        races.append(bool(args[1].portfolio))  # the primary: the exact methods' race without planner keys
         real_init(self, *args, **kwargs)
 
     monkeypatch.setattr(PlanningSession, "__init__", recording_init)
@@ -75,7 +77,7 @@ def test_the_prediction_planner(monkeypatch):
         report = check_report(attack(copy.deepcopy(task), parse(f"k=1,method=window,select=damage,cut=none{keys}"),
                                      Budget(None), log=lambda line: None, agent_search=agent))
         assert report["damage"]["planner"]["planner_primary"] == expected, keys
-        assert caps[-1] == cap, keys
+        assert caps[-1] == cap and races[-1] == (keys == ""), keys
 
 
 def test_a_relaxed_dead_end_is_taken_without_a_planner_call_unless_keep_solvable():

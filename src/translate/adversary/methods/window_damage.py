@@ -6,7 +6,8 @@ at no cost, and the attack removes nothing (floortile, openstacks). This selecti
 agent goes instead, and asks the planner only about a few candidates, where bruteforce asks about
 every one:
 1. predict the agent's plan: the agent's own search under threat=agent-heuristic, else the planner
-   keys (astar(lmcut()) for at most 2 s a call, then lama-first);
+   keys (by default the exact methods' race of lmcut, ipdb and blind, each call at most 2 CPU
+   seconds, then lama-first);
 2. every affordable unit that breaks that plan is a candidate; h^FF without it (C++, milliseconds),
    from the initial state and from the state where the plan first needs it, estimates its damage;
    an infinite estimate is a relaxed dead end (passed over under keep=solvable, else it is a cut);
@@ -136,14 +137,18 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
 
 def prediction_session(context: AttackContext) -> PlanningSession:
     """The planner that predicts the agent's plan: the agent's own search under threat=agent-heuristic
-    (uncapped); else the planner keys (default astar(lmcut()), falling back to lama-first), the primary
-    with at most PRIMARY_CAP_S of CPU per call unless planner-time= says otherwise. An optimal plan is the better guess (on
+    (uncapped); else the planner keys, falling back to lama-first, the primary with at most
+    PRIMARY_CAP_S of CPU per call unless planner-time= says otherwise. Without planner keys the exact
+    methods' portfolio races on the first plan (on tetris p03-4 blind answers in a tenth of lmcut's
+    time, and its re-plans finish where lmcut's are cut off). An optimal plan is the better guess (on
     tetris, lama-first's plans cost three times the optimum and breaking them costs the agent nothing);
     where the optimal search is slow (barman), the cap keeps the attack fast."""
     options = context.spec.options
     primary, fallback = planner_config.from_options(options)
     cap = options.get("planner-time")
     primary_cap = None if cap else PRIMARY_CAP_S
+    if not (cap or options.get("planner") or options.get("planner-alias")):
+        primary = planner_config.optimal_planner(planner_config.AUTO)  # lmcut, ipdb and blind race once
     if options.get("threat") == "agent-heuristic" and "--search" in context.agent_search:
         args = tuple(context.agent_search)
         primary = PlannerConfig("agent", args, optimal=planner_config.is_optimal(args))

@@ -25,12 +25,13 @@ from .fd_search import DEFINITIVE, Oracle, PlanResult
 WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (3.0, 0.02)}
 
 
-def race(oracle: Oracle, removed: AbstractSet[int] = frozenset()) -> PlanResult:
+def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: float | None = None) -> PlanResult:
     """The first question answered by whichever candidate of the oracle's portfolio is fastest on it;
-    the oracle keeps that one as its planner. Without a portfolio, a plain call."""
+    the oracle keeps that one as its planner. Each candidate gets at most `cpu_limit` CPU seconds.
+    Without a portfolio, a plain call."""
     candidates = list(oracle.planner.portfolio)
     if not candidates:
-        return oracle.solve(removed)
+        return oracle.solve(removed, cpu_limit=cpu_limit)
     started, remaining = time.monotonic(), oracle.budget.remaining()
     closes = {}
     for candidate in candidates[1:]:
@@ -41,7 +42,8 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset()) -> PlanResult:
     winner: PlanResult | None = None
     results: dict[str, PlanResult] = {}
     with ThreadPoolExecutor(max_workers=len(candidates)) as pool:
-        running = {pool.submit(oracle.solve, removed, None, None, c, stops[c.name]): c for c in candidates}
+        running = {pool.submit(oracle.solve, removed, None, None, c, stops[c.name], None, cpu_limit): c
+                   for c in candidates}
         while running:
             open_windows = [closes[c.name] for c in running.values()
                             if c.name in closes and not stops[c.name].is_set()]

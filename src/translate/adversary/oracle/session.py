@@ -17,6 +17,7 @@ from ..core.spec import Key, positive_float, positive_int
 from . import planner_config
 from .fd_search import DEFINITIVE, Oracle, PlanResult
 from .planner_config import PlannerConfig
+from .portfolio import race
 
 PLANNING_KEYS: tuple[Key, ...] = planner_config.PLANNER_KEYS + (
     Key("jobs", positive_int, None, "parallel planner calls (default: the cores this process may use)"),
@@ -56,7 +57,10 @@ class PlanningSession:
         remaining = self.budget.remaining()
         if cap is None and remaining is not None and self.fallback and not self.fallback_used:
             cap = remaining / 3  # leave the fallback time to work
-        result = self.oracle.solve(removed, time_limit=cap, cpu_limit=self._primary_cpu())
+        if self.oracle.planner.portfolio:  # the first question picks the search (oracle/portfolio.py)
+            result = race(self.oracle, removed, cpu_limit=self._primary_cpu())
+        else:
+            result = self.oracle.solve(removed, time_limit=cap, cpu_limit=self._primary_cpu())
         if result.status not in DEFINITIVE and self.fallback and not self.fallback_used:
             self.fallback_used = True
             self.fallback_reason = f"{self.primary.name}: {result.status}"
