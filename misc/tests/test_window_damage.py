@@ -37,6 +37,7 @@ def test_verifying_every_candidate_is_bruteforces_first_step(problem, keep):
         task, f"k=1,method=window,select=damage,cut=none,verify=1000,planner=astar(lmcut()),{keep}")
     assert damage == brute, report["removed"]
     assert report["damage"]["planner_calls"] <= 1 + report["damage"]["candidates"]
+    assert report["damage"]["bounded"] == 0  # every re-plan finished (unsolvable ones too): none chosen by a bound
 
 
 def test_planner_calls_per_removal_are_bounded_by_verify():
@@ -211,3 +212,17 @@ def test_a_removal_chosen_by_its_bound_leaves_a_solvable_task_and_says_so(monkey
     assert report["damage"]["bounded"] == 1 and set(report["removed"]) == removed
     assert "optimum at least" in report["removals"][0]["reason"]
     assert report["witness_cost"] is not None and math.isfinite(cost)
+
+
+def test_an_unsolvable_re_plan_is_not_counted_as_bounded(monkeypatch):
+    """keep=any: a re-plan proving the task unsolvable wins and is reported as such, not as a bound."""
+    from adversarial_translate.adversary.oracle.fd_search import UNSOLVABLE, PlanResult
+    from adversarial_translate.adversary.oracle.session import PlanningSession
+
+    real = PlanningSession.plan_many
+    monkeypatch.setattr(PlanningSession, "plan_many",
+                        lambda self, sets: [PlanResult(UNSOLVABLE), *real(self, sets[1:])])
+    task = translate(DOMAIN, DETOURS)
+    report = check_report(attack(copy.deepcopy(task), parse("k=1,method=window,select=damage,cut=none,jobs=1"),
+                                 Budget(None), log=lambda line: None))
+    assert report["damage"]["bounded"] == 0 and report["removals"][0]["makes_unsolvable"] is True

@@ -103,13 +103,13 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                 else:
                     pick, answer = picked
                     follow = answer
-                    if not (answer.solved or answer.unsolvable):  # bounded only: a plan to go on from
+                    if _bounded_only(answer):  # a plan to go on from
                         figures["planner_calls"] += 1
                         follow = _plan_beyond_bound(session, result, removed | model.units[pick.unit].operators)
                     if follow is None or (follow.unsolvable and model.keep_solvable):
                         excluded.add(pick.unit)  # no plan to go on from, or none at all: try the others
                         continue
-                    figures["bounded"] += not answer.solved
+                    figures["bounded"] += _bounded_only(answer)
                     outcomes.append(answer)
                     base = follow
             chosen.append(pick.unit)
@@ -126,11 +126,8 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     if not model.is_plain:
         result.units = list(chosen)
     for unit, outcome in zip(chosen, outcomes):
-        reason = ("best-ranked by relaxed damage" if outcome is None else "dearest re-plan of the best-ranked"
-                  if outcome.solved or outcome.unsolvable else
-                  f"dearest re-plan of the best-ranked: optimum at least {outcome.lower_bound:g} (A*'s f-layer at its cap)")
         result.removals += removals_of_units(
-            context, [unit], f"window (select=damage): {reason}", predicted_cost=outcome and outcome.cost,
+            context, [unit], f"window (select=damage): {_reason(outcome)}", predicted_cost=outcome and outcome.cost,
             makes_unsolvable=bool(outcome and outcome.unsolvable))
     result.extra["damage"] = figures
 
@@ -222,6 +219,20 @@ def _plan_beyond_bound(session: PlanningSession, result: AttackResult, removed: 
         return None
     result.remember(follow)
     return follow
+
+
+def _bounded_only(answer: PlanResult) -> bool:
+    """A re-plan that neither finished nor proved the task unsolvable, known only by its lower bound."""
+    return not (answer.solved or answer.unsolvable)
+
+
+def _reason(outcome: PlanResult | None) -> str:
+    """Why a unit was removed, for the report."""
+    if outcome is None:
+        return "best-ranked by relaxed damage"
+    if _bounded_only(outcome):
+        return f"dearest re-plan of the best-ranked: optimum at least {outcome.lower_bound:g} (A*'s f-layer at its cap)"
+    return "dearest re-plan of the best-ranked"
 
 
 def _after_text(outcome: PlanResult | None, pick: Candidate) -> str:

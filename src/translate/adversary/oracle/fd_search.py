@@ -305,14 +305,13 @@ class Oracle:
         if run.stopped:
             return PlanResult(SKIPPED, planner=planner.name, message="the call was stopped")
         if exit_code is None:
-            return PlanResult(TIMEOUT, time_s=elapsed, planner=planner.name,
-                              lower_bound=_f_layer(stdout) if planner.optimal else None)
+            return PlanResult(TIMEOUT, time_s=elapsed, planner=planner.name, lower_bound=_bound(planner, stdout))
         status = _status_by_exit_code().get(exit_code, ERROR)
         if exit_code < 0:
             status = TIMEOUT if -exit_code in (signal.SIGKILL, signal.SIGXCPU) else ERROR
-        if status in (TIMEOUT, MEMORY) and planner.optimal:
+        if status in (TIMEOUT, MEMORY):
             return PlanResult(status, time_s=elapsed, planner=planner.name, message=f"exit code {exit_code}",
-                              lower_bound=_f_layer(stdout))
+                              lower_bound=_bound(planner, stdout))
         if status == ERROR:  # never read as "no plan": the attack stops and says why
             tail = (stderr or stdout).strip().splitlines()[-1:]
             raise OracleError(f"FD's search ({planner.name}) failed on a modified task: exit code "
@@ -327,6 +326,11 @@ class Oracle:
 
 
 _F_LAYER = re.compile(r"\] f = (\d+(?:\.\d+)?)\b")
+
+
+def _bound(planner: PlannerConfig, log: str) -> float | None:
+    """What a search that gave up proved about the optimum: its last f-layer if it is optimal."""
+    return _f_layer(log) if planner.optimal else None
 
 
 def _f_layer(log: str) -> float | None:
