@@ -1,5 +1,5 @@
 """select=damage (methods/window_damage.py): with every candidate re-planned it is bruteforce's greedy step;
-with fewer it asks the planner only `verify` times per removal; it never breaks keep=solvable."""
+with fewer it asks the planner `verify` at a time until a re-plan raises the cost; it never breaks keep=solvable."""
 
 from __future__ import annotations
 
@@ -40,7 +40,7 @@ def test_verifying_every_candidate_is_bruteforces_first_step(problem, keep):
     assert report["damage"]["bounded"] == 0  # every re-plan finished (unsolvable ones too): none chosen by a bound
 
 
-def test_planner_calls_per_removal_are_bounded_by_verify():
+def test_a_re_plan_per_removal_when_each_first_one_raises_the_cost():
     task = translate(DOMAIN, DETOURS)
     report, cost = attacked_optimum(
         task, "k=2,method=window,select=damage,cut=none,verify=1,planner=astar(lmcut()),keep=solvable")
@@ -53,6 +53,28 @@ def test_planner_calls_per_removal_are_bounded_by_verify():
     assert report["removals"][-1]["predicted_cost"] == cost
     assert report["witness_cost"] == cost
     assert figures["planner"]["planner_calls"] == figures["planner_calls"]
+
+
+@pytest.mark.parametrize("problem", ["p02.pddl", "p04.pddl"])
+def test_a_batch_that_raises_nothing_is_followed_by_the_next_until_none_is_left(problem):
+    """On these tasks no single removal raises the optimum (bruteforce's k=1 leaves it): with verify=1,
+    every candidate is re-planned or skipped because a re-plan as cheap avoids it, so the removal is
+    no worse than bruteforce's; each skip is a planner call saved."""
+    task = translate(DOMAIN, AIR_CARGO / problem)
+    _, brute = attacked_optimum(task, "k=1,method=bruteforce,keep=solvable")
+    report, cost = attacked_optimum(
+        task, "k=1,method=window,select=damage,cut=none,verify=1,planner=astar(lmcut()),keep=solvable")
+    figures = report["damage"]
+    assert cost == brute == report["base_cost"]
+    assert (figures["planner_calls"] - 1) + figures["skipped_by_plan"] == figures["candidates"]
+    assert figures["skipped_by_plan"] > 0
+
+
+def test_the_first_batch_that_raises_the_cost_ends_the_round():
+    task = translate(DOMAIN, DETOURS)
+    report, cost = attacked_optimum(
+        task, "k=1,method=window,select=damage,cut=none,verify=1,planner=astar(lmcut()),keep=solvable")
+    assert cost > report["base_cost"] and report["damage"]["planner_calls"] == 2
 
 
 def test_the_prediction_planner(monkeypatch):

@@ -55,7 +55,7 @@ class WindowMethod(Method):
             "planner's plan, ranked by relaxed damage and table count, the best verify= re-planned; auto: "
             "damage under keep=solvable, a surface, units or a Stackelberg task, else first"),
         Key("verify", non_negative_int, DEFAULT_VERIFY,
-            "select=damage: best-ranked candidates re-planned per removal (0: none, the estimate decides)"),
+            "select=damage: candidates re-planned at a time, best-ranked first, until one raises the cost (0: none, the estimate decides)"),
         Key("cut", choice("landmark", "none"), "landmark",
             "landmark: when the delete relaxation has a landmark of at most k operators, remove it "
             "(certified unsolvable, no table needed); none: the window search alone"),

@@ -13,9 +13,11 @@ every one:
    an infinite estimate is a relaxed dead end (passed over under keep=solvable, else it is a cut);
 3. rank the candidates by estimated damage, then by the table count of the window the plan ends in
    at that unit's operator (the paper's table as prior), then by plan step;
-4. re-plan without each of the best `verify=` candidates (in parallel) and remove the one whose plan
-   is dearest; repeat from 2 on that plan until the budget is spent. With verify=0, or when no
-   re-plan answers in time, the best-ranked goes without one, and the next is ranked on the same plan.
+4. re-plan without each of the best `verify=` candidates (in parallel), and the next `verify`, until
+   a re-plan is dearer than the predicted plan (a candidate that a plan found as cheap avoids is
+   skipped: it cannot raise the cost); remove the one whose re-plan is dearest; repeat from 2 on
+   that plan until the budget is spent. With verify=0, or when no re-plan answers in time, the
+   best-ranked goes without one, and the next is ranked on the same plan.
 """
 
 from __future__ import annotations
@@ -56,15 +58,17 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     estimate = RelaxedEstimate(view)
     session = prediction_session(context)
     figures = {"rounds": 0, "candidates": 0, "relaxed_dead_ends": 0, "planner_calls": 1, "table_ranked": 0,
-               "unverified": 0, "bounded": 0}
+               "unverified": 0, "bounded": 0, "skipped_by_plan": 0, "no_rise": 0}
     chosen: list[int] = []
     excluded: set[int] = set()  # units whose removal now leaves no plan (keep=solvable)
     outcomes: list[PlanResult | None] = []  # the re-plan after each removal (None: not re-planned)
+    known: list[tuple[float, frozenset[int]]] = []  # (cost, operators) of every plan found: upper bounds
     spent = 0
     try:
         base = session.plan()
         result.base_cost = base.cost
         result.remember(base)
+        _learn(known, base)
         while not context.budget.expired():
             if base.unsolvable:
                 result.attacked_unsolvable = True
@@ -87,16 +91,16 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                 pick = ranked[0]
                 outcomes.append(None)
             else:
-                trial = ranked[:verify]
-                answers = session.plan_many([removed | model.units[c.unit].operators for c in trial])
-                figures["planner_calls"] += len(trial)
-                for answer in answers:
-                    result.remember(answer)
+                trial, answers = _verified(context, session, result, removed, base, ranked, verify, known, excluded,
+                                           figures)
                 picked = _dearest(trial, answers, model.keep_solvable)
-                if picked is None and all(a.unsolvable for a in answers):  # keep=solvable forbids them all
-                    excluded.update(c.unit for c in trial)
+                if picked is None and trial and all(a.unsolvable for a in answers):  # keep=solvable forbids them all
                     continue
-                if picked is None:  # no re-plan answered in time: the estimate decides, as with verify=0
+                if not trial:  # a known plan as cheap avoids every candidate: none raises the cost now
+                    figures["no_rise"] += 1
+                    pick = ranked[0]
+                    outcomes.append(None)
+                elif picked is None:  # no re-plan answered in time: the estimate decides, as with verify=0
                     figures["unverified"] += 1
                     pick = trial[0]
                     outcomes.append(None)
@@ -110,6 +114,7 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                         excluded.add(pick.unit)  # no plan to go on from, or none at all: try the others
                         continue
                     figures["bounded"] += _bounded_only(answer)
+                    _learn(known, follow)
                     outcomes.append(answer)
                     base = follow
             chosen.append(pick.unit)
@@ -186,6 +191,64 @@ def _ranked(context: AttackContext, table: WindowTable, view: TaskView, estimate
         candidates.append(Candidate(after - before, local, count, -step, unit))
     candidates.sort(key=lambda c: (c.damage, c.local, c.count, c.late, -c.unit), reverse=True)
     return candidates
+
+
+def _verified(context: AttackContext, session: PlanningSession, result: AttackResult, removed: frozenset[int],
+              base: PlanResult, ranked: list[Candidate], verify: int, known: list[tuple[float, frozenset[int]]],
+              excluded: set[int], figures: dict) -> tuple[list[Candidate], list[PlanResult]]:
+    """The candidates re-planned this round and their answers: batches of `verify` in ranked order
+    until a re-plan is dearer than `base` (or unsolvable where allowed), or none are left.
+
+    Where the first batch raises nothing, removing its dearest would spend budget for nothing
+    (data-network p03 k=1: the three best by h^FF all re-planned at 78, the base cost; bruteforce
+    found 100). A candidate that a known plan no dearer than `base` avoids cannot raise the cost
+    (that plan survives its removal), so it is skipped without a call; every re-plan adds a plan."""
+    model = context.model
+    trial: list[Candidate] = []
+    answers: list[PlanResult] = []
+    pool = list(ranked)
+    while pool and not context.budget.expired():
+        batch: list[Candidate] = []
+        while pool and len(batch) < verify:
+            candidate = pool.pop(0)
+            if _avoided(known, removed | model.units[candidate.unit].operators, base.cost):
+                figures["skipped_by_plan"] += 1
+                continue
+            batch.append(candidate)
+        if not batch:
+            break
+        replies = session.plan_many([removed | model.units[c.unit].operators for c in batch])
+        figures["planner_calls"] += len(batch)
+        for candidate, reply in zip(batch, replies):
+            result.remember(reply)
+            _learn(known, reply)
+            if reply.unsolvable and model.keep_solvable:
+                excluded.add(candidate.unit)  # and every superset of the removals: forbidden for good
+        trial += batch
+        answers += replies
+        picked = _dearest(trial, answers, model.keep_solvable)
+        if picked is not None and _raises(picked[1], base.cost):
+            break
+    return trial, answers
+
+
+def _learn(known: list[tuple[float, frozenset[int]]], answer: PlanResult | None) -> None:
+    """Keep a found plan as an upper bound for every removal set it avoids."""
+    if answer is not None and answer.solved and answer.plan is not None:
+        known.append((answer.cost, frozenset(answer.plan)))
+
+
+def _avoided(known: list[tuple[float, frozenset[int]]], removed: frozenset[int], cost: float | None) -> bool:
+    """Whether a known plan costing at most `cost` uses none of `removed`."""
+    return cost is not None and any(c <= cost and not (ops & removed) for c, ops in known)
+
+
+def _raises(answer: PlanResult, cost: float | None) -> bool:
+    """Whether a re-plan shows the removal dearer than `cost`: unsolvable, a dearer plan, or a higher bound."""
+    if answer.unsolvable or cost is None:
+        return True
+    value = answer.cost if answer.solved else answer.lower_bound
+    return value is not None and value > cost
 
 
 def _dearest(trial: list[Candidate], answers: list[PlanResult],
