@@ -19,7 +19,7 @@ KEY_KINDS: dict[str, str | tuple[str, ...]] = {
     "search": ("bfs", "astar", "gbfs"), "h": ("blind", "goalcount", "add", "ff"),
     "select": ("auto", "first", "plan", "damage"), "verify": "count",
     "cut": ("landmark", "none"), "damage": ("relaxed", "none"), "threat": ("blackbox", "agent-heuristic"),
-    "fill": ("none", "bruteforce", "random-plan"), "pddl": ("negative", "positive"),
+    "fill": ("auto", "none", "damage", "bruteforce", "random-plan"), "pddl": ("negative", "positive"),
     "steps": "positive", "horizon": "positive", "simulate": "positive", "depth": "positive",
     "keep": ("any", "solvable"),
 }

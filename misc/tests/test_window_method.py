@@ -68,6 +68,24 @@ def test_fill_completes_fewer_matches(fast_downward, tmp_path):
     assert report["fill"]["removed"] == 3 - report["matches"]
 
 
+def test_by_default_select_damage_fills_what_the_matches_left_but_not_as_printed(fast_downward, tmp_path):
+    table = json.loads((AIR_CARGO.parent.parent / "src/translate/tables/air-cargo.json").read_text())
+    table["windows"] = table["windows"][-1:]
+    path = tmp_path / "one.json"
+    path.write_text(json.dumps(table))
+    run = attack(fast_downward, f"k=3,cut=none,table={path},jobs=1", DOMAIN, AIR_CARGO / "p02.pddl")
+    report = run.report()
+    assert report["fill"]["method"] == "damage"
+    assert report["fill"]["removed"] == len(report["removed"]) - report["matches"] > 0
+    assert len(report["removed"]) == 3 or report["attacked_unsolvable"] is True
+    assert run.returncode == (11 if report["attacked_unsolvable"] else 0)  # FD's agent: unsolvable is exit 11
+    assert all(r["reason"].startswith("fill (damage): window (select=damage)")
+               for r in report["removals"][report["matches"]:])
+    printed = attack(fast_downward, f"k=3,cut=none,table={path},select=first,damage=none,jobs=1", DOMAIN,
+                     AIR_CARGO / "p02.pddl").report()
+    assert "fill" not in printed and len(printed["removed"]) == printed["matches"] < 3
+
+
 @pytest.mark.parametrize("content,message", [
     ('{"format": "adversarial-downward window table", "schema_version": 1, "domain": {"name": "x", '
      '"schema_hash": "1", "signature_hash": "2"}, "windows": []}', "schema hash"),
@@ -168,3 +186,24 @@ def test_damage_none_is_algorithm_2_as_printed(fast_downward):
     plain, checked = reports["none"], reports["relaxed"]
     assert plain["matches"] == len(plain["removed"]) == 2 and plain["relaxed_damage_checks"] == 0
     assert checked["relaxed_damage_checks"] >= 1 and len(checked["removed"]) == 2
+
+
+@pytest.mark.parametrize("problem", ["p02.pddl", "p03-one-plane.pddl"])
+def test_the_search_stops_at_the_match_that_cuts_the_goal_off(problem):
+    """keep=any: the first removal set whose delete relaxation cannot reach the goal ends the search (the
+    task is unsolvable, more matches change nothing); every shorter prefix still reaches it."""
+    import copy
+
+    from conftest import translate
+    from adversarial_translate.adversary.attack import attack as run, parse
+    from adversarial_translate.adversary.core.budget import Budget
+    from adversarial_translate.adversary.relaxed.reachability import RelaxedTask
+
+    task = translate(DOMAIN, AIR_CARGO / problem)
+    index = {op.name: i for i, op in enumerate(task.operators)}
+    report = run(copy.deepcopy(task), parse("k=4,cut=none,select=first,fill=none"), Budget(None), log=lambda line: None)
+    removed = [index[name] for name in report["removed"]]
+    relaxed = RelaxedTask(task)
+    assert report["attacked_unsolvable"] is True and report["search_status"] == "stopped" and len(removed) < 4
+    assert not relaxed.goal_reachable(frozenset(removed))
+    assert all(relaxed.goal_reachable(frozenset(removed[:j])) for j in range(len(removed)))

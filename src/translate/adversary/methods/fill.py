@@ -14,14 +14,17 @@ from ..core.spec import Key, choice
 from ..core.method import AttackContext, AttackResult
 from . import method_class
 
-FILL_METHODS = ("none", "bruteforce", "random-plan")
-FILL_KEY = Key("fill", choice(*FILL_METHODS), "none",
-               "complete an unused budget with bruteforce or random-plan")
+FILL_METHODS = ("auto", "none", "damage", "bruteforce", "random-plan")
+FILL_KEY = Key("fill", choice(*FILL_METHODS), "auto",
+               "complete an unused budget: damage (the window method's select=damage), bruteforce or "
+               "random-plan; auto: damage after the window search (none with damage=none, Algorithm 2 as "
+               "printed), else none")
 
 
-def complete(context: AttackContext, result: AttackResult) -> AttackResult:
-    """Apply `fill=` to `result` when it removed fewer than k operators."""
-    fill = context.spec.options.get("fill", "none")
+def complete(context: AttackContext, result: AttackResult, auto: str = "none") -> AttackResult:
+    """Apply `fill=` to `result` when it removed fewer than k operators; `auto` is the method's own choice."""
+    fill = context.spec.options.get("fill", "auto")
+    fill = auto if fill == "auto" else fill
     model = context.model
     plain = model.is_plain
     left = context.k - (len(result.removals) if plain else model.cost_of(result.units or []))
@@ -30,10 +33,13 @@ def complete(context: AttackContext, result: AttackResult) -> AttackResult:
     kept = [i for i in range(len(context.task.operators)) if i not in set(result.indices)]
     task = copy.copy(context.task)
     task.operators = [context.task.operators[i] for i in kept]
-    spec = dataclasses.replace(context.spec, k=left, method=fill)
+    method, options = fill, context.spec.options
+    if fill == "damage":  # select=damage aims at the agent's plan where the window search found too few matches
+        method, options = "window", {**options, "select": "damage", "cut": "none", "fill": "none"}
+    spec = dataclasses.replace(context.spec, k=left, method=method, options=options)
     sub_model, back = (None, []) if plain else model.remapped(kept, result.units or [], left)
     try:
-        sub = method_class(fill)().attack(dataclasses.replace(context, task=task, spec=spec, model=sub_model))
+        sub = method_class(method)().attack(dataclasses.replace(context, task=task, spec=spec, model=sub_model))
     except SpecError as error:
         raise SpecError(f"fill={fill}: {error}") from None
     if not plain:
@@ -45,5 +51,6 @@ def complete(context: AttackContext, result: AttackResult) -> AttackResult:
     result.attacked_unsolvable = sub.attacked_unsolvable
     result.timed_out = result.timed_out or sub.timed_out
     result.notes += [f"fill ({fill}): {note}" for note in sub.notes]
-    result.extra["fill"] = {"method": fill, "removed": len(sub.removals), **sub.extra}
+    extra = {"damage": sub.extra["damage"]} if fill == "damage" else sub.extra
+    result.extra["fill"] = {"method": fill, "removed": len(sub.removals), **extra}
     return result

@@ -5,7 +5,9 @@ the window ending there (the parent chain's last n-1 states, the successor, the 
 them; shorter near the initial state), normalizes it and looks it up in the table of advantageous
 windows. A match removes that window's last operator, the one just applied, from the task and
 from the adversary's search, which goes on; it stops at k removals, at the goal, when the search
-space is exhausted (then the attacked task is unsolvable) or when time or expansions run out.
+space is exhausted (then the attacked task is unsolvable), when the removals cut the goal off in the
+delete relaxation (keep=any; unsolvable too) or when time or expansions run out. Fewer than k
+matches leave the rest of the budget to fill= (by default select=damage).
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ from ..windows.canonical import window_from_trace
 from ..core.method import AttackContext, AttackResult, Method, Removal, removals_of_units
 from .window_units import UnitPicker
 from ..relaxed.cut import certified_cut
+from ..relaxed.reachability import RelaxedTask, unsupported_features
 from .fill import FILL_KEY, complete
 from .window_damage import DEFAULT_VERIFY, damage_ranked
 
@@ -116,7 +119,8 @@ class WindowMethod(Method):
         if not self._full(context, result) and result.attacked_unsolvable is None:
             self._search(context, table, algorithm, heuristic, result, view)
         result.extra["matches"] = result.extra.get("plan_matches", 0) + result.extra.get("search_matches", 0)
-        return complete(context, result)
+        # too few matches (openstacks: none on 3 of 4 tasks): select=damage fills the budget, unless as printed
+        return complete(context, result, auto="none" if context.spec.options.get("damage") == "none" else "damage")
 
     # --- the table ------------------------------------------------------------------------
     @staticmethod
@@ -218,6 +222,14 @@ class WindowMethod(Method):
         matches: list[str] = []
         deferred: dict[int, str] = {}  # matched operators whose removal looked harmless, in order
         damage = RelaxedDamage(view) if context.spec.options.get("damage", "relaxed") == "relaxed" else None
+        relaxed = None if context.model.keep_solvable or unsupported_features(context.task) else RelaxedTask(context.task)
+
+        def cut_off(search: Search) -> None:
+            """Stop once the removals cut the goal off in the delete relaxation: the task is unsolvable and
+            nothing left to match matters (openstacks p20_1: its one match, then 10 s of search)."""
+            if relaxed is not None and not relaxed.goal_reachable(frozenset(result.indices)):
+                result.attacked_unsolvable = True
+                search.stop()
 
         def remove(search: Search, op: int, reason: str) -> bool:
             """Remove the match's operator (its unit under a threat model); False when it cannot go."""
@@ -233,6 +245,7 @@ class WindowMethod(Method):
                 context.log(f"Adversary window match {len(result.units)}: {context.model.units[unit].name}")
                 if self.picker.full():
                     search.stop()
+                cut_off(search)
                 return True
             search.remove_operator(op)
             deferred.pop(op, None)
@@ -240,6 +253,7 @@ class WindowMethod(Method):
             context.log(f"Adversary window match {len(result.removals)}: {context.task.operators[op].name}")
             if len(result.removals) >= context.k:
                 search.stop()
+            cut_off(search)
             return True
 
         def on_generate(search: Search, parent: int, op: int, child) -> bool:
@@ -263,7 +277,7 @@ class WindowMethod(Method):
                         max_expansions=context.spec.options["expansions"], deadline=self._deadline(context))
         outcome = search.run()
         for op, reason in list(deferred.items()):
-            if self._full(context, result) or outcome.status == EXHAUSTED:
+            if self._full(context, result) or outcome.status == EXHAUSTED or result.attacked_unsolvable:
                 break
             remove(search, op, reason)
         if outcome.status == EXHAUSTED:
