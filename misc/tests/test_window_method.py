@@ -57,11 +57,17 @@ def test_derived_table_is_cached_and_reused(fast_downward, tmp_path):
     assert len(list((tmp_path / "cache" / "adversarial-downward").glob("*.json"))) == 1
 
 
-def test_fill_completes_fewer_matches(fast_downward, tmp_path):
+def one_window_table(tmp_path):
+    """The shipped air-cargo table cut down to its last window: the search matches fewer than k."""
     table = json.loads((AIR_CARGO.parent.parent / "src/translate/tables/air-cargo.json").read_text())
     table["windows"] = table["windows"][-1:]
     path = tmp_path / "one.json"
     path.write_text(json.dumps(table))
+    return path
+
+
+def test_fill_completes_fewer_matches(fast_downward, tmp_path):
+    path = one_window_table(tmp_path)
     run = attack(fast_downward, f"k=3,cut=none,table={path},fill=random-plan,jobs=1", DOMAIN, AIR_CARGO / "p02.pddl")
     report = run.report()
     assert run.returncode == 0 and len(report["removed"]) == 3
@@ -69,10 +75,7 @@ def test_fill_completes_fewer_matches(fast_downward, tmp_path):
 
 
 def test_by_default_select_damage_fills_what_the_matches_left_but_not_as_printed(fast_downward, tmp_path):
-    table = json.loads((AIR_CARGO.parent.parent / "src/translate/tables/air-cargo.json").read_text())
-    table["windows"] = table["windows"][-1:]
-    path = tmp_path / "one.json"
-    path.write_text(json.dumps(table))
+    path = one_window_table(tmp_path)
     run = attack(fast_downward, f"k=3,cut=none,table={path},jobs=1", DOMAIN, AIR_CARGO / "p02.pddl")
     report = run.report()
     assert report["fill"]["method"] == "damage"
