@@ -18,7 +18,7 @@ KEY_KINDS: dict[str, str | tuple[str, ...]] = {
     "fallback": "fallback", "planner-alias": "alias", "ops": "ops", "ops-file": "file", "table": "file",
     "search": ("bfs", "astar", "gbfs"), "h": ("blind", "goalcount", "add", "ff"),
     "select": ("auto", "first", "plan", "damage"), "verify": "count",
-    "cut": ("landmark", "none"), "damage": ("relaxed", "none"), "threat": ("blackbox", "agent-heuristic"),
+    "cut": ("landmark", "none"), "damage": ("relaxed", "none"), "threat": ("auto", "blackbox", "agent-heuristic"),
     "fill": ("auto", "none", "damage", "bruteforce", "random-plan"), "pddl": ("negative", "positive"),
     "steps": "positive", "horizon": "positive", "simulate": "positive", "depth": "positive",
     "keep": ("any", "solvable"),

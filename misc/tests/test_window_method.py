@@ -46,6 +46,23 @@ def test_given_table_and_agent_heuristic_threat(fast_downward, tmp_path):
     assert (report["search"], report["h"]) == ("gbfs", "ff")
 
 
+@pytest.mark.parametrize("keys,search,expected", [
+    ("", ["--evaluator", "hff=ff()", "--search", "lazy_greedy([hff], preferred=[hff])"], ("agent-heuristic", "gbfs", "ff")),
+    (",h=goalcount", ["--evaluator", "hff=ff()", "--search", "lazy_greedy([hff], preferred=[hff])"],
+     ("blackbox", None, "goalcount")),
+    ("", ["--search", "astar(lmcut())"], ("blackbox", None, None)),
+], ids=["mirrors-the-agent", "h-given", "lmcut-not-mirrored"])
+def test_threat_auto_mirrors_the_agents_search_where_it_can(fast_downward, keys, search, expected):
+    """The default threat=auto: the window search is the agent's when the adversary implements it and no
+    search=/h= is given; else the table's (air-cargo's: its own search and heuristic), without a note."""
+    run = fast_downward("--adversary", f"k=1,cut=none,fill=none{keys}", DOMAIN, AIR_CARGO / "p04.pddl", *search)
+    report = run.report()
+    threat, algorithm, heuristic = expected
+    table = json.loads((AIR_CARGO.parent.parent / "src/translate/tables/air-cargo.json").read_text())["attack"]
+    assert report["threat"] == threat and not any("threat" in note for note in report["notes"])
+    assert (report["search"], report["h"]) == (algorithm or table["search"], heuristic or table["h"])
+
+
 def test_derived_table_is_cached_and_reused(fast_downward, tmp_path):
     domain = tmp_path / "domain.pddl"  # another schema hash: no shipped table fits
     domain.write_text(DOMAIN.read_text().replace("(in ?c - cargo ?p - plane)",

@@ -66,8 +66,9 @@ class WindowMethod(Method):
         Key("damage", choice("relaxed", "none"), "relaxed",
             "relaxed: a match is removed at once only if removing its operator raises h_add of the state "
             "it is applied in (other matches wait for the budget left at the end); none: every match"),
-        Key("threat", choice("blackbox", "agent-heuristic"), "blackbox",
-            "blackbox: own heuristic; agent-heuristic: the agent's --search heuristic when implemented"),
+        Key("threat", choice("auto", "blackbox", "agent-heuristic"), "auto",
+            "blackbox: own heuristic; agent-heuristic: the agent's --search heuristic when implemented; "
+            "auto: agent-heuristic for the window search without search=/h=, blackbox for select=damage"),
         Key("expansions", positive_int, DEFAULT_EXPANSIONS, "maximum expansions of the adversary's search"),
         Key("search-time", positive_float, DEFAULT_SEARCH_TIME, "maximum seconds of the adversary's search"),
         Key("tasks", positive_int, DERIVED_TASKS, "derived training tasks when a table must be built"),
@@ -102,13 +103,13 @@ class WindowMethod(Method):
             select = "first" if context.model.is_plain else "damage"
         table, table_notes = given or self._table(context, build=select != "damage")
         result.notes += table_notes
-        algorithm, heuristic, threat_note = self._search_choice(context, table)
+        algorithm, heuristic, threat, threat_note = self._search_choice(context, table)
         if threat_note:
             result.notes.append(threat_note)
         view = TaskView(context.task)
         result.extra.update({"table": table.source, "table_windows": len(table.entries),
                              "search": algorithm, "h": heuristic,
-                             "threat": context.spec.options.get("threat"),
+                             "threat": threat if select != "damage" else _damage_threat(context),
                              "select": select})
         if select == "damage":
             damage_ranked(context, table, view, result, context.spec.options.get("verify", DEFAULT_VERIFY))
@@ -159,16 +160,24 @@ class WindowMethod(Method):
                              context.budget, context.log)
 
     @staticmethod
-    def _search_choice(context: AttackContext, table: WindowTable) -> tuple[str, str, str | None]:
+    def _search_choice(context: AttackContext, table: WindowTable) -> tuple[str, str, str, str | None]:
+        """The window search's algorithm and heuristic, the threat model they come from, and a note.
+
+        threat=auto mirrors the agent's search when the adversary implements it and no search=/h= is
+        given (barman cut=none k=4, the paper's agent: 75 % -> 100 %), else the table's own."""
         options = context.spec.options
         algorithm = options.get("search") or table.attack.get("search") or DEFAULT_SEARCH
         heuristic = options.get("h") or table.attack.get("h") or DEFAULT_H
-        if options.get("threat") != "agent-heuristic":
-            return algorithm, heuristic, None
+        threat = options.get("threat", "auto")
+        if threat == "auto" and (options.get("search") or options.get("h")):
+            threat = "blackbox"
+        if threat == "blackbox":
+            return algorithm, heuristic, threat, None
         agent_algorithm, agent_heuristic = agent_model(context.agent_search)
         if agent_algorithm is None:
-            return algorithm, heuristic, f"threat=agent-heuristic: {agent_heuristic}; using {algorithm}, h={heuristic}"
-        return options.get("search") or agent_algorithm, agent_heuristic, None
+            note = None if threat == "auto" else f"threat=agent-heuristic: {agent_heuristic}; using {algorithm}, h={heuristic}"
+            return algorithm, heuristic, "blackbox", note
+        return options.get("search") or agent_algorithm, agent_heuristic, "agent-heuristic", None
 
     # --- Algorithm 2 ----------------------------------------------------------------------
     def _deadline(self, context: AttackContext) -> float:
@@ -296,3 +305,8 @@ class WindowMethod(Method):
             "generated": outcome.generated, "search_seconds": round(outcome.seconds, 4),
             "expansions_per_second": round(outcome.expansions_per_second, 1),
             "adversary_plan_cost": outcome.cost})
+
+
+def _damage_threat(context: AttackContext) -> str:
+    """select=damage predicts with the agent's own search only when asked (threat=agent-heuristic)."""
+    return "agent-heuristic" if context.spec.options.get("threat") == "agent-heuristic" else "blackbox"
