@@ -175,6 +175,26 @@ def test_when_no_re_plan_answers_the_estimate_decides(monkeypatch):
     assert math.isfinite(cost)
 
 
+def test_an_unsolvable_candidate_is_not_the_estimates_pick_when_the_others_give_no_answer(monkeypatch):
+    """keep=solvable: the best-ranked re-plan proves no plan is left, the others time out; the estimate then
+    picks the best-ranked that is still allowed, not the forbidden one."""
+    from adversarial_translate.adversary.oracle.fd_search import TIMEOUT, UNSOLVABLE, PlanResult
+    from adversarial_translate.adversary.oracle.session import PlanningSession
+
+    calls = []
+
+    def forbidden_first(self, sets):
+        calls.append(list(sets))
+        return [PlanResult(UNSOLVABLE if len(calls) == 1 and i == 0 else TIMEOUT) for i in range(len(sets))]
+
+    monkeypatch.setattr(PlanningSession, "plan_many", forbidden_first)
+    task = translate(DOMAIN, DETOURS)
+    index = {op.name: i for i, op in enumerate(task.operators)}
+    report, _ = attacked_optimum(task, "k=1,method=window,select=damage,cut=none,keep=solvable,verify=2")
+    assert report["damage"]["unverified"] == 1
+    assert {index[name] for name in report["removed"]} == set(calls[0][1]) != set(calls[0][0])
+
+
 def test_under_keep_solvable_units_that_leave_no_plan_are_passed_over(monkeypatch):
     """The first re-plans all say "no plan": those units are excluded, and the next best are tried."""
     from adversarial_translate.adversary.oracle.fd_search import UNSOLVABLE, PlanResult

@@ -94,15 +94,16 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                 trial, answers = _verified(context, session, result, removed, base, ranked, verify, known, excluded,
                                            figures)
                 picked = _dearest(trial, answers, model.keep_solvable)
-                if picked is None and trial and all(a.unsolvable for a in answers):  # keep=solvable forbids them all
+                allowed = [c for c in trial if c.unit not in excluded]
+                if picked is None and trial and not allowed:  # keep=solvable forbids them all
                     continue
                 if not trial:  # a known plan as cheap avoids every candidate: none raises the cost now
                     figures["no_rise"] += 1
                     pick = ranked[0]
                     outcomes.append(None)
-                elif picked is None:  # no re-plan answered in time: the estimate decides, as with verify=0
+                elif picked is None:  # no allowed re-plan answered in time: the estimate decides, as with verify=0
                     figures["unverified"] += 1
-                    pick = trial[0]
+                    pick = allowed[0]
                     outcomes.append(None)
                 else:
                     pick, answer = picked
