@@ -35,7 +35,7 @@ from .window_units import UnitPicker
 from ..relaxed.cut import certified_cut
 from ..relaxed.reachability import RelaxedTask, unsupported_features
 from .fill import FILL_KEY, complete
-from .window_damage import DEFAULT_VERIFY, damage_ranked
+from .window_damage import DEFAULT_VERIFY, damage_ranked, prediction_threat
 
 DEFAULT_SEARCH, DEFAULT_H = "astar", "add"
 DEFAULT_EXPANSIONS = 200_000
@@ -109,7 +109,7 @@ class WindowMethod(Method):
         view = TaskView(context.task)
         result.extra.update({"table": table.source, "table_windows": len(table.entries),
                              "search": algorithm, "h": heuristic,
-                             "threat": threat if select != "damage" else _damage_threat(context),
+                             "threat": threat if select != "damage" else prediction_threat(context.spec.options),
                              "select": select})
         if select == "damage":
             damage_ranked(context, table, view, result, context.spec.options.get("verify", DEFAULT_VERIFY))
@@ -231,12 +231,17 @@ class WindowMethod(Method):
         matches: list[str] = []
         deferred: dict[int, str] = {}  # matched operators whose removal looked harmless, in order
         damage = RelaxedDamage(view) if context.spec.options.get("damage", "relaxed") == "relaxed" else None
-        relaxed = None if context.model.keep_solvable or unsupported_features(context.task) else RelaxedTask(context.task)
+        checks = not (context.model.keep_solvable or unsupported_features(context.task))
+        relaxed: RelaxedTask | None = None  # built at the first removal: most searches remove nothing
 
         def cut_off(search: Search) -> None:
             """Stop once the removals cut the goal off in the delete relaxation: the task is unsolvable and
             nothing left to match matters (openstacks p20_1: its one match, then 10 s of search)."""
-            if relaxed is not None and not relaxed.goal_reachable(frozenset(result.indices)):
+            nonlocal relaxed
+            if not checks:
+                return
+            relaxed = relaxed or RelaxedTask(context.task)
+            if not relaxed.goal_reachable(frozenset(result.indices)):
                 result.attacked_unsolvable = True
                 search.stop()
 
@@ -305,8 +310,3 @@ class WindowMethod(Method):
             "generated": outcome.generated, "search_seconds": round(outcome.seconds, 4),
             "expansions_per_second": round(outcome.expansions_per_second, 1),
             "adversary_plan_cost": outcome.cost})
-
-
-def _damage_threat(context: AttackContext) -> str:
-    """select=damage predicts with the agent's own search only when asked (threat=agent-heuristic)."""
-    return "agent-heuristic" if context.spec.options.get("threat") == "agent-heuristic" else "blackbox"

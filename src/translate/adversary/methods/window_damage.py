@@ -30,6 +30,7 @@ from ..oracle import planner_config
 from ..oracle.fd_search import UNSOLVABLE, PlanResult
 from ..oracle.planner_config import PlannerConfig
 from ..oracle.session import PlanningSession
+from ..relaxed.most_damaging import cheapest_avoiding
 from ..windows.estimate import RelaxedEstimate
 from ..windows.plan_windows import matches_along
 from ..windows.table import WindowTable
@@ -91,9 +92,8 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                 pick = ranked[0]
                 outcomes.append(None)
             else:
-                trial, answers = _verified(context, session, result, removed, base, ranked, verify, known, excluded,
-                                           figures)
-                picked = _dearest(trial, answers, model.keep_solvable)
+                trial, answers, picked = _verified(context, session, result, removed, base, ranked, verify, known,
+                                                   excluded, figures)
                 allowed = [c for c in trial if c.unit not in excluded]
                 if picked is None and trial and not allowed:  # keep=solvable forbids them all
                     continue
@@ -138,6 +138,12 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     result.extra["damage"] = figures
 
 
+def prediction_threat(options: dict) -> str:
+    """Whose search predicts the agent's plan: the agent's own only when asked (threat=agent-heuristic;
+    threat=auto mirrors the agent in the window search, not here)."""
+    return "agent-heuristic" if options.get("threat") == "agent-heuristic" else "blackbox"
+
+
 def prediction_session(context: AttackContext) -> PlanningSession:
     """The planner that predicts the agent's plan: the agent's own search under threat=agent-heuristic
     (uncapped); else the planner keys, falling back to lama-first, the primary with at most
@@ -152,7 +158,7 @@ def prediction_session(context: AttackContext) -> PlanningSession:
     primary_cap = None if cap else PRIMARY_CAP_S
     if not (cap or options.get("planner") or options.get("planner-alias")):
         primary = planner_config.optimal_planner(planner_config.AUTO)  # lmcut, ipdb and blind race once
-    if options.get("threat") == "agent-heuristic" and "--search" in context.agent_search:
+    if prediction_threat(options) == "agent-heuristic" and "--search" in context.agent_search:
         args = tuple(context.agent_search)
         primary = PlannerConfig("agent", args, optimal=planner_config.is_optimal(args))
         fallback = fallback or planner_config.from_text(planner_config.DEFAULT_FALLBACK)
@@ -196,9 +202,10 @@ def _ranked(context: AttackContext, table: WindowTable, view: TaskView, estimate
 
 def _verified(context: AttackContext, session: PlanningSession, result: AttackResult, removed: frozenset[int],
               base: PlanResult, ranked: list[Candidate], verify: int, known: list[tuple[float, frozenset[int]]],
-              excluded: set[int], figures: dict) -> tuple[list[Candidate], list[PlanResult]]:
-    """The candidates re-planned this round and their answers: batches of `verify` in ranked order
-    until a re-plan is dearer than `base` (or unsolvable where allowed), or none are left.
+              excluded: set[int], figures: dict) -> tuple[list[Candidate], list[PlanResult], tuple | None]:
+    """The candidates re-planned this round, their answers and the dearest (_dearest): batches of
+    `verify` in ranked order until a re-plan is dearer than `base` (or unsolvable where allowed), or
+    none are left.
 
     Where the first batch raises nothing, removing its dearest would spend budget for nothing
     (data-network p03 k=1: the three best by h^FF all re-planned at 78, the base cost; bruteforce
@@ -207,12 +214,13 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
     model = context.model
     trial: list[Candidate] = []
     answers: list[PlanResult] = []
+    picked = None
     pool = list(ranked)
     while pool and not context.budget.expired():
         batch: list[Candidate] = []
         while pool and len(batch) < verify:
             candidate = pool.pop(0)
-            if _avoided(known, removed | model.units[candidate.unit].operators, base.cost):
+            if base.cost is not None and cheapest_avoiding(known, removed | model.units[candidate.unit].operators) <= base.cost:
                 figures["skipped_by_plan"] += 1
                 continue
             batch.append(candidate)
@@ -230,18 +238,13 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
         picked = _dearest(trial, answers, model.keep_solvable)
         if picked is not None and _raises(picked[1], base.cost):
             break
-    return trial, answers
+    return trial, answers, picked
 
 
 def _learn(known: list[tuple[float, frozenset[int]]], answer: PlanResult | None) -> None:
     """Keep a found plan as an upper bound for every removal set it avoids."""
     if answer is not None and answer.solved and answer.plan is not None:
         known.append((answer.cost, frozenset(answer.plan)))
-
-
-def _avoided(known: list[tuple[float, frozenset[int]]], removed: frozenset[int], cost: float | None) -> bool:
-    """Whether a known plan costing at most `cost` uses none of `removed`."""
-    return cost is not None and any(c <= cost and not (ops & removed) for c, ops in known)
 
 
 def _raises(answer: PlanResult, cost: float | None) -> bool:

@@ -39,6 +39,12 @@ class Scan:
         return "unsolvable" if self.result.unsolvable else f"cost {self.result.cost:g}"
 
 
+def cheapest_avoiding(known_plans: Sequence[tuple[float, frozenset[int]]], removed: AbstractSet[int]) -> float:
+    """The cheapest known plan (cost, operators) that uses none of `removed`: an upper bound on the
+    optimum without them (inf: none known)."""
+    return min((cost for cost, ops in known_plans if ops.isdisjoint(removed)), default=math.inf)
+
+
 def _value(result: PlanResult) -> float | None:
     if result.unsolvable:
         return math.inf
@@ -73,8 +79,7 @@ def most_damaging(plan: Sequence[int], removed: AbstractSet[int], base: PlanResu
         while queue and len(batch) < max(1, jobs):
             op = queue.pop(0)
             if optimal:
-                bound = min((cost for cost, ops in known_plans if op not in ops), default=math.inf)
-                if bound <= best_value:
+                if cheapest_avoiding(known_plans, {op}) <= best_value:
                     scan.skipped_by_bound += 1
                     scan.scanned += 1
                     continue
