@@ -110,7 +110,7 @@ def test_a_relaxed_dead_end_is_taken_without_a_planner_call_unless_keep_solvable
     report, cost = attacked_optimum(task, "k=1,method=window,select=damage,cut=none")
     assert report["damage"]["relaxed_dead_ends"] > 0
     assert report["attacked_unsolvable"] is True and math.isinf(cost)
-    assert report["damage"]["planner_calls"] == 1
+    assert report["damage"]["planner_calls"] == 0  # one relaxed plan names the candidates: no plan is needed
     report, cost = attacked_optimum(task, "k=1,method=window,select=damage,cut=none,keep=solvable")
     assert report["attacked_unsolvable"] is not True and math.isfinite(cost)
     assert report["witness_cost"] is not None

@@ -106,6 +106,21 @@ def test_by_default_select_damage_fills_what_the_matches_left_but_not_as_printed
     assert "fill" not in printed and len(printed["removed"]) == printed["matches"] < 3
 
 
+def test_stall_hands_a_search_without_removals_over_to_the_fill(fast_downward, tmp_path):
+    """stall=N stops the window search N expansions after the last removal (openstacks: none in 42000);
+    stall=0 searches on, here to the goal; the default leaves the full table's early matches alone."""
+    path = one_window_table(tmp_path)
+    spec = f"k=3,cut=none,table={path},fill=none"
+    stalled = attack(fast_downward, spec + ",stall=1", DOMAIN, AIR_CARGO / "p02.pddl").report()
+    assert stalled["stalled"] is True and stalled["expansions"] == 2 and stalled["search_status"] == "limit"
+    assert "no removal in 1 expansions (stall=)" in stalled["notes"][-1]
+    searched = attack(fast_downward, spec + ",stall=0", DOMAIN, AIR_CARGO / "p02.pddl").report()
+    assert searched["stalled"] is False and searched["search_status"] == "goal" and searched["expansions"] > 2
+    full = [attack(fast_downward, f"k=3,cut=none,fill=none{stall}", DOMAIN, AIR_CARGO / "p06.pddl").report()
+            for stall in ("", ",stall=0")]
+    assert full[0]["removed"] == full[1]["removed"] and len(full[0]["removed"]) == 3
+
+
 @pytest.mark.parametrize("content,message", [
     ('{"format": "adversarial-downward window table", "schema_version": 1, "domain": {"name": "x", '
      '"schema_hash": "1", "signature_hash": "2"}, "windows": []}', "schema hash"),

@@ -18,7 +18,7 @@ from ...errors import SpecError
 from ...resources import available_cores
 from ..oracle import planner_config
 from ..oracle.session import PLANNING_KEYS
-from ..windows.task_search import ALGORITHMS, EXHAUSTED, GOAL, Search
+from ..windows.task_search import ALGORITHMS, EXHAUSTED, GOAL, LIMIT, Search
 from ..windows.plan_windows import matches_along
 from ..windows.damage import RelaxedDamage
 from ..windows.search_heuristics import HEURISTICS, is_native
@@ -40,6 +40,9 @@ from .window_damage import DEFAULT_VERIFY, damage_ranked, prediction_threat
 DEFAULT_SEARCH, DEFAULT_H = "astar", "add"
 DEFAULT_EXPANSIONS = 200_000
 DEFAULT_SEARCH_TIME = 10.0  # seconds: past this, matches are rare and fill= is the better use of time
+# expansions without a removal before the window search hands over to fill=: on the paper domains every
+# removal came within 600 expansions of the last (3 tasks each); openstacks p20_3 matched nothing in 42000 (10 s)
+DEFAULT_STALL = 2000
 DERIVED_TASKS, DERIVED_GOAL_SIZE, DERIVED_CALL_TIME = 20, 3, 1.0
 DEFAULT_CUT_TIME = 1.0  # seconds: small landmarks, when they exist, are found in well under that
 
@@ -71,6 +74,8 @@ class WindowMethod(Method):
             "auto: agent-heuristic for the window search without search=/h=, blackbox for select=damage"),
         Key("expansions", positive_int, DEFAULT_EXPANSIONS, "maximum expansions of the adversary's search"),
         Key("search-time", positive_float, DEFAULT_SEARCH_TIME, "maximum seconds of the adversary's search"),
+        Key("stall", non_negative_int, DEFAULT_STALL,
+            "expansions without a removal after which the window search stops and fill= takes the rest (0: no such stop)"),
         Key("tasks", positive_int, DERIVED_TASKS, "derived training tasks when a table must be built"),
         Key("goal-size", positive_int, DERIVED_GOAL_SIZE, "largest goal subset of derived training tasks"),
         FILL_KEY,
@@ -229,6 +234,7 @@ class WindowMethod(Method):
         schema_of = [schema for schema, _ in view.schemas]
         sequences = table.schema_sequences
         matches: list[str] = []
+        cap, stall = context.spec.options["expansions"], context.spec.options.get("stall", DEFAULT_STALL)
         deferred: dict[int, str] = {}  # matched operators whose removal looked harmless, in order
         damage = RelaxedDamage(view) if context.spec.options.get("damage", "relaxed") == "relaxed" else None
         checks = not (context.model.keep_solvable or unsupported_features(context.task))
@@ -247,6 +253,8 @@ class WindowMethod(Method):
 
         def remove(search: Search, op: int, reason: str) -> bool:
             """Remove the match's operator (its unit under a threat model); False when it cannot go."""
+            if stall:
+                search.max_expansions = min(cap, search.outcome.expansions + stall)
             if self.picker is not None:
                 unit = self.picker.unit_for(op)
                 if unit is None:
@@ -288,8 +296,9 @@ class WindowMethod(Method):
             return remove(search, op, reason)
 
         search = Search(view, algorithm, heuristic, on_generate if table.entries else None,
-                        max_expansions=context.spec.options["expansions"], deadline=self._deadline(context))
+                        max_expansions=min(cap, stall) if stall else cap, deadline=self._deadline(context))
         outcome = search.run()
+        stalled = bool(stall) and outcome.status == LIMIT and outcome.expansions > search.max_expansions < cap
         for op, reason in list(deferred.items()):
             if self._full(context, result) or outcome.status == EXHAUSTED or result.attacked_unsolvable:
                 break
@@ -302,9 +311,11 @@ class WindowMethod(Method):
             result.timed_out = True
         if not self._full(context, result) and not result.attacked_unsolvable:
             why = {GOAL: "the search reached the goal"}.get(outcome.status, f"search {outcome.status}")
+            if stalled:
+                why = f"no removal in {stall} expansions (stall=)"
             result.notes.append(f"window: {len(result.removals)} matches for k={context.k} ({why})")
         result.extra.update({
-            "search_matches": len(matches), "relaxed_damage_checks": damage.checks if damage else 0,
+            "search_matches": len(matches), "stalled": stalled, "relaxed_damage_checks": damage.checks if damage else 0,
             "native_heuristic": is_native(search.h),
             "search_status": outcome.status, "expansions": outcome.expansions,
             "generated": outcome.generated, "search_seconds": round(outcome.seconds, 4),

@@ -31,6 +31,7 @@ from ..oracle.fd_search import UNSOLVABLE, PlanResult
 from ..oracle.planner_config import PlannerConfig
 from ..oracle.session import PlanningSession
 from ..relaxed.most_damaging import cheapest_avoiding
+from ..relaxed.reachability import RelaxedTask, unsupported_features
 from ..windows.estimate import RelaxedEstimate
 from ..windows.plan_windows import matches_along
 from ..windows.table import WindowTable
@@ -66,11 +67,17 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     known: list[tuple[float, frozenset[int]]] = []  # (cost, operators) of every plan found: upper bounds
     spent = 0
     try:
-        base = session.plan()
+        cut = None if model.keep_solvable else _relaxed_cut(context, estimate, view)
+        if cut is not None:  # it breaks every plan, so it ranks first on any predicted one: no plan needed
+            figures.update(candidates=1, relaxed_dead_ends=1, planner_calls=0, rounds=1)
+            chosen.append(cut)
+            outcomes.append(PlanResult(UNSOLVABLE))
+            context.log(f"Adversary window (damage) removal 1: {model.units[cut].name} -> unsolvable")
+        base = PlanResult(UNSOLVABLE) if cut is not None else session.plan()
         result.base_cost = base.cost
         result.remember(base)
         _learn(known, base)
-        while not context.budget.expired():
+        while cut is None and not context.budget.expired():
             if base.unsolvable:
                 result.attacked_unsolvable = True
                 break
@@ -136,6 +143,23 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
             context, [unit], f"window (select=damage): {_reason(outcome)}", predicted_cost=outcome and outcome.cost,
             makes_unsolvable=bool(outcome and outcome.unsolvable))
     result.extra["damage"] = figures
+
+
+def _relaxed_cut(context: AttackContext, estimate: RelaxedEstimate, view: TaskView) -> int | None:
+    """An affordable unit whose removal alone cuts the goal off in the delete relaxation, or None.
+
+    Such a unit meets every relaxed plan, so one relaxed plan's units are the only ones to try (openstacks
+    p20_3 under cut=none: the fill's first plan took 3 s; these checks take milliseconds)."""
+    if unsupported_features(context.task):
+        return None
+    plan = RelaxedTask(context.task).relaxed_plan()
+    if plan is None:
+        return None
+    model = context.model
+    for unit in model.affordable(sorted(model.units_meeting(plan))):
+        if math.isinf(estimate.h_ff(view.init, model.units[unit].operators)):
+            return unit
+    return None
 
 
 def prediction_threat(options: dict) -> str:

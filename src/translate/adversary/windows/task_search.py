@@ -60,6 +60,7 @@ class Search:
         self.depth: list[int] = [0]
         self.node_of: dict[State, int] = {view.init: 0}
         self._stopped = False
+        self.outcome = SearchOutcome(EXHAUSTED)  # live while running: hooks read its expansions
 
     def stop(self) -> None:
         """Ask the search to return after the current successor."""
@@ -105,7 +106,7 @@ class Search:
 
     def _run(self) -> SearchOutcome:
         view, hook = self.view, self.on_generate
-        outcome = SearchOutcome(EXHAUSTED)
+        outcome = self.outcome = SearchOutcome(EXHAUSTED)
         if view.is_goal(view.init):
             outcome.status = GOAL
             return outcome
