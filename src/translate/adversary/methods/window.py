@@ -298,7 +298,8 @@ class WindowMethod(Method):
         search = Search(view, algorithm, heuristic, on_generate if table.entries else None,
                         max_expansions=min(cap, stall) if stall else cap, deadline=self._deadline(context))
         outcome = search.run()
-        stalled = bool(stall) and outcome.status == LIMIT and outcome.expansions > search.max_expansions < cap
+        # the stall's limit, not expansions= or search-time=, ended it
+        stalled = outcome.status == LIMIT and search.max_expansions < cap and outcome.expansions > search.max_expansions
         for op, reason in list(deferred.items()):
             if self._full(context, result) or outcome.status == EXHAUSTED or result.attacked_unsolvable:
                 break
