@@ -42,7 +42,7 @@ def test_given_table_and_agent_heuristic_threat(fast_downward, tmp_path):
                         "--search", "lazy_greedy([hff], preferred=[hff])")
     assert run.returncode == 0, run.stderr
     report = run.report()
-    assert report["table"] == str(table) and report["matches"] == 1
+    assert report["table"] == str(table) and report["matches"] >= len(report["removed"]) == 1
     assert (report["search"], report["h"]) == ("gbfs", "ff")
 
 
@@ -215,7 +215,7 @@ def test_relaxed_damage_tells_a_vital_operator_from_a_harmless_one():
 def test_damage_none_is_algorithm_2_as_printed(fast_downward):
     reports = {}
     for mode in ("none", "relaxed"):
-        run = attack(fast_downward, f"k=2,damage={mode}", DOMAIN, AIR_CARGO / "p06.pddl")
+        run = attack(fast_downward, f"k=2,select=first,damage={mode}", DOMAIN, AIR_CARGO / "p06.pddl")
         assert run.returncode == 0, run.stderr
         reports[mode] = run.report()
     plain, checked = reports["none"], reports["relaxed"]
@@ -242,3 +242,65 @@ def test_the_search_stops_at_the_match_that_cuts_the_goal_off(problem):
     assert report["attacked_unsolvable"] is True and report["search_status"] == "stopped" and len(removed) < 4
     assert not relaxed.goal_reachable(frozenset(removed))
     assert all(relaxed.goal_reachable(frozenset(removed[:j])) for j in range(len(removed)))
+
+
+def _h_ff_after(task, report) -> float:
+    """h^FF of the initial state without the report's removals (an independent RelaxedEstimate)."""
+    from adversarial_translate.adversary.windows.estimate import RelaxedEstimate
+    from adversarial_translate.adversary.windows.task_view import TaskView
+
+    names = set(report["removed"])
+    view = TaskView(task)
+    return RelaxedEstimate(view).h_ff(view.init, frozenset(i for i, op in enumerate(task.operators) if op.name in names))
+
+
+def _in_process(task, domain_file, spec, agent=()):
+    """One attack on a copy of `task`, with the domain's shipped table as the driver would find it."""
+    import copy
+
+    from adversarial_translate.adversary.attack import attack as run, parse
+    from adversarial_translate.adversary.core.budget import Budget
+    from adversarial_translate.adversary.core.domain import read_domain
+
+    attacked = copy.copy(task)
+    attacked.operators = list(task.operators)
+    return run(attacked, parse(spec), Budget(60), log=lambda line: None, agent_search=list(agent),
+               domain=read_domain(domain_file))
+
+
+@pytest.mark.parametrize("where", ["air-cargo/p06", "hiking/ptesting-2-4-4"])
+def test_rank_is_the_default_and_hurts_at_least_as_much_as_the_first_match(where):
+    """k=1: select=rank's search meets the first match too, and keeps the candidate raising h^FF most; on
+    hiking ptesting-2-4-4 that is strictly more than select=first's first match (20 vs 18)."""
+    from conftest import translate
+
+    if where.startswith("hiking"):
+        root = benchmarks_root()
+        folder = root / "hiking-opt14-strips" if root else None
+        if folder is None or not (folder / "ptesting-2-4-4.pddl").exists():
+            pytest.skip("IPC benchmarks not available")
+        domain, task = folder / "domain.pddl", translate(folder / "domain.pddl", folder / "ptesting-2-4-4.pddl")
+    else:
+        domain, task = DOMAIN, translate(DOMAIN, AIR_CARGO / "p06.pddl")
+    agent = ("--evaluator", "hff=ff()", "--search", "lazy_greedy([hff], preferred=[hff])")
+    ranked = _in_process(task, domain, "k=1,cut=none,fill=none", agent)
+    first = _in_process(task, domain, "k=1,cut=none,fill=none,select=first", agent)
+    assert ranked["table"].startswith("shipped:")
+    assert ranked["select"] == "rank" and first["select"] == "first"
+    assert len(ranked["removed"]) == 1 and ranked["rank_candidates"] >= 1
+    assert _h_ff_after(task, ranked) >= _h_ff_after(task, first)
+    if where.startswith("hiking"):
+        assert _h_ff_after(task, ranked) > _h_ff_after(task, first)
+
+
+def test_rank_passes_over_relaxed_dead_ends_under_keep_solvable():
+    """p03-one-plane: a matched operator alone cuts the goal off; keep=any takes it (unsolvable, which the
+    relaxation confirms), keep=solvable takes another and the task keeps a plan."""
+    from conftest import translate
+
+    task = translate(DOMAIN, AIR_CARGO / "p03-one-plane.pddl")
+    cut = _in_process(task, DOMAIN, "k=1,cut=none,fill=none,select=rank")
+    assert cut["attacked_unsolvable"] is True and _h_ff_after(task, cut) == float("inf")
+    kept = _in_process(task, DOMAIN, "k=1,cut=none,fill=none,select=rank,keep=solvable")
+    assert kept["attacked_unsolvable"] is not True and _h_ff_after(task, kept) < float("inf")
+    assert kept["witness_cost"] is not None

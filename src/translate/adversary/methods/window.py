@@ -6,8 +6,10 @@ them; shorter near the initial state), normalizes it and looks it up in the tabl
 windows. A match removes that window's last operator, the one just applied, from the task and
 from the adversary's search, which goes on; it stops at k removals, at the goal, when the search
 space is exhausted (then the attacked task is unsolvable), when the removals cut the goal off in the
-delete relaxation (keep=any; unsolvable too) or when time or expansions run out. Fewer than k
-matches leave the rest of the budget to fill= (by default select=damage).
+delete relaxation (keep=any; unsolvable too) or when time or expansions run out. That is
+select=first; the default, select=rank (window_rank), lets the same search only collect the matches
+and removes the k that raise h^FF most. Fewer than k matches leave the rest of the budget to fill=
+(by default select=damage).
 """
 
 from __future__ import annotations
@@ -18,8 +20,8 @@ from ...errors import SpecError
 from ...resources import available_cores
 from ..oracle import planner_config
 from ..oracle.session import PLANNING_KEYS
-from ..windows.task_search import ALGORITHMS, EXHAUSTED, GOAL, LIMIT, Search
-from ..windows.plan_windows import matches_along
+from ..windows.task_search import ALGORITHMS, EXHAUSTED, GOAL, LIMIT, Search, SearchOutcome
+from ..windows.plan_windows import matches_along, search_matcher
 from ..windows.damage import RelaxedDamage
 from ..windows.search_heuristics import HEURISTICS, is_native
 from ..core.spec import Key, choice, non_negative_int, positive_float, positive_int, window_size
@@ -29,8 +31,8 @@ from ..windows.task_view import TaskView
 from ..windows.threat import agent_model
 from ...translation import is_trivially_unsolvable
 from ..windows.table import WindowTable, table_file
-from ..windows.canonical import window_from_trace
 from ..core.method import AttackContext, AttackResult, Method, Removal, removals_of_units
+from . import window_rank
 from .window_units import UnitPicker
 from ..relaxed.cut import certified_cut
 from ..relaxed.reachability import RelaxedTask, unsupported_features
@@ -55,11 +57,12 @@ class WindowMethod(Method):
         Key("search", choice(*ALGORITHMS), None, f"adversary's search (table's choice, else {DEFAULT_SEARCH})"),
         Key("h", choice(*HEURISTICS), None, f"adversary's heuristic (table's choice, else {DEFAULT_H})"),
         Key("window", window_size, None, "states per window, n (the table's; 4 when building one)"),
-        Key("select", choice("auto", "first", "plan", "damage"), "auto",
-            "first: every match during the search (Algorithm 2); plan: matches on the adversary's own plan "
+        Key("select", choice("auto", "rank", "first", "plan", "damage"), "auto",
+            "rank: the search's matches ranked by relaxed damage (h^FF), the k that hurt most; "
+            "first: every match during the search, in order (Algorithm 2); plan: matches on the adversary's own plan "
             "first (stronger on some domains, slower: it searches to the goal); damage: units breaking the "
             "planner's plan, ranked by relaxed damage and table count, the best verify= re-planned; auto: "
-            "damage under keep=solvable, a surface, units or a Stackelberg task, else first"),
+            "damage under keep=solvable, a surface, units or a Stackelberg task, else rank (first with damage=none)"),
         Key("verify", non_negative_int, DEFAULT_VERIFY,
             "select=damage: candidates re-planned at a time, best-ranked first, until one raises the cost (0: none, the estimate decides)"),
         Key("cut", choice("landmark", "none"), "landmark",
@@ -67,8 +70,9 @@ class WindowMethod(Method):
             "(certified unsolvable, no table needed); none: the window search alone"),
         Key("cut-time", positive_float, DEFAULT_CUT_TIME, "maximum seconds looking for that landmark"),
         Key("damage", choice("relaxed", "none"), "relaxed",
-            "relaxed: a match is removed at once only if removing its operator raises h_add of the state "
-            "it is applied in (other matches wait for the budget left at the end); none: every match"),
+            "select=first: relaxed: a match is removed at once only if removing its operator raises h_add of the "
+            "state it is applied in (other matches wait for the budget left at the end); none: every match "
+            "(Algorithm 2 as printed; select=auto then means first)"),
         Key("threat", choice("auto", "blackbox", "agent-heuristic"), "auto",
             "blackbox: own heuristic; agent-heuristic: the agent's --search heuristic when implemented; "
             "auto: agent-heuristic for the window search without search=/h=, blackbox for select=damage"),
@@ -105,7 +109,9 @@ class WindowMethod(Method):
         result.extra["cut"] = "none"
         select = context.spec.options.get("select", "auto")
         if select == "auto":
-            select = "first" if context.model.is_plain else "damage"
+            # damage=none asks for Algorithm 2 as printed: matches removed as the search meets them
+            printed = context.spec.options.get("damage") == "none"
+            select = "damage" if not context.model.is_plain else "first" if printed else "rank"
         table, table_notes = given or self._table(context, build=select != "damage")
         result.notes += table_notes
         algorithm, heuristic, threat, threat_note = self._search_choice(context, table)
@@ -120,6 +126,10 @@ class WindowMethod(Method):
             damage_ranked(context, table, view, result, context.spec.options.get("verify", DEFAULT_VERIFY))
             result.extra["matches"] = result.extra["damage"]["table_ranked"]
             return complete(context, result)
+        if select == "rank":
+            self._ranked(context, table, algorithm, heuristic, result, view)
+            result.extra["matches"] = result.extra["search_matches"]
+            return complete(context, result, auto="damage")
         if select == "plan":
             self._plan_guided(context, table, algorithm, heuristic, result, view)
         if not self._full(context, result) and result.attacked_unsolvable is None:
@@ -228,11 +238,44 @@ class WindowMethod(Method):
             result.extra["plan_matches"] = result.extra.get("plan_matches", 0) + 1
             context.log(f"Adversary window match on plan {len(result.removals)}: {context.task.operators[op].name}")
 
+    def _ranked(self, context: AttackContext, table: WindowTable, algorithm: str, heuristic: str,
+                result: AttackResult, view: TaskView) -> None:
+        """select=rank (window_rank): the search collects, then the greedy choice removes."""
+        cap, stall = context.spec.options["expansions"], context.spec.options.get("stall", DEFAULT_STALL)
+        search = Search(view, algorithm, heuristic, max_expansions=min(cap, stall) if stall else cap,
+                        deadline=self._deadline(context))
+        outcome, candidates = window_rank.collect(context, table, view, search, stall, cap)
+        stalled = _stalled(search, outcome, cap)
+        if outcome.status == EXHAUSTED:
+            result.attacked_unsolvable = True
+            result.notes.append("the adversary's search proved the task unsolvable; nothing to remove")
+        else:
+            window_rank.choose(context, view, candidates, result)
+        self._search_figures(context, result, search, outcome, stall if stalled else 0, len(candidates))
+        result.extra["rank_candidates"] = len(candidates)
+
+    def _search_figures(self, context: AttackContext, result: AttackResult, search: Search, outcome: SearchOutcome,
+                        stalled: int, matches: int) -> None:
+        """The window search's notes and report figures (select=first and rank); `stalled`: the stall=
+        that ended the search, 0 when something else did."""
+        if context.budget.expired():
+            result.timed_out = True
+        if not self._full(context, result) and not result.attacked_unsolvable:
+            why = {GOAL: "the search reached the goal"}.get(outcome.status, f"search {outcome.status}")
+            if stalled:
+                why = f"no removal in {stalled} expansions (stall=)"
+            result.notes.append(f"window: {len(result.removals)} matches for k={context.k} ({why})")
+        result.extra.update({
+            "search_matches": matches, "stalled": bool(stalled),
+            "native_heuristic": is_native(search.h),
+            "search_status": outcome.status, "expansions": outcome.expansions,
+            "generated": outcome.generated, "search_seconds": round(outcome.seconds, 4),
+            "expansions_per_second": round(outcome.expansions_per_second, 1),
+            "adversary_plan_cost": outcome.cost})
+
     def _search(self, context: AttackContext, table: WindowTable, algorithm: str, heuristic: str,
                 result: AttackResult, view: TaskView) -> None:
-        size = table.window_size
-        schema_of = [schema for schema, _ in view.schemas]
-        sequences = table.schema_sequences
+        match = search_matcher(view, table)
         matches: list[str] = []
         cap, stall = context.spec.options["expansions"], context.spec.options.get("stall", DEFAULT_STALL)
         deferred: dict[int, str] = {}  # matched operators whose removal looked harmless, in order
@@ -279,13 +322,7 @@ class WindowMethod(Method):
             return True
 
         def on_generate(search: Search, parent: int, op: int, child) -> bool:
-            nodes = search.chain(parent, size - 1)
-            ops = [search.op[node] for node in nodes[1:]]
-            ops.append(op)
-            if tuple(schema_of[o] for o in ops) not in sequences:
-                return False
-            window = window_from_trace(view, [search.states[node] for node in nodes] + [child], ops)
-            entry = table.match(window)
+            entry = match(search, parent, op, child)
             if entry is None:
                 return False
             matches.append(entry.key)
@@ -298,8 +335,7 @@ class WindowMethod(Method):
         search = Search(view, algorithm, heuristic, on_generate if table.entries else None,
                         max_expansions=min(cap, stall) if stall else cap, deadline=self._deadline(context))
         outcome = search.run()
-        # the stall's limit, not expansions= or search-time=, ended it
-        stalled = outcome.status == LIMIT and search.max_expansions < cap and outcome.expansions > search.max_expansions
+        stalled = _stalled(search, outcome, cap)  # before the deferred removals move the limit
         for op, reason in list(deferred.items()):
             if self._full(context, result) or outcome.status == EXHAUSTED or result.attacked_unsolvable:
                 break
@@ -308,17 +344,10 @@ class WindowMethod(Method):
             result.attacked_unsolvable = True
             if not result.removals:
                 result.notes.append("the adversary's search proved the task unsolvable; nothing to remove")
-        if context.budget.expired():
-            result.timed_out = True
-        if not self._full(context, result) and not result.attacked_unsolvable:
-            why = {GOAL: "the search reached the goal"}.get(outcome.status, f"search {outcome.status}")
-            if stalled:
-                why = f"no removal in {stall} expansions (stall=)"
-            result.notes.append(f"window: {len(result.removals)} matches for k={context.k} ({why})")
-        result.extra.update({
-            "search_matches": len(matches), "stalled": stalled, "relaxed_damage_checks": damage.checks if damage else 0,
-            "native_heuristic": is_native(search.h),
-            "search_status": outcome.status, "expansions": outcome.expansions,
-            "generated": outcome.generated, "search_seconds": round(outcome.seconds, 4),
-            "expansions_per_second": round(outcome.expansions_per_second, 1),
-            "adversary_plan_cost": outcome.cost})
+        self._search_figures(context, result, search, outcome, stall if stalled else 0, len(matches))
+        result.extra["relaxed_damage_checks"] = damage.checks if damage else 0
+
+
+def _stalled(search: Search, outcome: SearchOutcome, cap: int) -> bool:
+    """Whether the stall's limit, not expansions= or search-time=, ended the search."""
+    return outcome.status == LIMIT and search.max_expansions < cap and outcome.expansions > search.max_expansions
