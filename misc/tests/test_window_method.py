@@ -113,7 +113,7 @@ def test_stall_hands_a_search_without_removals_over_to_the_fill(fast_downward, t
     spec = f"k=3,cut=none,table={path},fill=none"
     stalled = attack(fast_downward, spec + ",stall=1", DOMAIN, AIR_CARGO / "p02.pddl").report()
     assert stalled["stalled"] is True and stalled["expansions"] == 2 and stalled["search_status"] == "limit"
-    assert "no removal in 1 expansions (stall=)" in stalled["notes"][-1]
+    assert "stall=1: that many expansions without a removal or a new candidate" in stalled["notes"][-1]
     searched = attack(fast_downward, spec + ",stall=0", DOMAIN, AIR_CARGO / "p02.pddl").report()
     assert searched["stalled"] is False and searched["search_status"] == "goal" and searched["expansions"] > 2
     full = [attack(fast_downward, f"k=3,cut=none,fill=none{stall}", DOMAIN, AIR_CARGO / "p06.pddl").report()

@@ -79,7 +79,8 @@ class WindowMethod(Method):
         Key("expansions", positive_int, DEFAULT_EXPANSIONS, "maximum expansions of the adversary's search"),
         Key("search-time", positive_float, DEFAULT_SEARCH_TIME, "maximum seconds of the adversary's search"),
         Key("stall", non_negative_int, DEFAULT_STALL,
-            "expansions without a removal after which the window search stops and fill= takes the rest (0: no such stop)"),
+            "expansions without a removal (select=rank: without a new candidate) after which the window search "
+            "stops and fill= takes the rest (0: no such stop)"),
         Key("tasks", positive_int, DERIVED_TASKS, "derived training tasks when a table must be built"),
         Key("goal-size", positive_int, DERIVED_GOAL_SIZE, "largest goal subset of derived training tasks"),
         FILL_KEY,
@@ -250,7 +251,9 @@ class WindowMethod(Method):
             result.attacked_unsolvable = True
             result.notes.append("the adversary's search proved the task unsolvable; nothing to remove")
         else:
-            window_rank.choose(context, view, candidates, result)
+            for unit in window_rank.choose(context, view, candidates, result):
+                if self.picker is not None:
+                    self.picker.take(unit)  # so that _full sees the budget spent
         self._search_figures(context, result, search, outcome, stall if stalled else 0, len(candidates))
         result.extra["rank_candidates"] = len(candidates)
 
@@ -263,7 +266,7 @@ class WindowMethod(Method):
         if not self._full(context, result) and not result.attacked_unsolvable:
             why = {GOAL: "the search reached the goal"}.get(outcome.status, f"search {outcome.status}")
             if stalled:
-                why = f"no removal in {stalled} expansions (stall=)"
+                why = f"stall={stalled}: that many expansions without a removal or a new candidate"
             result.notes.append(f"window: {len(result.removals)} matches for k={context.k} ({why})")
         result.extra.update({
             "search_matches": matches, "stalled": bool(stalled),
