@@ -5,14 +5,14 @@ from __future__ import annotations
 
 from adversarial_translate.adversary.core.budget import Budget
 from adversarial_translate.adversary.oracle.fd_search import Oracle
-from adversarial_translate.adversary.oracle.planner_config import OPTIMAL_PORTFOLIO, from_text, optimal_planner
+from adversarial_translate.adversary.oracle.planner_config import from_text, optimal_planner, portfolio_searches
 from adversarial_translate.adversary.oracle.portfolio import race
 from conftest import AIR_CARGO, DOMAIN, translate
 
 
 def test_auto_is_the_portfolio_and_an_optimal_search():
     auto = optimal_planner("auto")
-    assert auto.optimal and [c.name for c in auto.portfolio] == list(OPTIMAL_PORTFOLIO)
+    assert auto.optimal and [c.name for c in auto.portfolio] == list(portfolio_searches())
     assert optimal_planner(None).portfolio  # the default of the exact methods
     assert not optimal_planner("astar(lmcut())").portfolio
 
@@ -25,7 +25,7 @@ def test_race_gives_the_optimum_and_keeps_the_winner():
         expected = reference.solve(frozenset())
         result = race(oracle, frozenset())
         assert result.solved and result.cost == expected.cost
-        assert oracle.planner.name in OPTIMAL_PORTFOLIO and not oracle.planner.portfolio
+        assert oracle.planner.name in portfolio_searches() and not oracle.planner.portfolio
         removed = frozenset(expected.plan[:1])
         assert oracle.solve(removed).cost == reference.solve(removed).cost  # later questions: the winner
     finally:

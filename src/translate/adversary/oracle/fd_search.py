@@ -261,14 +261,15 @@ class Oracle:
 
     def run_binary(self, removed: AbstractSet[int], args: Sequence[str], limit: float | None,
                    cancel: threading.Event | None = None, initial: Sequence[int] | None = None,
-                   cpu_limit: float | None = None) -> BinaryRun:
-        """FD's search binary with `args` on the task without `removed`: the one place a call starts.
+                   cpu_limit: float | None = None, command: Sequence[str] = ()) -> BinaryRun:
+        """FD's search binary (or `command`, a program speaking its protocol) with `args` on the task
+        without `removed`: the one place a call starts.
 
         Setting `cancel` kills the call (a watcher thread looks every CANCEL_POLL_S): communicate()
         must write all of stdin in one call, since a retry after its timeout sends no more input."""
         text = self.text.render(frozenset(removed), initial)
         start = time.monotonic()
-        process = _LIVE.start([str(self.binary), *args], cpu_limit)
+        process = _LIVE.start([*(command or [str(self.binary)]), *args], cpu_limit)
         if process is None:
             return BinaryRun(None, "", "", 0.0, stopped=True)
         finished = threading.Event()
@@ -300,7 +301,7 @@ class Oracle:
         os.close(handle)
         os.unlink(plan_path)
         args = [*self._search_args(bound, planner), "--internal-plan-file", plan_path]
-        run = self.run_binary(removed, args, limit, cancel, initial, cpu_limit)
+        run = self.run_binary(removed, args, limit, cancel, initial, cpu_limit, planner.command)
         exit_code, stdout, stderr, elapsed = run.exit_code, run.stdout, run.stderr, run.seconds
         if run.stopped:
             return PlanResult(SKIPPED, planner=planner.name, message="the call was stopped")

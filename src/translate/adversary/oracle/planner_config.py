@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from ... import fd_install
 from ...errors import SpecError
 from ..core.splitting import split_top_level
-from . import planner_check
+from . import planner_check, symbolic
 from ..core.spec import Key, text_value
 
 DEFAULT_PLANNER = "astar(lmcut())"
@@ -21,6 +21,7 @@ DEFAULT_FALLBACK = "lama-first"
 # `planner=auto` for the exact methods: these race on the first question (oracle/portfolio.py).
 AUTO = "auto"
 OPTIMAL_PORTFOLIO = ("astar(lmcut())", "astar(ipdb())", "astar(blind())")
+SYMBOLIC = f"{symbolic.SEARCH_NAME}()"  # our BDD search (oracle/symbolic), in the portfolio where dd is installed
 
 def planner_value(text: str) -> str:
     """A SPEC planner value FD accepts (checked when the SPEC is read, before anything runs)."""
@@ -53,13 +54,17 @@ class PlannerConfig:
     search_args: tuple[str, ...]
     optimal: bool = False
     portfolio: tuple["PlannerConfig", ...] = ()  # auto: the configurations to race, this one first
+    command: tuple[str, ...] = ()  # the program to run instead of FD's search binary (symbolic)
 
 
 def from_text(text: str, check: bool = True) -> PlannerConfig:
     """An alias name, a bare search string, or full search options (`--evaluator ... --search ...`).
 
-    With `check`, FD's search binary is asked whether it accepts the options (SpecError if not)."""
+    With `check`, FD's search binary is asked whether it accepts the options (SpecError if not).
+    `symbolic()` is our own BDD search, not FD's."""
     text = text.strip()
+    if text.startswith(f"{symbolic.SEARCH_NAME}("):
+        return _symbolic(text)
     if text.startswith("--"):
         args = tuple(shlex.split(text))
     else:
@@ -74,6 +79,20 @@ def from_text(text: str, check: bool = True) -> PlannerConfig:
         if reason is not None:
             raise SpecError(f"FD rejects the planner {text!r}: {reason}")
     return PlannerConfig(text, args, optimal=is_optimal(args))
+
+
+def _symbolic(text: str) -> PlannerConfig:
+    if text != SYMBOLIC:
+        raise SpecError(f"planner {text!r}: {SYMBOLIC} takes no options")
+    if not symbolic.available():
+        raise SpecError(f"planner {SYMBOLIC} needs the dd package with CUDD (pip install dd; wheels for "
+                        "CPython >= 3.11)")
+    return PlannerConfig(SYMBOLIC, ("--search", SYMBOLIC), optimal=True, command=symbolic.command())
+
+
+def portfolio_searches() -> tuple[str, ...]:
+    """What planner=auto races: FD's A* searches, and the symbolic search where it can run."""
+    return OPTIMAL_PORTFOLIO + ((SYMBOLIC,) if symbolic.available() else ())
 
 
 # Evaluators whose estimates never exceed the optimal cost: A* with one of them is optimal.
@@ -130,7 +149,7 @@ def from_options(options: dict) -> tuple[PlannerConfig, PlannerConfig | None]:
 def optimal_planner(text: str | None) -> PlannerConfig:
     """The optimal search the exact methods need (default auto: a portfolio); SpecError otherwise."""
     if (text or AUTO).strip() == AUTO:
-        configs = tuple(from_text(search) for search in OPTIMAL_PORTFOLIO)
+        configs = tuple(from_text(search) for search in portfolio_searches())
         return PlannerConfig(configs[0].name, configs[0].search_args, True, configs)
     config = from_text(text)
     if not config.optimal:

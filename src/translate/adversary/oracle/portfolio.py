@@ -22,7 +22,7 @@ from typing import AbstractSet
 from .fd_search import DEFINITIVE, Oracle, PlanResult
 
 # candidate search -> (seconds, share of the time left): it stops at the smaller; absent: no window
-WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (3.0, 0.02)}
+WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (3.0, 0.02), "symbolic()": (60.0, 0.20)}
 
 
 def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: float | None = None) -> PlanResult:

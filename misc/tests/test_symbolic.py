@@ -1,0 +1,153 @@
+"""planner=symbolic (oracle/symbolic): the BDD search answers as FD's optimal A* does, through the oracle.
+
+Each answer is checked against FD's astar(blind()) on the same question, and each plan is replayed
+on the SAS task by the simulator below (not the code under test)."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import pytest
+
+from adversarial_translate.adversary.core.budget import Budget
+from adversarial_translate.adversary.oracle import symbolic
+from adversarial_translate.adversary.oracle.fd_search import BOUND, Oracle
+from adversarial_translate.adversary.oracle.planner_config import SYMBOLIC, from_text, optimal_planner
+from adversarial_translate.errors import SpecError
+from conftest import AIR_CARGO, DOMAIN, REPO, benchmarks_root, translate
+
+pytestmark = pytest.mark.skipif(not symbolic.available(), reason="dd with CUDD is not installed")
+
+
+def replay(task, plan, removed) -> float:
+    """The cost of `plan` from the initial state if every step is applicable and kept and the goal holds
+    at the end; AssertionError otherwise."""
+    state = list(task.init.values)
+    cost = 0.0
+    for index in plan:
+        assert index not in removed
+        op = task.operators[index]
+        assert all(state[var] == value for var, value in op.prevail)
+        assert all(pre in (-1, state[var]) and not cond for var, pre, _, cond in op.pre_post)
+        for var, _, post, _ in op.pre_post:
+            state[var] = post
+        cost += op.cost if task.metric else 1
+    assert all(state[var] == value for var, value in task.goal.pairs)
+    return cost
+
+
+def small_tasks():
+    tasks = [("air-cargo p02", DOMAIN, AIR_CARGO / "p02.pddl"), ("air-cargo p04", DOMAIN, AIR_CARGO / "p04.pddl"),
+             ("air-cargo one plane", DOMAIN, AIR_CARGO / "p03-one-plane.pddl"),
+             ("air-cargo detours", DOMAIN, REPO / "misc" / "tests" / "tasks" / "air-cargo-detours.pddl")]
+    root = benchmarks_root()
+    if root is not None:
+        tasks += [("gripper prob01", root / "gripper" / "domain.pddl", root / "gripper" / "prob01.pddl"),
+                  ("hiking 1-2-4", root / "hiking-opt14-strips" / "domain.pddl",
+                   root / "hiking-opt14-strips" / "ptesting-1-2-4.pddl"),
+                  ("floortile p01-4-3-2", root / "floortile-opt14-strips" / "domain.pddl",
+                   root / "floortile-opt14-strips" / "p01-4-3-2.pddl")]
+    return [t for t in tasks if t[2].is_file()]
+
+
+def removal_sets(plan: tuple[int, ...], size: int) -> list[frozenset[int]]:
+    """No removal, each single operator of the plan, and pairs of them (some of them make it unsolvable)."""
+    ops = sorted(set(plan))[:size]
+    return [frozenset()] + [frozenset([op]) for op in ops] + [frozenset(p) for p in itertools.combinations(ops, 2)]
+
+
+@pytest.mark.parametrize("name, domain, problem", small_tasks(), ids=[t[0] for t in small_tasks()])
+def test_symbolic_answers_as_fd_astar_does(name, domain, problem):
+    task = translate(domain, problem)
+    reference_planner = "astar(lmcut())" if "floortile" in name else "astar(blind())"
+    reference = Oracle(task, from_text(reference_planner), Budget(300), jobs=2)
+    ours = Oracle(task, from_text(SYMBOLIC), Budget(300), jobs=2)
+    try:
+        base = ours.solve()
+        assert base.solved
+        questions = removal_sets(base.plan, 2 if "floortile" in name else 5)
+        expected = reference.solve_many(questions)
+        answers = ours.solve_many(questions)
+        for removed, want, got in zip(questions, expected, answers):
+            assert got.status == want.status, (name, removed)
+            if want.solved:
+                assert got.cost == want.cost, (name, removed)
+                assert replay(task, got.plan, removed) == got.cost
+    finally:
+        ours.close()
+        reference.close()
+
+
+def test_unsolvable_is_proved_where_fd_proves_it():
+    task = translate(DOMAIN, AIR_CARGO / "p03-one-plane.pddl")
+    reference = Oracle(task, from_text("astar(blind())"), Budget(120), jobs=2)
+    ours = Oracle(task, from_text(SYMBOLIC), Budget(120), jobs=2)
+    try:
+        questions = [frozenset([op]) for op in range(len(task.operators))]
+        expected = reference.solve_many(questions)
+        assert any(want.unsolvable for want in expected)
+        for removed, want, got in zip(questions, expected, ours.solve_many(questions)):
+            assert got.status == want.status and got.cost == want.cost, removed
+    finally:
+        ours.close()
+        reference.close()
+
+
+def test_a_bound_is_exclusive_as_fd_s():
+    task = translate(DOMAIN, AIR_CARGO / "p04.pddl")
+    oracle = Oracle(task, from_text(SYMBOLIC), Budget(120), jobs=1)
+    reference = Oracle(task, from_text("astar(blind())"), Budget(120), jobs=1)
+    try:
+        optimum = oracle.solve().cost
+        refused = oracle.solve(bound=optimum)  # no plan cheaper than the optimum
+        assert refused.status == BOUND == reference.solve(bound=optimum).status
+        within = oracle.solve(bound=optimum + 1)
+        assert within.solved and within.cost == optimum
+    finally:
+        oracle.close()
+        reference.close()
+
+
+def test_a_gave_up_search_reports_its_lower_bound():
+    from adversarial_translate.adversary.oracle.symbolic.encoding import Encoding
+    from adversarial_translate.adversary.oracle.symbolic.sas_text import read
+    from adversarial_translate.adversary.oracle.symbolic.search import NodeLimit, Search
+    from adversarial_translate.adversary.oracle.render import SASText
+    task = translate(DOMAIN, AIR_CARGO / "p04.pddl")
+    with pytest.raises(NodeLimit):
+        Search(Encoding(read(SASText(task).render())), node_limit=1).run()
+    bounds: list[float] = []
+    outcome = Search(Encoding(read(SASText(task).render())), report=bounds.append).run()
+    assert bounds == sorted(bounds) and bounds[-1] <= outcome.cost and outcome.lower_bound == outcome.cost
+
+
+def test_axioms_are_unsupported_not_wrong(tmp_path):
+    problem = tmp_path / "derived.pddl"
+    problem.write_text("(define (problem p) (:domain derived) (:init) (:goal (done)))")
+    task = translate(REPO / "misc" / "tests" / "tasks" / "derived-domain.pddl", problem)
+    assert task.axioms
+    oracle = Oracle(task, from_text(SYMBOLIC), Budget(60), jobs=1)
+    try:
+        assert oracle.solve().status == "unsupported"
+    finally:
+        oracle.close()
+
+
+def test_the_spec_value_and_the_portfolio():
+    assert from_text(SYMBOLIC).optimal and from_text(SYMBOLIC).command
+    with pytest.raises(SpecError, match="takes no options"):
+        from_text("symbolic(bound=3)")
+    assert SYMBOLIC in [c.name for c in optimal_planner("auto").portfolio]
+    assert optimal_planner(SYMBOLIC).optimal
+
+
+def test_exact_with_the_symbolic_planner_matches_enumeration():
+    from test_exact import exhaustive, run_method
+    from adversarial_translate.adversary.methods.exact import ExactMethod
+    task = translate(DOMAIN, AIR_CARGO / "p02.pddl")
+    for k in (1, 2):
+        best, _ = exhaustive(task, k)
+        result = run_method(ExactMethod(), task, k, f"k={k},method=exact,planner={SYMBOLIC}")
+        assert result.extra["proved"]
+        assert (math.inf if result.extra["unsolvable"] else result.extra["optimum"]) == best

@@ -1,0 +1,61 @@
+"""`python -m adversarial_translate.adversary.oracle.symbolic --search "symbolic(bound=N)" --internal-plan-file P`:
+the SAS task on stdin, the plan file and exit code as FD's search binary writes them."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import re
+import sys
+import time
+from pathlib import Path
+
+from ....errors import code
+from . import sas_text
+
+_BOUND = re.compile(r"bound\s*=\s*(\d+)")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="symbolic", description=__doc__)
+    parser.add_argument("--search", default="symbolic()")
+    parser.add_argument("--internal-plan-file", default="sas_plan")
+    args = parser.parse_args(argv)
+    if not args.search.strip().startswith("symbolic("):
+        print(f"symbolic: unknown search {args.search!r}", file=sys.stderr)
+        return code("SEARCH_INPUT_ERROR")
+    bound_match = _BOUND.search(args.search)
+    bound = float(bound_match.group(1)) if bound_match else math.inf
+    start = time.monotonic()
+    try:
+        task = sas_text.read(sys.stdin.read())
+    except sas_text.Unsupported as why:
+        print(f"symbolic: unsupported: {why}", file=sys.stderr)
+        return code("SEARCH_UNSUPPORTED")
+    except (ValueError, StopIteration, IndexError) as why:
+        print(f"symbolic: cannot read the SAS task: {why}", file=sys.stderr)
+        return code("SEARCH_INPUT_ERROR")
+    from .encoding import Encoding  # dd is imported only for a task it can search
+    from .search import Search
+
+    def report(lower: float) -> None:
+        print(f"[t={time.monotonic() - start:.3f}s] f = {lower:g}", flush=True)
+
+    try:
+        outcome = Search(Encoding(task), bound=bound, report=report).run()
+    except MemoryError:
+        print("symbolic: out of memory", file=sys.stderr)
+        return code("SEARCH_OUT_OF_MEMORY")
+    if outcome.cost == math.inf:
+        print("Completely explored state space -- no solution!" if outcome.proved_unsolvable
+              else f"No solution cheaper than the bound {bound:g}")
+        return code("SEARCH_UNSOLVABLE" if outcome.proved_unsolvable else "SEARCH_UNSOLVABLE_WITHIN_BOUND")
+    names = [task.operators[index].name for index in outcome.plan]
+    text = "".join(f"({name})\n" for name in names) + f"; cost = {outcome.cost:g} (general cost)\n"
+    Path(args.internal_plan_file).write_text(text)
+    print(f"Solution found! Plan length: {len(names)}, cost {outcome.cost:g}")
+    return code("SUCCESS")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
