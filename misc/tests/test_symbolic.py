@@ -57,41 +57,41 @@ def removal_sets(plan: tuple[int, ...], size: int) -> list[frozenset[int]]:
     return [frozenset()] + [frozenset([op]) for op in ops] + [frozenset(p) for p in itertools.combinations(ops, 2)]
 
 
-@pytest.mark.parametrize("name, domain, problem", small_tasks(), ids=[t[0] for t in small_tasks()])
-def test_symbolic_answers_as_fd_astar_does(name, domain, problem):
-    task = translate(domain, problem)
-    reference_planner = "astar(lmcut())" if "floortile" in name else "astar(blind())"
+def side_by_side(task, questions, reference_planner: str = "astar(blind())") -> list[tuple]:
+    """(removal set, FD's answer, ours) for each question."""
     reference = Oracle(task, from_text(reference_planner), Budget(300), jobs=2)
     ours = Oracle(task, from_text(SYMBOLIC), Budget(300), jobs=2)
     try:
-        base = ours.solve()
-        assert base.solved
-        questions = removal_sets(base.plan, 2 if "floortile" in name else 5)
-        expected = reference.solve_many(questions)
-        answers = ours.solve_many(questions)
-        for removed, want, got in zip(questions, expected, answers):
-            assert got.status == want.status, (name, removed)
-            if want.solved:
-                assert got.cost == want.cost, (name, removed)
-                assert replay(task, got.plan, removed) == got.cost
+        return list(zip(questions, reference.solve_many(questions), ours.solve_many(questions)))
     finally:
         ours.close()
         reference.close()
+
+
+@pytest.mark.parametrize("name, domain, problem", small_tasks(), ids=[t[0] for t in small_tasks()])
+def test_symbolic_answers_as_fd_astar_does(name, domain, problem):
+    task = translate(domain, problem)
+    large = "floortile" in name  # blind A* fills gigabytes there: lmcut answers for FD
+    oracle = Oracle(task, from_text(SYMBOLIC), Budget(120), jobs=1)
+    try:
+        base = oracle.solve()
+    finally:
+        oracle.close()
+    assert base.solved
+    questions = removal_sets(base.plan, 2 if large else 5)
+    for removed, want, got in side_by_side(task, questions, "astar(lmcut())" if large else "astar(blind())"):
+        assert got.status == want.status, (name, removed)
+        if want.solved:
+            assert got.cost == want.cost, (name, removed)
+            assert replay(task, got.plan, removed) == got.cost
 
 
 def test_unsolvable_is_proved_where_fd_proves_it():
     task = translate(DOMAIN, AIR_CARGO / "p03-one-plane.pddl")
-    reference = Oracle(task, from_text("astar(blind())"), Budget(120), jobs=2)
-    ours = Oracle(task, from_text(SYMBOLIC), Budget(120), jobs=2)
-    try:
-        questions = [frozenset([op]) for op in range(len(task.operators))]
-        expected = reference.solve_many(questions)
-        assert any(want.unsolvable for want in expected)
-        for removed, want, got in zip(questions, expected, ours.solve_many(questions)):
-            assert got.status == want.status and got.cost == want.cost, removed
-    finally:
-        ours.close()
-        reference.close()
+    rows = side_by_side(task, [frozenset([op]) for op in range(len(task.operators))])
+    assert any(want.unsolvable for _, want, _ in rows)
+    for removed, want, got in rows:
+        assert got.status == want.status and got.cost == want.cost, removed
 
 
 def test_a_bound_is_exclusive_as_fd_s():
@@ -151,3 +151,16 @@ def test_exact_with_the_symbolic_planner_matches_enumeration():
         result = run_method(ExactMethod(), task, k, f"k={k},method=exact,planner={SYMBOLIC}")
         assert result.extra["proved"]
         assert (math.inf if result.extra["unsolvable"] else result.extra["optimum"]) == best
+
+
+def test_a_stackelberg_follower_with_its_static_variables():
+    """Leader actions change facts no follower action writes (roads): static variables, decided at the start."""
+    from test_h2 import follower_task
+    task = follower_task("prob01.pddl")
+    base = side_by_side(task, [frozenset()], "astar(lmcut())")[0]
+    assert base[1].solved and base[2].cost == base[1].cost
+    questions = [frozenset([op]) for op in sorted(set(base[2].plan))[:4]]
+    for removed, want, got in side_by_side(task, questions, "astar(lmcut())"):
+        assert got.status == want.status and got.cost == want.cost, removed
+        if got.solved:
+            assert replay(task, got.plan, removed) == got.cost
