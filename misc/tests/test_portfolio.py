@@ -98,3 +98,16 @@ def test_a_long_race_leaves_the_first_candidate_alone(monkeypatch):
     finally:
         oracle.close()
     assert result.solved and oracle.planner.name == "astar(lmcut())"
+
+
+def test_a_late_starter_does_not_start_once_the_race_is_over():
+    import threading
+    import time
+    from adversarial_translate.adversary.oracle import portfolio
+    stop = threading.Event()
+    threading.Timer(0.2, stop.set).start()
+    started = time.monotonic()
+    result = portfolio._after(30.0, stop, "symbolic()", lambda: (_ for _ in ()).throw(AssertionError("started")))
+    assert result.status == "skipped" and time.monotonic() - started < 5
+    assert portfolio._after(0.0, threading.Event(), "x", lambda: "called") == "called"
+    assert "symbolic()" in portfolio.STARTS  # it waits for blind's window: at most three racers at once

@@ -1,15 +1,16 @@
 """`planner=auto`: which optimal search suits this task is found out on its first question.
 
 No heuristic is best everywhere: on Stackelberg transport followers astar(lmcut()) took 12.8 s and
-47 s of CPU for the optimum, astar(ipdb()) 1.5 s and 5.7 s, while on nomystery and floortile lmcut
-is fastest and blind wins on tiny state spaces. The candidates (planner_config.OPTIMAL_PORTFOLIO,
-all admissible, so any answer is the optimum) run side by side on the first question; the first
-definitive answer stops the others, and its planner answers every later question of the attack.
+47 s of CPU for the optimum, astar(ipdb()) 1.5 s and 5.7 s, while on nomystery lmcut is fastest,
+blind wins on tiny state spaces, and on floortile our BDD search (symbolic/) answers in 4 s where
+lmcut takes 17 s. The candidates (planner_config.portfolio_searches(), all optimal, so any answer is
+the optimum) run side by side on the first question; the first definitive answer stops the others,
+and its planner answers every later question of the attack.
 
 Side by side costs CPU time, which FD's limits count (core/budget.py). So each candidate but the
 first has a window (WINDOWS: seconds, and a share of the time left) after which it stops: blind
 soon (it fills memory on large tasks), ipdb later (its pattern search takes seconds before it
-pays off); lmcut, the former default, goes on to the end.
+pays off); lmcut, the former default, goes on to the end. The symbolic search starts late (STARTS).
 """
 
 from __future__ import annotations
@@ -17,12 +18,17 @@ from __future__ import annotations
 import threading
 import time
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
-from typing import AbstractSet
+from typing import AbstractSet, Callable
 
-from .fd_search import DEFINITIVE, Oracle, PlanResult
+from .fd_search import DEFINITIVE, SKIPPED, Oracle, PlanResult
 
 # candidate search -> (seconds, share of the time left): it stops at the smaller; absent: no window
 WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (3.0, 0.02), "symbolic()": (60.0, 0.20)}
+# candidate -> when it starts (seconds, share of the time left, the smaller), its window counted from then.
+# The symbolic search starts when blind stops: with four racers on two cores, ipdb's 1.5 s answer on
+# transport followers took longer than the whole race had before, and where the symbolic search wins
+# (floortile: 4 s against lmcut's 17 s) three seconds matter less.
+STARTS = {"symbolic()": (3.0, 0.02)}
 
 
 def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: float | None = None) -> PlanResult:
@@ -33,16 +39,18 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
     if not candidates:
         return oracle.solve(removed, cpu_limit=cpu_limit)
     started, remaining = time.monotonic(), oracle.budget.remaining()
+    delays = {c.name: _seconds(STARTS[c.name], remaining) for c in candidates if c.name in STARTS}
     closes = {}
     for candidate in candidates[1:]:
-        seconds, share = WINDOWS.get(candidate.name, (None, None))
-        if seconds is not None:
-            closes[candidate.name] = started + (seconds if remaining is None else min(seconds, share * remaining))
+        if candidate.name in WINDOWS:
+            closes[candidate.name] = (started + delays.get(candidate.name, 0.0)
+                                      + _seconds(WINDOWS[candidate.name], remaining))
     stops = {candidate.name: threading.Event() for candidate in candidates}
     winner: PlanResult | None = None
     results: dict[str, PlanResult] = {}
     with ThreadPoolExecutor(max_workers=len(candidates)) as pool:
-        running = {pool.submit(oracle.solve, removed, None, None, c, stops[c.name], None, cpu_limit): c
+        running = {pool.submit(_after, delays.get(c.name, 0.0), stops[c.name], c.name,
+                               lambda c=c: oracle.solve(removed, None, None, c, stops[c.name], None, cpu_limit)): c
                    for c in candidates}
         while running:
             open_windows = [closes[c.name] for c in running.values()
@@ -66,3 +74,16 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
     # nobody answered (time, memory, unsupported): the first candidate's answer says why
     oracle.switch_planner(candidates[0])
     return results[candidates[0].name]
+
+
+def _seconds(setting: tuple[float, float], remaining: float | None) -> float:
+    """A (seconds, share of the time left) setting: the smaller of the two."""
+    seconds, share = setting
+    return seconds if remaining is None else min(seconds, share * remaining)
+
+
+def _after(delay: float, stop: threading.Event, name: str, call: Callable[[], PlanResult]) -> PlanResult:
+    """`call()` once `delay` seconds have passed, unless the race ended before."""
+    if delay > 0 and stop.wait(delay):
+        return PlanResult(SKIPPED, planner=name, message="the race ended before its start")
+    return call()
