@@ -25,10 +25,11 @@ from .fd_search import DEFINITIVE, SKIPPED, Oracle, PlanResult
 # candidate search -> (seconds, share of the time left): it stops at the smaller; absent: no window
 WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (3.0, 0.02), "symbolic()": (60.0, 0.20)}
 # candidate -> when it starts (seconds, share of the time left, the smaller), its window counted from then.
-# The symbolic search starts when blind stops: with four racers on two cores, ipdb's 1.5 s answer on
-# transport followers took longer than the whole race had before, and where the symbolic search wins
-# (floortile: 4 s against lmcut's 17 s) three seconds matter less.
-STARTS = {"symbolic()": (3.0, 0.02)}
+# The symbolic search starts after blind has stopped, once FD's searches have had 5 s: with four racers
+# on two cores, transport-tc1 p02's frontier took 8.6 s instead of 5.1 (ipdb answers there in about 4 s
+# beside lmcut and blind), and 6.8 s with a start at 3 s. Where the symbolic search wins (floortile:
+# 4 s against lmcut's 17 s), five seconds matter less.
+STARTS = {"symbolic()": (5.0, 0.03)}
 
 
 def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: float | None = None) -> PlanResult:
