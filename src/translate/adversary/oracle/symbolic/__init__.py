@@ -11,19 +11,25 @@ oracle calls, limits and races it as it does FD's searches.
 
 from __future__ import annotations
 
+import importlib.machinery
 import importlib.util
 import sys
+from functools import lru_cache
+from pathlib import Path
 
 MODULE = __name__  # run as `python -m` this package
 SEARCH_NAME = "symbolic"
 
 
+@lru_cache(maxsize=1)
 def available() -> bool:
-    """Whether `dd` with its CUDD binding is installed (wheels exist for CPython >= 3.11)."""
-    try:
-        return importlib.util.find_spec("dd.cudd") is not None
-    except ImportError:
+    """Whether `dd` with its CUDD binding is installed (wheels exist for CPython >= 3.11). Looked up
+    without importing it: importing dd takes 0.2 s, and only the search's own process needs it."""
+    spec = importlib.util.find_spec("dd")
+    if spec is None or not spec.submodule_search_locations:
         return False
+    return any((Path(folder) / f"cudd{suffix}").is_file()
+               for folder in spec.submodule_search_locations for suffix in importlib.machinery.EXTENSION_SUFFIXES)
 
 
 def command() -> tuple[str, ...]:

@@ -39,8 +39,6 @@ class Frontier:
     open: dict[int, Any]
     closed_layers: dict[int, list[Any]] = field(default_factory=dict)
     closed: Any = None
-    step_seconds: float = 0.0
-    last_size: int = 0
 
     def cheapest_open(self) -> float:
         return min(self.open) if self.open else math.inf
@@ -84,9 +82,7 @@ class Search:
             if lower >= self.bound:
                 return Outcome(math.inf, [], lower)
             side = min(self.sides, key=self._estimate)
-            start = time.perf_counter()
             self._expand(side)
-            side.step_seconds = time.perf_counter() - start
         if self.best == math.inf or self.best >= self.bound:
             bounded = self.bound < math.inf
             return Outcome(math.inf, [], math.inf if not bounded else self.bound, proved_unsolvable=not bounded)
@@ -103,7 +99,6 @@ class Search:
         false = enc.bdd.false
         g = min(side.open)
         layer = side.open.pop(g) & ~side.closed
-        side.last_size = layer.dag_size
         if layer == false:
             return
         sublayers = []
