@@ -228,9 +228,12 @@ def test_stopping_the_cli_stops_the_peer(tmp_path, sig):
         time.sleep(60)
     """)
     environment = {**os.environ, "DOWNWARD_BENCHMARKS": str(tmp_path), "STACKELBERG_PEER": str(script)}
+    # SIGINT as a terminal delivers it: a shell's background job (`.ci/run &`) ignores SIGINT, and its children
+    # would inherit that
     cli = subprocess.Popen([sys.executable, str(REPO / "misc" / "benchmarks" / "stackelberg_peer.py"),
                             "--suite", "nomystery-tc1", "--search", "fake()"], env=environment,
-                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                           preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 30
     while not (pid_file.exists() and " " in pid_file.read_text()) and time.monotonic() < deadline:
         time.sleep(0.05)
