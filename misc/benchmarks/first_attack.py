@@ -2,7 +2,11 @@
 """A first attack on a domain without a shipped table, against bruteforce on the same task.
 
   .venv/bin/python misc/benchmarks/first_attack.py [--domains D ...] [--per-domain 2] [--spec k=1,cut=none]
-      [--time-limit 120] [--tsv OUT]
+      [--time-limit 120] [--tsv OUT] [--hide-shipped]
+
+--hide-shipped treats the paper domains as new (no shipped table), so a first attack builds one there
+too: the four new domains fall to one removal that cuts the goal off in the delete relaxation, where
+build-time=auto leaves no time to build.
 
 Per instance (the smallest by grounded operators), in-process on one translation: the window
 method with an empty table cache (so the attack builds its table from tasks derived from the target,
@@ -33,6 +37,7 @@ from adversarial_translate.adversary.core.budget import Budget  # noqa: E402
 from adversarial_translate.adversary.core.domain import read_domain  # noqa: E402
 from adversarial_translate.adversary.oracle.fd_search import Oracle  # noqa: E402
 from adversarial_translate.adversary.oracle.planner_config import from_text  # noqa: E402
+from adversarial_translate.adversary.windows import table_lookup  # noqa: E402
 
 NEW_DOMAINS = ("blocks", "gripper", "logistics00", "miconic")
 SHARED_KEYS = ("k", "keep", "surface", "surface-file", "unit", "units-file", "format", "seed")  # bruteforce gets these
@@ -92,7 +97,11 @@ def main() -> None:
     parser.add_argument("--spec", default="k=1,cut=none", help="the window attack's SPEC (bruteforce gets the same k)")
     parser.add_argument("--time-limit", type=float, default=120.0, help="budget per attack")
     parser.add_argument("--tsv", type=Path, default=None)
+    parser.add_argument("--hide-shipped", action="store_true", help="ignore the shipped tables (every domain is new)")
     args = parser.parse_args()
+    if args.hide_shipped:
+        table_lookup.SHIPPED = Path(tempfile.mkdtemp())  # an empty directory: no shipped table is found
+        table_lookup._shipped_index.cache_clear()
     rows = []
     print("\t".join(COLUMNS), flush=True)
     for domain in args.domains:

@@ -67,11 +67,29 @@ def test_derived_table_is_cached_and_reused(fast_downward, tmp_path):
     domain = tmp_path / "domain.pddl"  # another schema hash: no shipped table fits
     domain.write_text(DOMAIN.read_text().replace("(in ?c - cargo ?p - plane)",
                                                  "(in ?c - cargo ?p - plane) (unused ?c - cargo)"))
-    first = attack(fast_downward, "k=1,tasks=8", domain, AIR_CARGO / "p04.pddl").report()
+    first = attack(fast_downward, "k=1,tasks=8,build-time=600", domain, AIR_CARGO / "p04.pddl").report()
     assert first["table"].startswith("cache:") and "matches" in first
+    assert not any("build-time" in note or "derived tasks done" in note for note in first["notes"])
     second = attack(fast_downward, "k=1,tasks=8", domain, AIR_CARGO / "p04.pddl").report()
     assert second["table"] == first["table"] and second["removed"] == first["removed"]
     assert len(list((tmp_path / "cache" / "adversarial-downward").glob("*.json"))) == 1
+
+
+def test_a_first_attack_builds_for_about_what_bruteforce_would_take(fast_downward, tmp_path):
+    """build-time=auto: the estimate is in a note; whatever was built is cached, marked partial or not."""
+    domain = tmp_path / "domain.pddl"
+    domain.write_text(DOMAIN.read_text().replace("(in ?c - cargo ?p - plane)",
+                                                 "(in ?c - cargo ?p - plane) (unused ?c - cargo)"))
+    report = attack(fast_downward, "k=2,cut=none,tasks=8", domain, AIR_CARGO / "p04.pddl").report()
+    assert any(note.startswith("build-time=auto: ") for note in report["notes"])
+    cached = list((tmp_path / "cache" / "adversarial-downward").glob("*.json"))
+    partial = any("derived tasks done within the build time" in note for note in report["notes"])
+    if cached:
+        stats = json.loads(cached[0].read_text())["stats"]
+        assert report["table"] == f"cache:{cached[0]}"
+        assert partial == (stats["tasks_used"] < stats["tasks_total"]) and stats["tasks_total"] == 8
+    else:
+        assert report["table"] == "none" and partial
 
 
 def one_window_table(tmp_path):

@@ -153,3 +153,44 @@ def test_tables_nested_too_deeply_or_with_odd_attack_settings_are_corrupt(tmp_pa
         good["attack"] = attack
         with pytest.raises(TableError, match="attack"):
             from_json(good, "odd")
+
+
+def _counts(table: WindowTable) -> dict[str, int]:
+    return {entry.key: entry.count for entry in table.entries}
+
+
+def test_a_build_cut_short_is_cached_and_the_next_attack_completes_the_same_table(tmp_path, monkeypatch):
+    from adversarial_translate.adversary.core.budget import Budget
+    from adversarial_translate.adversary.oracle.planner_config import from_text
+    from adversarial_translate.adversary.windows.table_builder import BuildParameters, build_table
+    from adversarial_translate.adversary.windows.table_lookup import cache_path, derived_table, is_complete
+    from adversarial_translate.adversary.windows.training import derived_tasks
+    from conftest import translate
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    task, domain = translate(DOMAIN, AIR_CARGO / "p04.pddl"), read_domain(DOMAIN)
+    params = BuildParameters(tasks=6, window=4, call_time=5.0, jobs=1)
+    planner = from_text("astar(lmcut())")
+    tasks = derived_tasks(task, params.tasks, 2, params.seed, "target")
+    whole = build_table(tasks, len(tasks), domain, params, planner, None, Budget(120))
+    assert whole.stats["tasks_used"] == len(tasks) == 6 and is_complete(whole) and whole.entries
+
+    path = cache_path(domain, params, 2)
+    nothing, notes = derived_table(task, domain, params, 2, planner, None, Budget(120), print,
+                                   build_time=lambda: (0.0, "no time"))
+    assert not nothing.entries and not path.exists() and not is_complete(nothing)
+    assert notes[0] == "no time" and "0 of 6 derived tasks" in notes[1]
+
+    first = build_table(tasks[:2], len(tasks), domain, params, planner, None, Budget(120))  # as if cut short
+    assert first.stats["tasks_used"] == 2 and not is_complete(first)
+    path.parent.mkdir(parents=True)
+    save(first, path)
+    asked = []
+    table, notes = derived_table(task, domain, params, 2, planner, None, Budget(120), print,
+                                 build_time=lambda: asked.append(1) or (None, None))
+    assert asked == [1] and is_complete(table) and table.stats["tasks_used"] == 6
+    assert _counts(table) == _counts(whole) and table.stats["outcomes"] == whole.stats["outcomes"]
+    assert _counts(load(path)) == _counts(whole) and table.source == f"cache:{path}"
+    again, _ = derived_table(task, domain, params, 2, planner, None, Budget(120), print,
+                             build_time=lambda: asked.append(2) or (None, None))
+    assert asked == [1] and _counts(again) == _counts(whole)  # complete: no estimate, no build

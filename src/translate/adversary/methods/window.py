@@ -34,6 +34,7 @@ from ..windows.table import WindowTable, table_file
 from ..core.method import AttackContext, AttackResult, Method, Removal, removals_of_units
 from . import window_rank
 from .window_units import UnitPicker
+from .window_build_time import AUTO, build_seconds, build_time_value
 from ..relaxed.cut import certified_cut
 from ..relaxed.reachability import RelaxedTask, unsupported_features
 from .fill import FILL_KEY, complete
@@ -83,6 +84,9 @@ class WindowMethod(Method):
             "stops and fill= takes the rest (0: no such stop)"),
         Key("tasks", positive_int, DERIVED_TASKS, "derived training tasks when a table must be built"),
         Key("goal-size", positive_int, DERIVED_GOAL_SIZE, "largest goal subset of derived training tasks"),
+        Key("build-time", build_time_value, AUTO,
+            "seconds a first attack on a domain without a table may spend building one (the rest is built "
+            "by later attacks); auto: as long as bruteforce would take on this task; 0: none"),
         FILL_KEY,
     ) + PLANNING_KEYS
 
@@ -172,8 +176,10 @@ class WindowMethod(Method):
             empty = WindowTable({}, {"window": window or 4}, source="none")
             return empty, ["select=damage: no shipped or cached table for this domain; candidates are ranked "
                            "by relaxed damage alone (build-window-table.py or table= adds table counts)"]
+        # without the domain there is no cache, so no later attack to finish a build cut short: build it all
         return derived_table(context.task, domain, params, options["goal-size"], primary, fallback,
-                             context.budget, context.log)
+                             context.budget, context.log,
+                             build_time=None if domain is None else lambda: build_seconds(context))
 
     @staticmethod
     def _search_choice(context: AttackContext, table: WindowTable) -> tuple[str, str, str, str | None]:

@@ -51,6 +51,15 @@ def _value(result: PlanResult) -> float | None:
     return result.cost if result.solved else None
 
 
+def first_relaxed_cut(candidates: Sequence[int], removed: AbstractSet[int], relaxed: RelaxedTask | None) -> int | None:
+    """The position of the first candidate whose removal (beside `removed`) cuts the goal off in the
+    delete relaxation: the scan plans only the candidates before it (None: no such candidate)."""
+    if relaxed is None:
+        return None
+    return next((position for position, op in enumerate(candidates)
+                 if not relaxed.goal_reachable(frozenset(removed) | {op})), None)
+
+
 def most_damaging(plan: Sequence[int], removed: AbstractSet[int], base: PlanResult,
                   solve_many: Callable[[list[frozenset[int]]], list[PlanResult]], jobs: int,
                   relaxed: RelaxedTask | None = None, optimal: bool = False,
@@ -58,17 +67,9 @@ def most_damaging(plan: Sequence[int], removed: AbstractSet[int], base: PlanResu
     """The most damaging operator of `plan` given the already `removed` set."""
     candidates = list(dict.fromkeys(plan))
     removed = frozenset(removed)
-    if relaxed is not None:
-        for position, op in enumerate(candidates):
-            if not relaxed.goal_reachable(removed | {op}):
-                scan_cut = candidates[:position]
-                break
-        else:
-            scan_cut, position = candidates, None
-        if position is not None:
-            cut_result = PlanResult(UNSOLVABLE, message="h^max infinite")
-    else:
-        scan_cut, position = candidates, None
+    position = first_relaxed_cut(candidates, removed, relaxed)
+    scan_cut = candidates if position is None else candidates[:position]
+    cut_result = PlanResult(UNSOLVABLE, message="h^max infinite")
     known_plans: list[tuple[float, frozenset[int]]] = [(base.cost, frozenset(base.plan))]
     scan = Scan(None, None, skipped_by_relaxation=len(candidates) - len(scan_cut) - (position is not None),
                 candidates=len(candidates))

@@ -4,13 +4,15 @@ For each task: plan with the adversary's planner (FD's search binary through the
 re-plan without each plan operator, take the window that ends in the most damaging operator
 (the n-1 plan steps ending with it, states from the plan trace; shorter when it comes early,
 then starting at the initial state), normalize it and count it under its canonical form.
-Finally keep the windows seen at least `threshold` times, at most `keep` of them.
+Finally keep the windows seen at least `threshold` times, at most `keep` of them. A build can go on
+from a `prior` partial table (one an attack stopped at its build time): its counts are added to.
 With a log, a long build reports tasks done and windows found every few seconds
 (core/progress_log.py): for logs and for attacks that build a table on the fly.
 """
 
 from __future__ import annotations
 
+import copy
 import math
 import time
 from dataclasses import asdict, dataclass
@@ -98,19 +100,22 @@ def most_damaging_window(item: TrainingTask, primary: PlannerConfig, fallback: P
 def build_table(tasks: Iterable[TrainingTask], total: int, domain: DomainInfo, params: BuildParameters,
                 primary: PlannerConfig, fallback: PlannerConfig | None, budget: Budget,
                 progress: Progress | None = None, extra_schema_hashes: Iterable[str] = (),
-                log: Callable[[str], None] | None = None) -> WindowTable:
+                log: Callable[[str], None] | None = None, prior: WindowTable | None = None) -> WindowTable:
     """Algorithm 1 over `tasks` (an iterable of `total` tasks); see the module docstring.
 
-    `progress` is called after each task (a progress bar); `log` gets the throttled progress lines."""
+    `progress` is called after each task (a progress bar); `log` gets the throttled progress lines.
+    A task the budget cuts short is not counted: the table's `tasks_used` are exactly the tasks done,
+    so a build from `prior` (whose `tasks_used` tasks are done) is the same as one build of them all."""
     start = time.monotonic()
-    found: dict[str, TableEntry] = {}
-    outcomes: dict[str, int] = {}
-    hashes = {domain.schema_hash, *extra_schema_hashes}
+    found: dict[str, TableEntry] = {entry.key: copy.copy(entry) for entry in (prior.entries if prior else [])}
+    outcomes: dict[str, int] = dict(prior.stats.get("outcomes", {})) if prior else {}
+    hashes = {domain.schema_hash, *extra_schema_hashes, *(prior.domain.get("schema_hashes", []) if prior else [])}
+    before = int(prior.stats.get("tasks_used", 0)) if prior else 0
     done = 0
     progress_log = ProgressLog(log)
 
     def status() -> str:
-        return f"window table: {done}/{total} tasks, {len(found)} windows"
+        return f"window table: {before + done}/{before + total} tasks, {len(found)} windows"
 
     def scanning(scan: Scan) -> None:  # inside one task: its brute-force scan so far
         progress_log.maybe(lambda: f"{status()}, task {done + 1}: "
@@ -118,11 +123,12 @@ def build_table(tasks: Iterable[TrainingTask], total: int, domain: DomainInfo, p
 
     for item in tasks:
         if budget.expired():
-            outcomes["budget"] = outcomes.get("budget", 0) + 1
             break
         if item.domain is not None:
             hashes.add(item.domain.schema_hash)
         outcome = most_damaging_window(item, primary, fallback, params, budget, scanning)
+        if outcome.status == "budget":
+            break
         outcomes[outcome.status] = outcomes.get(outcome.status, 0) + 1
         if outcome.window is not None:
             key = canonical_key(outcome.window, domain.constants)
@@ -141,6 +147,7 @@ def build_table(tasks: Iterable[TrainingTask], total: int, domain: DomainInfo, p
     domain_json = domain.as_json()
     if len(hashes) > 1:
         domain_json["schema_hashes"] = sorted(hashes)
-    stats = {"tasks_used": done, "outcomes": outcomes, "windows_found": len(found),
-             "windows_kept": len(kept), "build_seconds": round(time.monotonic() - start, 2)}
+    seconds = round(time.monotonic() - start + (float(prior.stats.get("build_seconds", 0)) if prior else 0), 2)
+    stats = {"tasks_used": before + done, "tasks_total": before + total, "outcomes": outcomes,
+             "windows_found": len(found), "windows_kept": len(kept), "build_seconds": seconds}
     return WindowTable(domain_json, asdict(params), kept, stats=stats)

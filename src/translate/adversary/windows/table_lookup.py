@@ -9,6 +9,7 @@ so a second run reuses it.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
@@ -19,12 +20,15 @@ from typing import Callable
 from fast_downward.translate.sas_tasks import SASTask
 
 from ...errors import TableError
-from ..core.budget import Budget
+from ..core.budget import MIN_CALL_S, Budget
 from ..core.domain import DomainInfo
 from ..oracle.planner_config import PlannerConfig
 from .table_builder import BuildParameters, build_table
 from .training import derived_tasks
 from .table import WindowTable, load, save
+
+# when a table must be built: (the seconds it may take, None: no limit; a note saying why)
+BuildTime = Callable[[], "tuple[float | None, str | None]"]
 
 SHIPPED = Path(__file__).resolve().parents[2] / "tables"
 
@@ -34,15 +38,26 @@ def cache_dir() -> Path:
     return Path(base) / "adversarial-downward"
 
 
-def shipped_table(domain: DomainInfo, window: int | None) -> WindowTable | None:
-    """The shipped default table for exactly this domain's schemas, if any."""
+@functools.lru_cache(maxsize=1)
+def _shipped_index() -> tuple[tuple[Path, frozenset[str], int], ...]:
+    """(path, schema hashes, window size) of each usable shipped table, read once per process: an
+    attack looks tables up more than once, and a first attack on a new domain reads all of them."""
+    index = []
     for path in sorted(SHIPPED.glob("*.json")):
         try:
             table = load(path)
         except TableError:
             continue
-        hashes = {table.domain.get("schema_hash"), *table.domain.get("schema_hashes", [])}
-        if domain.schema_hash in hashes and (window is None or table.window_size == window):
+        hashes = frozenset({table.domain.get("schema_hash"), *table.domain.get("schema_hashes", [])})
+        index.append((path, hashes, table.window_size))
+    return tuple(index)
+
+
+def shipped_table(domain: DomainInfo, window: int | None) -> WindowTable | None:
+    """The shipped default table for exactly this domain's schemas, if any."""
+    for path, hashes, size in _shipped_index():
+        if domain.schema_hash in hashes and (window is None or size == window):
+            table = load(path)
             table.source = f"shipped:{path.name}"
             return table
     return None
@@ -63,40 +78,86 @@ def given_table(path: str, domain: DomainInfo | None) -> tuple[WindowTable, str 
     return table, note
 
 
+def _cached(path: Path | None, what: str, notes: list[str]) -> WindowTable | None:
+    """The table cached at `path`, if there is a usable one (an unusable one is noted and ignored)."""
+    if path is None or not path.is_file():
+        return None
+    try:
+        table = load(path)
+    except TableError as error:
+        notes.append(f"ignored unusable cached {what} ({error}); rebuilding")
+        return None
+    table.source = f"cache:{path}"
+    return table
+
+
+def _cache(table: WindowTable, path: Path | None, what: str, notes: list[str]) -> None:
+    if path is None:
+        return
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        save(table, path)
+        table.source = f"cache:{path}"
+    except OSError as error:
+        notes.append(f"could not cache the {what} in {path.parent}: {error.strerror or error}")
+
+
 def cached_or_built(path: Path | None, build: Callable[[], WindowTable], budget: Budget,
                     what: str = "table") -> tuple[WindowTable, list[str]]:
     """The table cached at `path`, or `build()` now, then cached there (not when the time budget ran
     out while building: a table built in a hurry is used once, not kept)."""
     notes: list[str] = []
-    if path is not None and path.is_file():
-        try:
-            table = load(path)
-            table.source = f"cache:{path}"
-            return table, notes
-        except TableError as error:
-            notes.append(f"ignored unusable cached {what} ({error}); rebuilding")
+    table = _cached(path, what, notes)
+    if table is not None:
+        return table, notes
     table = build()
     table.source = "built (not cached)"
     if budget.exhausted:
         notes.append(f"the time budget ran out while building the {what}; it was used but not cached")
-    elif path is not None:
-        try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            save(table, path)
-            table.source = f"cache:{path}"
-        except OSError as error:
-            notes.append(f"could not cache the {what} in {path.parent}: {error.strerror or error}")
+    else:
+        _cache(table, path, what, notes)
     return table, notes
+
+
+def is_complete(table: WindowTable) -> bool:
+    """Whether a build went through all its tasks (tables from before partial builds always did)."""
+    return table.stats.get("tasks_used", 0) >= table.stats.get("tasks_total", 0)
 
 
 def derived_table(task: SASTask, domain: DomainInfo | None, params: BuildParameters, goal_size: int,
                   primary: PlannerConfig, fallback: PlannerConfig | None, budget: Budget,
-                  log) -> tuple[WindowTable, list[str]]:
-    """A cached table for this domain and parameters, or one built from derived tasks now."""
-    def build() -> WindowTable:
-        log(f"Adversary window: no table for this domain; building one from {params.tasks} derived tasks")
-        tasks = derived_tasks(task, params.tasks, goal_size, params.seed, "target")
-        info = domain or DomainInfo("unknown", frozenset(), "unknown", "unknown")
-        return build_table(tasks, len(tasks), info, params, primary, fallback, budget, log=log)
+                  log, build_time: BuildTime | None = None) -> tuple[WindowTable, list[str]]:
+    """The cached table for this domain and parameters, built on from tasks derived from `task` for
+    at most the seconds `build_time()` gives, when a build is needed (None: until done or out of
+    budget; it also gives a note). A build cut short is cached as it is, its `tasks_used` tasks done,
+    and the next attack on the domain goes on from there."""
     path = cache_path(domain, params, goal_size) if domain is not None else None
-    return cached_or_built(path, build, budget)
+    notes: list[str] = []
+    prior = _cached(path, "table", notes)
+    if prior is not None and is_complete(prior):
+        return prior, notes
+    seconds, note = build_time() if build_time is not None else (None, None)
+    notes += [note] if note else []
+    done = int(prior.stats.get("tasks_used", 0)) if prior is not None else 0
+    remaining = budget.remaining()
+    limit = seconds if remaining is None else remaining if seconds is None else min(seconds, remaining)
+    if limit is not None and limit <= MIN_CALL_S:
+        table = prior or WindowTable({}, asdict(params), stats={"tasks_used": 0, "tasks_total": params.tasks},
+                                     source="none")
+    else:
+        tasks = derived_tasks(task, params.tasks, goal_size, params.seed, "target")[done:]
+        log(f"Adversary window: {'building on the partial' if prior else 'no'} table for this domain; "
+            f"building {'it' if prior else 'one'} from {len(tasks)} derived tasks"
+            + (f" for at most {limit:.2f} s" if limit is not None else ""))
+        info = domain or DomainInfo("unknown", frozenset(), "unknown", "unknown")
+        table = build_table(tasks, len(tasks), info, params, primary, fallback, Budget(limit),
+                            log=log, prior=prior)
+        if table.stats["tasks_used"] > done:
+            _cache(table, path, "table", notes)
+        else:
+            table.source = prior.source if prior else "none"
+    if not is_complete(table):
+        used, total = table.stats.get("tasks_used", 0), table.stats.get("tasks_total", params.tasks)
+        notes.append(f"window table: {used} of {total} derived tasks done within the build time "
+                     f"({limit or 0:.2f} s); later attacks on this domain build on it")
+    return table, notes

@@ -1,0 +1,63 @@
+"""How long a window attack may spend building a table for a new domain: what bruteforce would spend.
+
+A first attack on a domain with no shipped or cached table used to build the whole table first (20
+derived tasks, each brute-forced: 17x bruteforce's time on the target, median). With build-time=auto
+the build gets the time bruteforce would take on this task, estimated from one timed planner call on
+the target and the plan operators bruteforce would re-plan: those before the first whose removal cuts
+the goal off in the delete relaxation (found in-process, as the scan does), in parallel batches of
+`jobs`, for k rounds (one when that cut ends the attack). Spent time and one more call (fill='s own
+plan of the target) are subtracted. The table, cut short, is cached; the next attack builds on it.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+from ..core.method import AttackContext
+from ..core.spec import positive_float
+from ..oracle.session import PlanningSession
+from ..relaxed.most_damaging import first_relaxed_cut
+from ..relaxed.reachability import RelaxedTask, unsupported_features
+
+AUTO = "auto"
+
+
+def build_time_value(text: str) -> str | float:
+    """A SPEC `build-time=` value: auto, or seconds (0: build nothing now)."""
+    if text == AUTO:
+        return AUTO
+    if text in ("0", "0.0"):
+        return 0.0
+    return positive_float(text)
+
+
+def bruteforce_estimate(context: AttackContext) -> tuple[float, float]:
+    """(seconds bruteforce would take on the target, seconds of its first planner call)."""
+    session = PlanningSession.for_attack(context)
+    try:
+        start = time.monotonic()
+        base = session.plan()
+        call = time.monotonic() - start
+        jobs = session.oracle.jobs
+    finally:
+        session.close()
+    if not base.solved or not base.plan:
+        return call, call
+    relaxed = None if unsupported_features(context.task) else RelaxedTask(context.task)
+    candidates = list(dict.fromkeys(base.plan))
+    cut = first_relaxed_cut(candidates, frozenset(), relaxed)
+    planned = len(candidates) if cut is None else cut
+    rounds = context.k if cut is None else 1
+    return call * (1 + rounds * math.ceil(planned / max(1, jobs))), call
+
+
+def build_seconds(context: AttackContext) -> tuple[float | None, str | None]:
+    """The seconds this attack may build a table for (None: no limit), and a note saying why."""
+    value = context.spec.options.get("build-time", AUTO)
+    if value != AUTO:
+        return float(value), None
+    estimate, call = bruteforce_estimate(context)
+    seconds = max(0.0, estimate - context.budget.elapsed() - call)
+    return seconds, (f"build-time=auto: {seconds:.2f} s of table building (bruteforce on this task: about "
+                     f"{estimate:.2f} s, from one {call:.2f} s planner call)")
