@@ -6,7 +6,8 @@ the build gets the time bruteforce would take on this task, estimated from one t
 the target and the plan operators bruteforce would re-plan: those before the first whose removal cuts
 the goal off in the delete relaxation (found in-process, as the scan does), in parallel batches of
 `jobs`, for k rounds (one when that cut ends the attack). Spent time and one more call (fill='s own
-plan of the target) are subtracted. The table, cut short, is cached; the next attack builds on it.
+plan of the target) are subtracted, and the build takes at most half the time left, so the attack
+itself keeps the rest. The table, cut short, is cached; the next attack builds on it.
 """
 
 from __future__ import annotations
@@ -59,5 +60,10 @@ def build_seconds(context: AttackContext) -> tuple[float | None, str | None]:
         return float(value), None
     estimate, call = bruteforce_estimate(context)
     seconds = max(0.0, estimate - context.budget.elapsed() - call)
+    remaining = context.budget.remaining()
+    capped = remaining is not None and seconds > remaining / 2
+    if capped:  # the attack itself keeps half of what is left (barman p435-1: a 41 s call, 690 s estimated)
+        seconds = remaining / 2
     return seconds, (f"build-time=auto: {seconds:.2f} s of table building (bruteforce on this task: about "
-                     f"{estimate:.2f} s, from one {call:.2f} s planner call)")
+                     f"{estimate:.2f} s, from one {call:.2f} s planner call"
+                     + ("; half the time left" if capped else "") + ")")

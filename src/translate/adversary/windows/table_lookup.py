@@ -4,7 +4,8 @@ Order: `table=PATH` (must fit the domain, else an input error); a table shipped 
 adversarial_translate/tables/ whose schema hash is the domain's; a table in the user cache
 (XDG_CACHE_HOME or ~/.cache, under adversarial-downward/) keyed by domain hash and build
 parameters; failing all, one built now from tasks derived from the target problem and cached,
-so a second run reuses it.
+so a second run reuses it. A build may be given a time (the window method's build-time=): one cut
+short is cached with the tasks it finished, and the next build goes on from there.
 """
 
 from __future__ import annotations
