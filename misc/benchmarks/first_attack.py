@@ -14,7 +14,8 @@ as a user's first attack does), the same attack again (the table now cached), an
 `method=bruteforce` with the same k; each one's attack seconds as the report counts them (the table
 build included) and the optimal cost after its removals (FD's astar(lmcut()), so the two are compared on
 what they do, not only on time). The ratio is the first attack's seconds over bruteforce's; bruteforce gets the
-spec's threat-model keys (k, keep, surface, unit, ...).
+spec's threat-model keys (k, keep, surface, unit, ...). One untimed attack first warms the process up
+(libraries loaded, the shipped tables indexed), so the first row pays for neither.
 """
 
 from __future__ import annotations
@@ -76,7 +77,8 @@ def measure(problem: Path, spec: str, limit: float) -> dict:
             else:
                 os.environ["XDG_CACHE_HOME"] = previous
     shared = [pair for pair in spec.split(",") if pair.partition("=")[0] in SHARED_KEYS]
-    brute, brute_removed = attacked(task, ",".join(shared + ["method=bruteforce"]), limit, domain)
+    # on a translation of its own: per-task caches the window attacks filled would flatter it
+    brute, brute_removed = attacked(translate_task(problem), ",".join(shared + ["method=bruteforce"]), limit, domain)
     oracle = Oracle(task, from_text("astar(lmcut())"), Budget(None), jobs=1, call_time_cap=limit)
     try:
         costs = [optimum(oracle, removed) for removed in ([], first_removed, brute_removed)]
@@ -104,8 +106,17 @@ def main() -> None:
         table_lookup._shipped_index.cache_clear()
     rows = []
     print("\t".join(COLUMNS), flush=True)
+    warmed = False
     for domain in args.domains:
         for problem in smallest_problems(domain, args.per_domain):
+            if not warmed:  # the process's first attack loads libraries and indexes tables: not part of either
+                warmed = True
+                with tempfile.TemporaryDirectory() as cache:
+                    os.environ.setdefault("XDG_CACHE_HOME", cache)
+                    attacked(translate_task(problem), "k=1,cut=none,build-time=0,method=window", args.time_limit,
+                             read_domain(domain_file(problem)))
+                    if os.environ.get("XDG_CACHE_HOME") == cache:
+                        os.environ.pop("XDG_CACHE_HOME")
             row = measure(problem, args.spec, args.time_limit)
             rows.append(row)
             print("\t".join(str(row[c]) for c in COLUMNS), flush=True)

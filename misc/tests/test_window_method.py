@@ -322,3 +322,16 @@ def test_rank_passes_over_relaxed_dead_ends_under_keep_solvable():
     kept = _in_process(task, DOMAIN, "k=1,cut=none,fill=none,select=rank,keep=solvable")
     assert kept["attacked_unsolvable"] is not True and _h_ff_after(task, kept) < float("inf")
     assert kept["witness_cost"] is not None
+
+
+def test_a_first_attack_builds_nothing_where_one_removal_cuts_the_relaxation(fast_downward, tmp_path):
+    """keep=any and one unit alone cuts the goal off in the delete relaxation: that is fill='s answer, and
+    bruteforce's scan stops there, so build-time=auto builds nothing (and makes no planner call for it)."""
+    domain = tmp_path / "domain.pddl"
+    domain.write_text(DOMAIN.read_text().replace("(in ?c - cargo ?p - plane)",
+                                                 "(in ?c - cargo ?p - plane) (unused ?c - cargo)"))
+    report = attack(fast_downward, "k=1,cut=none", domain, AIR_CARGO / "p03-one-plane.pddl").report()
+    assert any(note.startswith("build-time=auto: no table building: removing (load c1 p1 sfo) alone cuts")
+               for note in report["notes"])
+    assert report["table"] == "none" and report["attacked_unsolvable"] is True
+    assert not list((tmp_path / "cache" / "adversarial-downward").glob("*.json"))

@@ -26,7 +26,7 @@ from ..windows.damage import RelaxedDamage
 from ..windows.search_heuristics import HEURISTICS, is_native
 from ..core.spec import Key, choice, non_negative_int, positive_float, positive_int, window_size
 from ..windows.table_builder import BuildParameters
-from ..windows.table_lookup import cache_path, derived_table, given_table, shipped_table
+from ..windows.table_lookup import cache_path, cached_table, derived_table, given_table, shipped_table
 from ..windows.task_view import TaskView
 from ..windows.threat import agent_model
 from ...translation import is_trivially_unsolvable
@@ -172,10 +172,14 @@ class WindowMethod(Method):
                                  planner=primary.name, fallback=fallback.name if fallback else "none",
                                  call_time=options.get("planner-time") or DERIVED_CALL_TIME,
                                  jobs=options.get("jobs") or min(2, available_cores()), source="derived from the target problem")
-        if not build and (domain is None or not cache_path(domain, params, options["goal-size"]).is_file()):
+        if not build:  # a cached table as it is, even one a first attack left partial
+            notes: list[str] = []
+            cached = cached_table(cache_path(domain, params, options["goal-size"]), notes) if domain else None
+            if cached is not None:
+                return cached, notes
             empty = WindowTable({}, {"window": window or 4}, source="none")
-            return empty, ["select=damage: no shipped or cached table for this domain; candidates are ranked "
-                           "by relaxed damage alone (build-window-table.py or table= adds table counts)"]
+            return empty, notes + ["select=damage: no shipped or cached table for this domain; candidates are "
+                                   "ranked by relaxed damage alone (build-window-table.py or table= adds table counts)"]
         # without the domain there is no cache, so no later attack to finish a build cut short: build it all
         return derived_table(context.task, domain, params, options["goal-size"], primary, fallback,
                              context.budget, context.log,

@@ -7,7 +7,10 @@ the target and the plan operators bruteforce would re-plan: those before the fir
 the goal off in the delete relaxation (found in-process, as the scan does), in parallel batches of
 `jobs`, for k rounds (one when that cut ends the attack). Spent time and one more call (fill='s own
 plan of the target) are subtracted, and the build takes at most half the time left, so the attack
-itself keeps the rest. The table, cut short, is cached; the next attack builds on it.
+itself keeps the rest. The table, cut short, is cached; the next attack builds on it. Under keep=any,
+when one affordable unit alone cuts the goal off in the delete relaxation (checked in-process on one
+relaxed plan's units, as fill=damage does), nothing is built and no call is made: that unit is the
+answer fill= gives, and bruteforce's scan stops at it (blocks, gripper, logistics, miconic at k=1).
 """
 
 from __future__ import annotations
@@ -20,6 +23,9 @@ from ..core.spec import positive_float
 from ..oracle.session import PlanningSession
 from ..relaxed.most_damaging import first_relaxed_cut
 from ..relaxed.reachability import RelaxedTask, unsupported_features
+from ..windows.estimate import RelaxedEstimate
+from ..windows.task_view import TaskView
+from .window_damage import relaxed_cut_unit
 
 AUTO = "auto"
 
@@ -58,6 +64,13 @@ def build_seconds(context: AttackContext) -> tuple[float | None, str | None]:
     value = context.spec.options.get("build-time", AUTO)
     if value != AUTO:
         return float(value), None
+    if not context.model.keep_solvable:
+        view = TaskView(context.task)
+        cut = relaxed_cut_unit(context, RelaxedEstimate(view), view)
+        if cut is not None:
+            return 0.0, (f"build-time=auto: no table building: removing {context.model.units[cut].name} alone cuts "
+                         f"the goal off in the delete relaxation (fill= finds it in milliseconds, bruteforce "
+                         f"by the plan operators before it)")
     estimate, call = bruteforce_estimate(context)
     seconds = max(0.0, estimate - context.budget.elapsed() - call)
     remaining = context.budget.remaining()

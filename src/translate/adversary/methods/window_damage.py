@@ -67,7 +67,7 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     known: list[tuple[float, frozenset[int]]] = []  # (cost, operators) of every plan found: upper bounds
     spent = 0
     try:
-        cut = None if model.keep_solvable else _relaxed_cut(context, estimate, view)
+        cut = None if model.keep_solvable else relaxed_cut_unit(context, estimate, view)
         if cut is not None:  # it breaks every plan, so it ranks first on any predicted one: no plan needed
             figures.update(candidates=1, relaxed_dead_ends=1, planner_calls=0, rounds=1)
             chosen.append(cut)
@@ -145,7 +145,7 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     result.extra["damage"] = figures
 
 
-def _relaxed_cut(context: AttackContext, estimate: RelaxedEstimate, view: TaskView) -> int | None:
+def relaxed_cut_unit(context: AttackContext, estimate: RelaxedEstimate, view: TaskView) -> int | None:
     """An affordable unit whose removal alone cuts the goal off in the delete relaxation, or None.
 
     Such a unit meets every relaxed plan, so one relaxed plan's units are the only ones to try (openstacks

@@ -79,7 +79,7 @@ def given_table(path: str, domain: DomainInfo | None) -> tuple[WindowTable, str 
     return table, note
 
 
-def _cached(path: Path | None, what: str, notes: list[str]) -> WindowTable | None:
+def cached_table(path: Path | None, notes: list[str], what: str = "table") -> WindowTable | None:
     """The table cached at `path`, if there is a usable one (an unusable one is noted and ignored)."""
     if path is None or not path.is_file():
         return None
@@ -108,7 +108,7 @@ def cached_or_built(path: Path | None, build: Callable[[], WindowTable], budget:
     """The table cached at `path`, or `build()` now, then cached there (not when the time budget ran
     out while building: a table built in a hurry is used once, not kept)."""
     notes: list[str] = []
-    table = _cached(path, what, notes)
+    table = cached_table(path, notes, what)
     if table is not None:
         return table, notes
     table = build()
@@ -134,7 +134,7 @@ def derived_table(task: SASTask, domain: DomainInfo | None, params: BuildParamet
     and the next attack on the domain goes on from there."""
     path = cache_path(domain, params, goal_size) if domain is not None else None
     notes: list[str] = []
-    prior = _cached(path, "table", notes)
+    prior = cached_table(path, notes)
     if prior is not None and is_complete(prior):
         return prior, notes
     seconds, note = build_time() if build_time is not None else (None, None)
