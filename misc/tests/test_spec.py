@@ -27,10 +27,18 @@ def test_parse_defaults_and_types():
     ("k=1,planner=astar(lmcut()", "unbalanced"),
     ("k=1,method=bruteforce,jobs=0", "must be >= 1"),
     ("k", "expected key=value"),
+    ("k=1,build-time=-1", "expected auto or seconds >= 0"),
+    ("k=1,build-time=soon", "expected auto or seconds >= 0"),
 ])
 def test_bad_specs(text, message):
     with pytest.raises(SpecError, match=message.replace("(", r"\(")):
         parse(text)
+
+
+def test_build_time_takes_auto_zero_or_seconds():
+    assert [parse(f"k=1,build-time={value}").options["build-time"] for value in ("auto", "0", "0.0", "2.5")] == \
+        ["auto", 0.0, 0.0, 2.5]
+    assert parse("k=1").options["build-time"] == "auto"
 
 
 def test_unknown_key_message_lists_valid_keys():

@@ -34,9 +34,13 @@ def build_time_value(text: str) -> str | float:
     """A SPEC `build-time=` value: auto, or seconds (0: build nothing now)."""
     if text == AUTO:
         return AUTO
-    if text in ("0", "0.0"):
+    zero = text.strip()
+    if zero and set(zero) <= set("0.") and zero.count(".") <= 1 and "0" in zero:  # 0, 0.0, 00
         return 0.0
-    return positive_float(text)
+    try:
+        return positive_float(text)
+    except ValueError:
+        raise ValueError(f"expected auto or seconds >= 0 (0: build nothing now), got {text!r}") from None
 
 
 def bruteforce_estimate(context: AttackContext) -> tuple[float, float]:
@@ -53,7 +57,8 @@ def bruteforce_estimate(context: AttackContext) -> tuple[float, float]:
         return call, call
     relaxed = None if unsupported_features(context.task) else RelaxedTask(context.task)
     candidates = list(dict.fromkeys(base.plan))
-    cut = first_relaxed_cut(candidates, frozenset(), relaxed)
+    # under keep=solvable a cut does not end the scan: such candidates are passed over
+    cut = None if context.model.keep_solvable else first_relaxed_cut(candidates, frozenset(), relaxed)
     planned = len(candidates) if cut is None else cut
     rounds = context.k if cut is None else 1
     return call * (1 + rounds * math.ceil(planned / max(1, jobs))), call
