@@ -5,17 +5,17 @@
       [--time-limit 120] [--tsv OUT] [--hide-shipped]
 
 --hide-shipped treats the paper domains as new (no shipped table), so a first attack builds one there
-too: the four new domains fall to one removal that cuts the goal off in the delete relaxation, where
-build-time=auto leaves no time to build.
+too: on the four new domains one removal cuts the goal off in the delete relaxation, and
+build-time=auto builds nothing.
 
-Per instance (the smallest by grounded operators), in-process on one translation: the window
-method with an empty table cache (so the attack builds its table from tasks derived from the target,
-as a user's first attack does), the same attack again (the table now cached), and
-`method=bruteforce` with the same k; each one's attack seconds as the report counts them (the table
-build included) and the optimal cost after its removals (FD's astar(lmcut()), so the two are compared on
-what they do, not only on time). The ratio is the first attack's seconds over bruteforce's; bruteforce gets the
-spec's threat-model keys (k, keep, surface, unit, ...). One untimed attack first warms the process up
-(libraries loaded, the shipped tables indexed), so the first row pays for neither.
+Per instance (the smallest by grounded operators), in-process: the window method with an empty
+table cache (so the attack builds its table from tasks derived from the target, as a user's first
+attack does), the same attack again (the table now cached), and `method=bruteforce` with the same k
+on a translation of its own. For each: its attack seconds as the report counts them (the table build
+included) and the optimal cost after its removals (FD's astar(lmcut()), so the two are compared on
+what they do, not only on time). The ratio is the first attack's seconds over bruteforce's;
+bruteforce gets the spec's threat-model keys (k, keep, surface, unit, ...). One untimed attack first
+warms the process up (libraries loaded, the shipped tables indexed), so the first row pays for neither.
 """
 
 from __future__ import annotations
@@ -110,13 +110,9 @@ def main() -> None:
     for domain in args.domains:
         for problem in smallest_problems(domain, args.per_domain):
             if not warmed:  # the process's first attack loads libraries and indexes tables: not part of either
-                warmed = True
-                with tempfile.TemporaryDirectory() as cache:
-                    os.environ.setdefault("XDG_CACHE_HOME", cache)
-                    attacked(translate_task(problem), "k=1,cut=none,build-time=0,method=window", args.time_limit,
-                             read_domain(domain_file(problem)))
-                    if os.environ.get("XDG_CACHE_HOME") == cache:
-                        os.environ.pop("XDG_CACHE_HOME")
+                warmed = True  # build-time=0: it builds and caches nothing
+                attacked(translate_task(problem), "k=1,cut=none,build-time=0,method=window", args.time_limit,
+                         read_domain(domain_file(problem)))
             row = measure(problem, args.spec, args.time_limit)
             rows.append(row)
             print("\t".join(str(row[c]) for c in COLUMNS), flush=True)
