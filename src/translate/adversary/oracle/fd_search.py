@@ -301,7 +301,12 @@ class Oracle:
         os.close(handle)
         os.unlink(plan_path)
         args = [*self._search_args(bound, planner), "--internal-plan-file", plan_path]
-        run = self.run_binary(removed, args, limit, cancel, initial, cpu_limit, planner.command)
+        streamed = removed
+        if planner.whole_task:
+            args += ["--removed", ",".join(map(str, sorted(removed))),
+                     "--layers", str(Path(self._workdir.name) / "symbolic-layers")]
+            streamed = frozenset()
+        run = self.run_binary(streamed, args, limit, cancel, initial, cpu_limit, planner.command)
         exit_code, stdout, stderr, elapsed = run.exit_code, run.stdout, run.stderr, run.seconds
         if run.stopped:
             return PlanResult(SKIPPED, planner=planner.name, message="the call was stopped")

@@ -55,6 +55,9 @@ class PlannerConfig:
     optimal: bool = False
     portfolio: tuple["PlannerConfig", ...] = ()  # auto: the configurations to race, this one first
     command: tuple[str, ...] = ()  # the program to run instead of FD's search binary (symbolic)
+    # it reads the whole task and `--removed I,J,... --layers DIR` (symbolic: the whole task's goal distances,
+    # computed by the first call into DIR, guide every later one)
+    whole_task: bool = False
 
 
 def from_text(text: str, check: bool = True) -> PlannerConfig:
@@ -87,7 +90,8 @@ def _symbolic(text: str) -> PlannerConfig:
     if not symbolic.available():
         raise SpecError(f"planner {SYMBOLIC} needs the dd package with CUDD (pip install dd; wheels for "
                         "CPython >= 3.11)")
-    return PlannerConfig(SYMBOLIC, ("--search", SYMBOLIC), optimal=True, command=symbolic.command())
+    return PlannerConfig(SYMBOLIC, ("--search", SYMBOLIC), optimal=True, command=symbolic.command(),
+                         whole_task=True)
 
 
 def portfolio_searches() -> tuple[str, ...]:
