@@ -145,8 +145,8 @@ def test_the_oracle_keeps_the_layers_and_answers_as_fd(tmp_path):
     reference = Oracle(task, from_text("astar(blind())"), Budget(120), jobs=1)
     try:
         base = ours.solve()
-        index = Path(ours._workdir.name) / "symbolic-layers" / "layers.json"
-        assert index.is_file() and '"complete": true' in index.read_text()
+        indices = list((Path(ours._workdir.name) / "symbolic-layers").glob("*/layers.json"))
+        assert len(indices) == 1 and '"complete": true' in indices[0].read_text()
         for op in sorted(set(base.plan)):
             got, want = ours.solve({op}), reference.solve({op})
             assert (got.status, got.cost) == (want.status, want.cost), op

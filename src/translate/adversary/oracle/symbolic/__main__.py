@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import fcntl
+import hashlib
 import math
 import re
 import sys
@@ -92,6 +93,10 @@ def _goal_distances(directory: Path, encoding):
     from . import astar
     from .encoding import out_of_memory
 
+    # The encoding decides variables no operator writes by the initial state: a call from another initial
+    # state (the online loop's) with other such values has other distances, kept apart.
+    static = ",".join(f"{var}={encoding.static_value(var)}" for var in sorted(encoding.static))
+    directory = directory / hashlib.sha1(static.encode()).hexdigest()[:16]
     directory.mkdir(parents=True, exist_ok=True)
     with open(directory / "lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)

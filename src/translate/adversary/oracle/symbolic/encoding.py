@@ -109,6 +109,10 @@ class Encoding:
         self.valid = valid
         self.goal &= valid
 
+    def static_value(self, var: int) -> int:
+        """The value a variable no operator writes has throughout (its initial one)."""
+        return self._init[var]
+
     def fact(self, var: int, value: int) -> Any:
         key = (var, value)
         if key not in self._facts:
