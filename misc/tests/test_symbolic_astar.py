@@ -68,11 +68,12 @@ def replay(task, plan, removed) -> float:
 
 
 def test_astar_is_optimal_for_every_removal_set_of_a_task_with_zero_cost_steps():
-    from adversarial_translate.adversary.oracle.symbolic.astar import AStar, goal_distances
+    from adversarial_translate.adversary.oracle.symbolic.astar import AStar
+    from adversarial_translate.adversary.oracle.symbolic.search import Search
     from adversarial_translate.adversary.oracle.symbolic.encoding import Encoding
     task = key_task()
     enc = Encoding(task)
-    layers = goal_distances(enc, 60)
+    layers = goal_distances(enc)
     assert layers is not None and [d for d, _ in layers] == sorted(d for d, _ in layers)
     indices = range(len(task.operators))
     sets = [frozenset(c) for size in range(3) for c in itertools.combinations(indices, size)]
@@ -91,6 +92,14 @@ def test_astar_is_optimal_for_every_removal_set_of_a_task_with_zero_cost_steps()
     assert 0 < finite < len(sets)
 
 
+def goal_distances(enc):
+    from adversarial_translate.adversary.oracle.symbolic.distances import exhaust
+    from adversarial_translate.adversary.oracle.symbolic.search import Search
+    layers = exhaust(Search(enc), 60)
+    assert layers is not None
+    return layers
+
+
 def real_tasks():
     tasks = [("air-cargo p04", DOMAIN, AIR_CARGO / "p04.pddl")]
     root = benchmarks_root()
@@ -104,12 +113,12 @@ def real_tasks():
 def test_astar_agrees_with_the_bidirectional_search(name, domain, problem):
     from adversarial_translate.adversary.oracle.render import SASText
     from adversarial_translate.adversary.oracle.symbolic import sas_text
-    from adversarial_translate.adversary.oracle.symbolic.astar import AStar, goal_distances
+    from adversarial_translate.adversary.oracle.symbolic.astar import AStar
     from adversarial_translate.adversary.oracle.symbolic.encoding import Encoding
     from adversarial_translate.adversary.oracle.symbolic.search import Search
     task = sas_text.read(SASText(translate(domain, problem)).render())
     enc = Encoding(task)
-    layers = goal_distances(enc, 60)
+    layers = goal_distances(enc)
     base = Search(enc).run()
     plan_ops = sorted(set(base.plan))[:6]
     sets = [frozenset()] + [frozenset([op]) for op in plan_ops] + \
@@ -119,21 +128,6 @@ def test_astar_agrees_with_the_bidirectional_search(name, domain, problem):
         assert got.cost == want.cost, (name, removed)
         if got.cost < math.inf:
             assert replay(task, got.plan, removed) == got.cost
-
-
-def test_layers_are_stored_once_and_read_back(tmp_path):
-    from adversarial_translate.adversary.oracle.symbolic import astar
-    from adversarial_translate.adversary.oracle.symbolic.encoding import Encoding
-    enc = Encoding(key_task())
-    assert astar.load(tmp_path, enc) is False
-    layers = astar.goal_distances(enc, 60)
-    astar.store(tmp_path, layers, enc)
-    fresh = Encoding(key_task())  # as the next call has it: its own BDD manager
-    again = astar.load(tmp_path, fresh)
-    assert [(d, fresh.bdd.count(layer)) for d, layer in again] == [(d, enc.bdd.count(layer)) for d, layer in layers]
-    assert all(fresh.bdd.count(layer) > 0 for _, layer in again)
-    astar.store(tmp_path / "cut", None, enc)  # the backward search did not end: later calls do not retry
-    assert astar.load(tmp_path / "cut", enc) is None
 
 
 def test_the_oracle_keeps_the_layers_and_answers_as_fd(tmp_path):

@@ -3,13 +3,12 @@ the SAS task on stdin, the plan file and exit code as FD's search binary writes 
 
 The oracle adds `--removed I,J,... --layers DIR`: the task on stdin is then the whole task, the plan must
 avoid operators I, J, ..., and DIR holds (or receives, from the first call) the whole task's goal
-distances, with which the search is an A* (astar.py) instead of the bidirectional search (search.py)."""
+distances (distances.py), with which the search is an A* (astar.py) instead of the bidirectional search
+(search.py)."""
 
 from __future__ import annotations
 
 import argparse
-import fcntl
-import hashlib
 import math
 import re
 import sys
@@ -50,6 +49,7 @@ def main(argv: list[str] | None = None) -> int:
         return code("SEARCH_INPUT_ERROR")
     from .encoding import Encoding, out_of_memory  # dd is imported only for a task it can search
     from .astar import AStar
+    from .distances import BACKWARD_S, DistanceStore, exhaust
     from .search import Search
 
     def report(lower: float) -> None:
@@ -57,11 +57,24 @@ def main(argv: list[str] | None = None) -> int:
 
     try:
         encoding = Encoding(task)
-        layers = _goal_distances(args.layers, encoding) if args.layers else None
-        if layers is not None:
+        store = DistanceStore(args.layers, encoding) if args.layers else None
+        layers = store.stored() if store else None
+        search = None
+        if layers is False:  # the first call: the distances for every call, from the whole task's search
+            whole = not removed and bound == math.inf
+            search = Search(encoding, report=report if whole else lambda lower: None)
+            try:
+                layers = exhaust(search, BACKWARD_S)
+            except (MemoryError, ValueError):  # the node limit or CUDD's cap: the call fails as it would have
+                store.save(None)
+                raise
+            store.save(layers)
+            if not whole:
+                search = None
+        if isinstance(layers, list):
             outcome = AStar(encoding, layers, removed, bound=bound, report=report).run()
         else:
-            outcome = Search(encoding, removed, bound=bound, report=report).run()
+            outcome = (search or Search(encoding, removed, bound=bound, report=report)).run()
     except MemoryError:
         print("symbolic: out of memory", file=sys.stderr)
         return code("SEARCH_OUT_OF_MEMORY")
@@ -79,37 +92,6 @@ def main(argv: list[str] | None = None) -> int:
     Path(args.internal_plan_file).write_text(text)
     print(f"Solution found! Plan length: {len(names)}, cost {outcome.cost:g}")
     return code("SUCCESS")
-
-
-# CPU seconds the first call spends on the whole task's backward search before it gives up on it (and
-# every later call uses the bidirectional search): floortile p01-4-3-2 takes 1.2 s, hiking ptesting-2-4-3
-# 1.3 s; data-network p01 does not end within 5 s (and its questions take 0.3 s each without A*).
-LAYERS_S = 2.0
-
-
-def _goal_distances(directory: Path, encoding):
-    """The stored goal distances, computed and stored by whichever call comes first (the others wait on
-    the lock); None where the backward search did not end within LAYERS_S."""
-    from . import astar
-    from .encoding import out_of_memory
-
-    # The encoding decides variables no operator writes by the initial state: a call from another initial
-    # state (the online loop's) with other such values has other distances, kept apart.
-    static = ",".join(f"{var}={encoding.static_value(var)}" for var in sorted(encoding.static))
-    directory = directory / hashlib.sha1(static.encode()).hexdigest()[:16]
-    directory.mkdir(parents=True, exist_ok=True)
-    with open(directory / "lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        layers = astar.load(directory, encoding)
-        if layers is False:
-            try:
-                layers = astar.goal_distances(encoding, LAYERS_S)
-            except ValueError as why:  # CUDD's memory cap: as if it had not ended
-                if not out_of_memory(why):
-                    raise
-                layers = None
-            astar.store(directory, layers, encoding)
-        return layers
 
 
 if __name__ == "__main__":

@@ -83,7 +83,7 @@ class Search:
             if lower >= self.bound:
                 return Outcome(math.inf, [], lower)
             side = min(self.sides, key=self._estimate)
-            self._expand(side)
+            self.expand(side)
         if self.best == math.inf or self.best >= self.bound:
             bounded = self.bound < math.inf
             return Outcome(math.inf, [], math.inf if not bounded else self.bound, proved_unsolvable=not bounded)
@@ -95,7 +95,8 @@ class Search:
         unlike seconds on a loaded machine)."""
         return side.open[min(side.open)].dag_size, not side.forward
 
-    def _expand(self, side: Frontier) -> None:
+    def expand(self, side: Frontier) -> None:
+        """Close the side's cheapest open layer (with its zero-cost closure) and open its successors."""
         enc = self.enc
         false = enc.bdd.false
         g = min(side.open)
