@@ -130,9 +130,13 @@ def test_astar_agrees_with_the_bidirectional_search(name, domain, problem):
             assert replay(task, got.plan, removed) == got.cost
 
 
-def test_the_oracle_keeps_the_layers_and_answers_as_fd(tmp_path):
+@pytest.mark.parametrize("in_a_file", [False, True], ids=["removed in the argument", "removed in a file"])
+def test_the_oracle_keeps_the_layers_and_answers_as_fd(in_a_file, monkeypatch):
     from adversarial_translate.adversary.core.budget import Budget
+    from adversarial_translate.adversary.oracle import fd_search
     from adversarial_translate.adversary.oracle.fd_search import Oracle
+    if in_a_file:
+        monkeypatch.setattr(fd_search, "MAX_ARGUMENT_CHARS", 0)
     from adversarial_translate.adversary.oracle.planner_config import SYMBOLIC, from_text
     task = translate(DOMAIN, AIR_CARGO / "p04.pddl")
     ours = Oracle(task, from_text(SYMBOLIC), Budget(120), jobs=1)
@@ -144,6 +148,7 @@ def test_the_oracle_keeps_the_layers_and_answers_as_fd(tmp_path):
         for op in sorted(set(base.plan)):
             got, want = ours.solve({op}), reference.solve({op})
             assert (got.status, got.cost) == (want.status, want.cost), op
+        assert not list(Path(ours._workdir.name).glob("*.removed"))
     finally:
         ours.close()
         reference.close()

@@ -37,6 +37,7 @@ SOLVED, UNSOLVABLE, BOUND, GAVE_UP, TIMEOUT, MEMORY, UNSUPPORTED, SKIPPED, ERROR
 STATUSES = (SOLVED, UNSOLVABLE, BOUND, GAVE_UP, TIMEOUT, MEMORY, UNSUPPORTED, SKIPPED, ERROR)
 DEFINITIVE = (SOLVED, UNSOLVABLE, BOUND)
 CANCEL_POLL_S = 0.05  # how often a cancellable call looks at its flag
+MAX_ARGUMENT_CHARS = 100_000  # a longer removal set goes to the symbolic search in a file
 # FD's search exit codes (by name in its returncodes module) -> our status
 _STATUS_BY_CODE_NAME = {"SUCCESS": SOLVED, "SEARCH_PLAN_FOUND_AND_OUT_OF_MEMORY": SOLVED,
                         "SEARCH_PLAN_FOUND_AND_OUT_OF_TIME": SOLVED,
@@ -303,10 +304,14 @@ class Oracle:
         args = [*self._search_args(bound, planner), "--internal-plan-file", plan_path]
         streamed = removed
         if planner.whole_task:
-            args += ["--removed", ",".join(map(str, sorted(removed))),
-                     "--layers", str(Path(self._workdir.name) / "symbolic-layers")]
+            listed = ",".join(map(str, sorted(removed)))
+            if len(listed) > MAX_ARGUMENT_CHARS:  # Linux takes at most 128 KiB in one argument
+                Path(plan_path + ".removed").write_text(listed)
+                listed = "@" + plan_path + ".removed"
+            args += ["--removed", listed, "--layers", str(Path(self._workdir.name) / "symbolic-layers")]
             streamed = frozenset()
         run = self.run_binary(streamed, args, limit, cancel, initial, cpu_limit, planner.command)
+        Path(plan_path + ".removed").unlink(missing_ok=True)
         exit_code, stdout, stderr, elapsed = run.exit_code, run.stdout, run.stderr, run.seconds
         if run.stopped:
             return PlanResult(SKIPPED, planner=planner.name, message="the call was stopped")

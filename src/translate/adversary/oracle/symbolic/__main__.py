@@ -25,12 +25,13 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="symbolic", description=__doc__)
     parser.add_argument("--search", default="symbolic()")
     parser.add_argument("--internal-plan-file", default="sas_plan")
-    parser.add_argument("--removed", default="", help="operator indices the plan must avoid, comma-separated")
+    parser.add_argument("--removed", default="", help="operator indices the plan must avoid, comma-separated (@FILE: in FILE)")
     parser.add_argument("--layers", type=Path, default=None, help="where the whole task's goal distances are kept")
     args = parser.parse_args(argv)
     try:
-        removed = frozenset(int(index) for index in args.removed.split(",") if index.strip())
-    except ValueError:
+        listed = Path(args.removed[1:]).read_text() if args.removed.startswith("@") else args.removed
+        removed = frozenset(int(index) for index in listed.split(",") if index.strip())
+    except (OSError, ValueError):
         print(f"symbolic: --removed {args.removed!r}: expected operator indices", file=sys.stderr)
         return code("SEARCH_INPUT_ERROR")
     if not args.search.strip().startswith("symbolic("):
