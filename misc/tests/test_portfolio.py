@@ -110,4 +110,4 @@ def test_a_late_starter_does_not_start_once_the_race_is_over():
     result = portfolio._after(30.0, stop, "symbolic()", lambda: (_ for _ in ()).throw(AssertionError("started")))
     assert result.status == "skipped" and time.monotonic() - started < 5
     assert portfolio._after(0.0, threading.Event(), "x", lambda: "called") == "called"
-    assert "symbolic()" in portfolio.STARTS  # it starts after blind has stopped: at most three racers at once
+    assert "symbolic()" in portfolio.STARTS  # it starts late: where FD's searches answer at once, it never runs

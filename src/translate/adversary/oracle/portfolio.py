@@ -10,7 +10,7 @@ and its planner answers every later question of the attack.
 Side by side costs CPU time, which FD's limits count (core/budget.py). So each candidate but the
 first has a window (WINDOWS: seconds, and a share of the time left) after which it stops: blind
 soon (it fills memory on large tasks), ipdb later (its pattern search takes seconds before it
-pays off); lmcut, the former default, goes on to the end. The symbolic search starts late (STARTS).
+pays off); lmcut, the former default, goes on to the end. The symbolic search starts after 2 s (STARTS).
 """
 
 from __future__ import annotations
@@ -25,11 +25,12 @@ from .fd_search import DEFINITIVE, SKIPPED, Oracle, PlanResult
 # candidate search -> (seconds, share of the time left): it stops at the smaller; absent: no window
 WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (3.0, 0.02), "symbolic()": (60.0, 0.20)}
 # candidate -> when it starts (seconds, share of the time left, the smaller), its window counted from then.
-# The symbolic search starts after blind has stopped, once FD's searches have had 5 s: with four racers
-# on two cores, transport-tc1 p02's frontier took 8.6 s instead of 5.1 (ipdb answers there in about 4 s
-# beside lmcut and blind), and 6.8 s with a start at 3 s. Where the symbolic search wins (floortile:
-# 4 s against lmcut's 17 s), five seconds matter less.
-STARTS = {"symbolic()": (5.0, 0.03)}
+# The symbolic search starts a second before blind stops: its first call runs the whole task's backward search
+# (symbolic/distances.py), and with it every later question is cheap. Frontiers (robustness-curve.py,
+# two runs each) with a start at 2 s instead of 5 s: floortile p01-4-3-2 compiled 15.1-15.4 -> 11.7-12.7 s,
+# hiking ptesting-2-4-3 15.3 -> 6.7-7.4 s (the symbolic search now wins), transport-tc1 p02 3.4-3.5 -> 3.4-3.6 s,
+# p03 5.8-6.3 -> 7.2-8.1 s (ipdb wins there; the peer takes 12 s), hiking ptesting-2-2-3 6.7 -> 7.0 s.
+STARTS = {"symbolic()": (2.0, 0.03)}
 
 
 def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: float | None = None) -> PlanResult:
