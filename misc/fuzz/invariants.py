@@ -221,7 +221,9 @@ def _sas_problem(text: str) -> str | None:
 def _claims(case: Case, result: Result, run_dir: Path) -> list[str]:
     """Why this run says the attacked task is unsolvable (empty: it does not)."""
     found = []
-    unsolvable = {code(n) for n in ("TRANSLATE_UNSOLVABLE", "SEARCH_UNSOLVABLE", "SEARCH_UNSOLVED_INCOMPLETE")}
+    # FD's 12 (SEARCH_UNSOLVED_INCOMPLETE) says no plan was found, not that none exists: an incomplete search,
+    # or an online agent stopped by its step limit (seed 29, case 231: steps=3 against a 6-step plan)
+    unsolvable = {code(n) for n in ("TRANSLATE_UNSOLVABLE", "SEARCH_UNSOLVABLE")}
     if case.target == "driver" and "--adversary" in case.argv and result.code in unsolvable \
             and search_ran(case, result):
         found.append(f"exit {result.code}")
