@@ -14,9 +14,9 @@ import math
 import time
 from typing import Any, AbstractSet, Callable
 
-from .distances import Layers, _union
+from .distances import Layers
 from .encoding import Encoding, Relation
-from .search import NODE_LIMIT, NodeLimit, Outcome
+from .search import NODE_LIMIT, NodeLimit, Outcome, union
 
 
 class AStar:
@@ -58,7 +58,7 @@ class AStar:
             for step, relations in self.by_cost.items():
                 self._check_nodes()
                 images = [enc.successors(states, r) for r in relations]
-                self._add(g + step, _union(images, false) & ~closed)
+                self._add(g + step, union(images) & ~closed)  # each cost has a relation
         bounded = self.bound < math.inf
         return Outcome(math.inf, [], self.bound if bounded else math.inf, proved_unsolvable=not bounded)
 

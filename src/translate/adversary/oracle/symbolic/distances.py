@@ -11,17 +11,15 @@ the index last, under a lock.
 from __future__ import annotations
 
 import fcntl
-import functools
 import hashlib
 import json
-import operator
 import os
 import time
 from pathlib import Path
 from typing import Any
 
 from .encoding import Encoding
-from .search import Search
+from .search import Search, union
 
 INDEX = "layers.json"
 # CPU seconds the backward search gets: floortile p01-4-3-2's takes 1.6 s alone and more than 2 s beside
@@ -41,7 +39,7 @@ def exhaust(search: Search, seconds: float) -> Layers | None:
         if time.process_time() > deadline or len(search.enc.bdd) > search.node_limit // 2:
             return None
         search.expand(backward)
-    return [(cost, _union(layers, search.enc.bdd.false)) for cost, layers in sorted(backward.closed_layers.items())]
+    return [(cost, union(layers)) for cost, layers in sorted(backward.closed_layers.items())]
 
 
 class DistanceStore:
@@ -102,6 +100,3 @@ class _Lock:
     def __exit__(self, *exc) -> None:
         self.file.close()
 
-
-def _union(sets: list[Any], false: Any) -> Any:
-    return functools.reduce(operator.or_, sets, false)

@@ -109,9 +109,9 @@ class Search:
             sublayers.append(new)
             side.closed |= new
             reached = self._successors(side, new, [r for r in self.relations if r.cost == 0])
-            new = _union(list(reached.values()) or [false]) & ~side.closed
+            new = union(list(reached.values()) or [false]) & ~side.closed
         side.closed_layers[g] = sublayers
-        everything = _union(sublayers)
+        everything = union(sublayers)
         self._meet(side, g, everything)
         paid = [r for r in self.relations if r.cost > 0 and g + r.cost < self.bound]
         for cost, image in self._successors(side, everything, paid).items():
@@ -126,7 +126,7 @@ class Search:
             image = enc.successors(states, relation) if side.forward else enc.predecessors(states, relation)
             if image != false:
                 by_cost.setdefault(relation.cost, []).append(image)
-        images = {cost: _union(found) for cost, found in by_cost.items()}
+        images = {cost: union(found) for cost, found in by_cost.items()}
         if not side.forward:
             images = {cost: image & enc.valid for cost, image in images.items()}
         return images
@@ -188,7 +188,7 @@ class Search:
 
     def _union(self, side: Frontier, cost: int) -> Any | None:
         subs = side.closed_layers.get(cost)
-        return _union(subs) if subs else None
+        return union(subs) if subs else None
 
     @staticmethod
     def _sublayer(side: Frontier, state: Any, cost: int) -> int:
@@ -200,5 +200,6 @@ class Search:
         return 0
 
 
-def _union(layers: list[Any]) -> Any:
+def union(layers: list[Any]) -> Any:
+    """The union of a nonempty list of BDDs."""
     return functools.reduce(operator.or_, layers)
