@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from .encoding import Encoding
-from .search import Search, union
+from .search import CHECK_EVERY_S, Search, union
 
 INDEX = "layers.json"
 # CPU seconds the backward search gets: floortile p01-4-3-2's takes 1.6 s alone and more than 2 s beside
@@ -35,9 +35,15 @@ def exhaust(search: Search, seconds: float) -> Layers | None:
     a bidirectional search, its backward work not lost."""
     deadline = time.process_time() + seconds
     backward = search.sides[1]
+    next_count = 0.0
     while backward.open:
-        if time.process_time() > deadline or len(search.enc.bdd) > search.node_limit // 2:
+        now = time.process_time()
+        if now > deadline:
             return None
+        if now >= next_count:  # counting live nodes collects garbage first: 0.6 of 1.6 s on floortile, each step
+            next_count = now + CHECK_EVERY_S
+            if len(search.enc.bdd) > search.node_limit // 2:
+                return None
         search.expand(backward)
     return [(cost, union(layers)) for cost, layers in sorted(backward.closed_layers.items())]
 
