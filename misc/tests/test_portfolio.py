@@ -4,6 +4,7 @@ the oracle keeps the winner, and a plain planner is called as before."""
 from __future__ import annotations
 
 from adversarial_translate.adversary.core.budget import Budget
+from adversarial_translate.adversary.oracle import processes
 from adversarial_translate.adversary.oracle.fd_search import Oracle
 from adversarial_translate.adversary.oracle.planner_config import from_text, optimal_planner, portfolio_searches
 from adversarial_translate.adversary.oracle.portfolio import race
@@ -57,7 +58,7 @@ def test_a_cancelled_call_stops_at_once_and_leaves_no_process():
         oracle.close()
     assert result.status == "skipped" and time.monotonic() - start < 3
     from adversarial_translate.adversary.oracle import fd_search
-    assert not fd_search._LIVE.processes
+    assert not processes.LIVE.processes
 
 
 def test_cancellable_calls_side_by_side_all_get_their_whole_input():

@@ -10,7 +10,7 @@ from __future__ import annotations
 import contextlib
 import os
 import time
-from typing import Iterator
+from typing import Callable, Iterator
 
 
 # Below this many seconds left, no planner call is worth starting.
@@ -21,14 +21,17 @@ class Budget:
     def __init__(self, limit_s: float | None, reserve_s: float = 0.0) -> None:
         self.limit_s = limit_s
         self.reserve_s = reserve_s
+        # CPU seconds of children still running that os.times does not count until they are reaped
+        # (the symbolic servers, up for a whole attack)
+        self.cpu_sources: list[Callable[[], float]] = []
         self._wall_start = time.monotonic()
         self._cpu_start = self._cpu()
         self.exhausted = False
 
-    @staticmethod
-    def _cpu() -> float:
+    def _cpu(self) -> float:
         times = os.times()
-        return times.user + times.system + times.children_user + times.children_system
+        return (times.user + times.system + times.children_user + times.children_system
+                + sum(source() for source in self.cpu_sources))
 
     def elapsed(self) -> float:
         wall = time.monotonic() - self._wall_start

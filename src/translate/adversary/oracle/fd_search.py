@@ -9,8 +9,6 @@ from __future__ import annotations
 import contextlib
 import os
 import re
-import resource
-import shutil
 import signal
 import subprocess
 import tempfile
@@ -29,6 +27,8 @@ from ...errors import OracleError, code
 from ...resources import available_cores
 from ..core.budget import MIN_CALL_S, Budget
 from .planner_config import PlannerConfig
+from .processes import CANCEL_POLL_S, LIVE, BinaryRun, stop_all_calls  # noqa: F401 (stop_all_calls: the translator's)
+from .symbolic_servers import SymbolicServers
 from .render import SASText
 
 SOLVED, UNSOLVABLE, BOUND, GAVE_UP, TIMEOUT, MEMORY, UNSUPPORTED, SKIPPED, ERROR = (
@@ -36,7 +36,6 @@ SOLVED, UNSOLVABLE, BOUND, GAVE_UP, TIMEOUT, MEMORY, UNSUPPORTED, SKIPPED, ERROR
     "unsupported", "skipped", "error")
 STATUSES = (SOLVED, UNSOLVABLE, BOUND, GAVE_UP, TIMEOUT, MEMORY, UNSUPPORTED, SKIPPED, ERROR)
 DEFINITIVE = (SOLVED, UNSOLVABLE, BOUND)
-CANCEL_POLL_S = 0.05  # how often a cancellable call looks at its flag
 MAX_ARGUMENT_CHARS = 100_000  # a longer removal set goes to the symbolic search in a file
 # FD's search exit codes (by name in its returncodes module) -> our status
 _STATUS_BY_CODE_NAME = {"SUCCESS": SOLVED, "SEARCH_PLAN_FOUND_AND_OUT_OF_MEMORY": SOLVED,
@@ -45,75 +44,6 @@ _STATUS_BY_CODE_NAME = {"SUCCESS": SOLVED, "SEARCH_PLAN_FOUND_AND_OUT_OF_MEMORY"
                         "SEARCH_UNSOLVABLE_WITHIN_BOUND": BOUND, "SEARCH_OUT_OF_MEMORY": MEMORY,
                         "SEARCH_OUT_OF_TIME": TIMEOUT, "SEARCH_OUT_OF_MEMORY_AND_TIME": TIMEOUT,
                         "SEARCH_UNSUPPORTED": UNSUPPORTED}
-
-
-class _LiveCalls:
-    """Every running `downward` process and oracle temp directory of this process, so a signal
-    handler can end them all (`stop_all`) before the translator exits, leaving no orphan behind."""
-
-    def __init__(self) -> None:
-        self.stopping = False
-        self.processes: set[subprocess.Popen] = set()
-        self.workdirs: set[str] = set()
-
-    def start(self, cmd: list[str], cpu_limit: float | None = None) -> subprocess.Popen | None:
-        """Popen for one planner call, with at most `cpu_limit` CPU seconds; None once stopping (no new
-        call starts then)."""
-        if self.stopping:
-            return None
-        process = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                   stderr=subprocess.PIPE, text=True)
-        self.processes.add(process)
-        if cpu_limit is not None:
-            _limit_cpu(process, cpu_limit)
-        if self.stopping:  # a signal came while it started: the handler may have missed it
-            process.kill()
-        return process
-
-    def finish(self, process: subprocess.Popen) -> None:
-        """After a call (answered, timed out or failed): the process is gone and its pipes closed."""
-        if process.poll() is None:
-            process.kill()
-            process.communicate()
-        self.processes.discard(process)
-
-    def stop_all(self, wait_s: float = 5.0) -> None:
-        """Kill every call and reap it with waitpid, not Popen.wait: the handler may have interrupted
-        the main thread inside Popen.wait, whose lock it then holds."""
-        self.stopping = True
-        processes = list(self.processes)
-        for process in processes:
-            with contextlib.suppress(OSError):
-                process.kill()
-        deadline = time.monotonic() + wait_s
-        for process in processes:
-            while time.monotonic() < deadline:
-                try:
-                    if os.waitpid(process.pid, os.WNOHANG)[0]:
-                        break
-                except ChildProcessError:
-                    break  # reaped already
-                time.sleep(0.01)
-        for workdir in list(self.workdirs):
-            shutil.rmtree(workdir, ignore_errors=True)
-
-
-_LIVE = _LiveCalls()
-
-
-def _limit_cpu(process: subprocess.Popen, seconds: float) -> None:
-    """RLIMIT_CPU on a started child (the CPU it used before counts too, so setting it just after the
-    start is exact): an effort cap that does not shrink when other processes share the cores, as a
-    wall-clock cap does. The child gets SIGXCPU at the soft limit (read as a timeout)."""
-    soft = max(1, round(seconds))
-    with contextlib.suppress(OSError, ValueError):  # the child has ended already
-        resource.prlimit(process.pid, resource.RLIMIT_CPU, (soft, soft + 1))
-
-
-def stop_all_calls() -> None:
-    """End every planner call and remove every oracle temp directory: for a handler of SIGINT or
-    SIGTERM that then ends the process (no new call starts after this)."""
-    _LIVE.stop_all()
 
 
 @lru_cache(maxsize=1)
@@ -140,17 +70,6 @@ class PlanResult:
     @property
     def unsolvable(self) -> bool:
         return self.status == UNSOLVABLE
-
-
-@dataclass(frozen=True)
-class BinaryRun:
-    """One run of FD's search binary; exit_code None: it ran out of time or was stopped."""
-
-    exit_code: int | None
-    stdout: str
-    stderr: str
-    seconds: float
-    stopped: bool = False
 
 
 @dataclass
@@ -198,11 +117,14 @@ class Oracle:
         self._cache: dict[tuple, PlanResult] = {}
         self._lock = threading.Lock()
         self._workdir = tempfile.TemporaryDirectory(prefix="adversary-oracle-")
-        _LIVE.workdirs.add(self._workdir.name)
+        LIVE.workdirs.add(self._workdir.name)
+        self._servers: SymbolicServers | None = None  # the symbolic search's, once it is asked
 
     def close(self) -> None:
+        if self._servers is not None:
+            self._servers.close()
         self._workdir.cleanup()
-        _LIVE.workdirs.discard(self._workdir.name)
+        LIVE.workdirs.discard(self._workdir.name)
 
     def switch_planner(self, planner: PlannerConfig) -> None:
         self.planner = planner
@@ -270,7 +192,7 @@ class Oracle:
         must write all of stdin in one call, since a retry after its timeout sends no more input."""
         text = self.text.render(frozenset(removed), initial)
         start = time.monotonic()
-        process = _LIVE.start([*(command or [str(self.binary)]), *args], cpu_limit)
+        process = LIVE.start([*(command or [str(self.binary)]), *args], cpu_limit)
         if process is None:
             return BinaryRun(None, "", "", 0.0, stopped=True)
         finished = threading.Event()
@@ -290,10 +212,17 @@ class Oracle:
             return BinaryRun(None, stdout or "", stderr or "", time.monotonic() - start)
         finally:
             finished.set()
-            _LIVE.finish(process)
+            LIVE.finish(process)
         if cancel is not None and cancel.is_set() and process.returncode < 0:
             return BinaryRun(None, "", "", time.monotonic() - start, stopped=True)
         return BinaryRun(process.returncode, stdout, stderr, time.monotonic() - start)
+
+    def _symbolic_servers(self, planner: PlannerConfig, layers: str) -> SymbolicServers:
+        with self._lock:
+            if self._servers is None:
+                self._servers = SymbolicServers([*planner.command, "--serve", "--layers", layers], self.text.render())
+                self.budget.cpu_sources.append(self._servers.live_cpu)
+            return self._servers
 
     def _run(self, removed: frozenset[int], bound: float | None, limit: float | None,
              planner: PlannerConfig, cancel: threading.Event | None = None,
@@ -302,16 +231,19 @@ class Oracle:
         os.close(handle)
         os.unlink(plan_path)
         args = [*self._search_args(bound, planner), "--internal-plan-file", plan_path]
-        streamed = removed
-        if planner.whole_task:
+        layers = str(Path(self._workdir.name) / "symbolic-layers")
+        if planner.whole_task and initial is None:  # a server that knows the task answers
+            run = self._symbolic_servers(planner, layers).ask(removed, bound, plan_path, limit, cancel, cpu_limit)
+        elif planner.whole_task:  # another initial state (the online loop's): a call of its own
             listed = ",".join(map(str, sorted(removed)))
             if len(listed) > MAX_ARGUMENT_CHARS:  # Linux takes at most 128 KiB in one argument
                 Path(plan_path + ".removed").write_text(listed)
                 listed = "@" + plan_path + ".removed"
-            args += ["--removed", listed, "--layers", str(Path(self._workdir.name) / "symbolic-layers")]
-            streamed = frozenset()
-        run = self.run_binary(streamed, args, limit, cancel, initial, cpu_limit, planner.command)
-        Path(plan_path + ".removed").unlink(missing_ok=True)
+            args += ["--removed", listed, "--layers", layers]
+            run = self.run_binary(frozenset(), args, limit, cancel, initial, cpu_limit, planner.command)
+            Path(plan_path + ".removed").unlink(missing_ok=True)
+        else:
+            run = self.run_binary(removed, args, limit, cancel, initial, cpu_limit, planner.command)
         exit_code, stdout, stderr, elapsed = run.exit_code, run.stdout, run.stderr, run.seconds
         if run.stopped:
             return PlanResult(SKIPPED, planner=planner.name, message="the call was stopped")

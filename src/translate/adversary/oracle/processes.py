@@ -1,0 +1,96 @@
+"""Every child process the oracle starts, in one place: so a signal handler can end them all.
+
+A planner call is one process (FD's search binary, or our symbolic search); a symbolic server
+(symbolic_servers.py) is one process for many calls. All start here and are registered until reaped.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import resource
+import shutil
+import subprocess
+import time
+from dataclasses import dataclass
+
+CANCEL_POLL_S = 0.05  # how often a cancellable call looks at its flag
+
+@dataclass(frozen=True)
+class BinaryRun:
+    """One run of FD's search binary; exit_code None: it ran out of time or was stopped."""
+
+    exit_code: int | None
+    stdout: str
+    stderr: str
+    seconds: float
+    stopped: bool = False
+
+
+class LiveCalls:
+    """Every running `downward` process and oracle temp directory of this process, so a signal
+    handler can end them all (`stop_all`) before the translator exits, leaving no orphan behind."""
+
+    def __init__(self) -> None:
+        self.stopping = False
+        self.processes: set[subprocess.Popen] = set()
+        self.workdirs: set[str] = set()
+
+    def start(self, cmd: list[str], cpu_limit: float | None = None) -> subprocess.Popen | None:
+        """Popen for one planner call, with at most `cpu_limit` CPU seconds; None once stopping (no new
+        call starts then)."""
+        if self.stopping:
+            return None
+        process = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                   stderr=subprocess.PIPE, text=True)
+        self.processes.add(process)
+        if cpu_limit is not None:
+            limit_cpu(process, cpu_limit)
+        if self.stopping:  # a signal came while it started: the handler may have missed it
+            process.kill()
+        return process
+
+    def finish(self, process: subprocess.Popen) -> None:
+        """After a call (answered, timed out or failed): the process is gone and its pipes closed."""
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
+        self.processes.discard(process)
+
+    def stop_all(self, wait_s: float = 5.0) -> None:
+        """Kill every call and reap it with waitpid, not Popen.wait: the handler may have interrupted
+        the main thread inside Popen.wait, whose lock it then holds."""
+        self.stopping = True
+        processes = list(self.processes)
+        for process in processes:
+            with contextlib.suppress(OSError):
+                process.kill()
+        deadline = time.monotonic() + wait_s
+        for process in processes:
+            while time.monotonic() < deadline:
+                try:
+                    if os.waitpid(process.pid, os.WNOHANG)[0]:
+                        break
+                except ChildProcessError:
+                    break  # reaped already
+                time.sleep(0.01)
+        for workdir in list(self.workdirs):
+            shutil.rmtree(workdir, ignore_errors=True)
+
+
+LIVE = LiveCalls()
+
+
+def limit_cpu(process: subprocess.Popen, seconds: float) -> None:
+    """RLIMIT_CPU on a started child (the CPU it used before counts too, so setting it just after the
+    start is exact): an effort cap that does not shrink when other processes share the cores, as a
+    wall-clock cap does. The child gets SIGXCPU at the soft limit (read as a timeout)."""
+    soft = max(1, round(seconds))
+    with contextlib.suppress(OSError, ValueError):  # the child has ended already
+        resource.prlimit(process.pid, resource.RLIMIT_CPU, (soft, soft + 1))
+
+
+def stop_all_calls() -> None:
+    """End every planner call and remove every oracle temp directory: for a handler of SIGINT or
+    SIGTERM that then ends the process (no new call starts after this)."""
+    LIVE.stop_all()
