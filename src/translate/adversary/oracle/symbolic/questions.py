@@ -12,7 +12,7 @@ import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import AbstractSet, Callable
+from typing import AbstractSet, Callable, TypeVar
 
 from ....errors import code
 from .astar import AStar
@@ -20,6 +20,8 @@ from .distances import BACKWARD_S, DistanceStore, Layers, exhaust
 from .encoding import Encoding, out_of_memory
 from .sas_text import Task, Unsupported, read
 from .search import Search
+
+T = TypeVar("T")
 
 
 @dataclass
@@ -50,14 +52,9 @@ class Questions:
         def report(lower: float) -> None:
             self.log(f"[t={time.monotonic() - start:.3f}s] f = {lower:g}")
 
-        try:
-            outcome = self._search(removed, bound, report).run()
-        except MemoryError:
-            return Answer(code("SEARCH_OUT_OF_MEMORY"), error="symbolic: out of memory")
-        except ValueError as why:
-            if not out_of_memory(why):
-                raise
-            return Answer(code("SEARCH_OUT_OF_MEMORY"), error="symbolic: out of memory (CUDD's cap)")
+        outcome = _or_out_of_memory(lambda: self._search(removed, bound, report).run())
+        if isinstance(outcome, Answer):
+            return outcome
         if outcome.cost == math.inf:
             if outcome.proved_unsolvable:
                 return Answer(code("SEARCH_UNSOLVABLE"), "Completely explored state space -- no solution!")
@@ -96,8 +93,13 @@ def load(text: str, layers_dir: Path | None, log: Callable[[str], None] = lambda
         return Answer(code("SEARCH_UNSUPPORTED"), error=f"symbolic: unsupported: {why}")
     except (ValueError, StopIteration, IndexError) as why:
         return Answer(code("SEARCH_INPUT_ERROR"), error=f"symbolic: cannot read the SAS task: {why}")
+    return _or_out_of_memory(lambda: Questions(task, layers_dir, log))
+
+
+def _or_out_of_memory(call: Callable[[], T]) -> T | Answer:
+    """`call()`, or FD's out-of-memory answer where the BDDs outgrew the node limit or CUDD's memory cap."""
     try:
-        return Questions(task, layers_dir, log)
+        return call()
     except MemoryError:
         return Answer(code("SEARCH_OUT_OF_MEMORY"), error="symbolic: out of memory")
     except ValueError as why:
