@@ -44,7 +44,14 @@ def split_task(task: SASTask) -> list[Unit]:
     init = task.init.values
     follower_writes = {var for i in followers for var, _ in compiled[i].all_effects}
     goal_vars = {var for var, _ in task.goal.pairs}
-    follower_pre = [(position, dict(compiled[i].pre)) for position, i in enumerate(followers)]
+    # follower positions by the facts and variables their preconditions name: a leader's changes are looked up,
+    # not matched against every follower (632 leaders x 1264 followers took 1.4 s on hiking ptesting-2-2-3)
+    needing: dict[tuple[int, int], set[int]] = {}
+    needing_var: dict[int, set[int]] = {}
+    for position, i in enumerate(followers):
+        for var, value in compiled[i].pre:
+            needing.setdefault((var, value), set()).add(position)
+            needing_var.setdefault(var, set()).add(position)
     units = []
     for i in leaders:
         op, name = compiled[i], task.operators[i].name
@@ -58,12 +65,12 @@ def split_task(task: SASTask) -> list[Unit]:
             if var in follower_writes or var in goal_vars:
                 raise UnsupportedTask(f"leader action {name} changes a fact that follower actions change or the goal "
                                       f"names: that needs a leader search, not supported")
-        enabled = [followers[p] for p, pre in follower_pre if any(pre.get(var) == value for var, value in changes.items())]
+        enabled = set().union(*(needing.get(fact, ()) for fact in changes.items()))
         if enabled:
-            raise UnsupportedTask(f"leader action {name} enables follower action {task.operators[enabled[0]].name}: "
-                                  f"that needs a leader search, not supported")
-        killed = frozenset(p for p, pre in follower_pre
-                           if any(var in pre and pre[var] != value for var, value in changes.items()))
+            raise UnsupportedTask(f"leader action {name} enables follower action "
+                                  f"{task.operators[followers[min(enabled)]].name}: that needs a leader search, not supported")
+        killed = frozenset().union(*(needing_var.get(var, set()) - needing.get((var, value), set())
+                                     for var, value in changes.items()))
         units.append(Unit(name, killed, op.cost))
     task.operators = [task.operators[i] for i in followers]
     return units
