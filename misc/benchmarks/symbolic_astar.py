@@ -6,9 +6,11 @@
 Per task (default: floortile p01-4-3-2, hiking ptesting-2-4-3, data-network p01, tetris p03-4 of the
 shared benchmarks): the optimal plan, then the questions an attack asks first: the task minus each
 operator of that plan, one at a time. Each question is asked of both searches through the oracle,
-one call at a time; the figures are the CPU seconds of the search processes (getrusage of the
-children, so a loaded machine changes them less than wall-clock), the first question (where A* also
-computes the goal distances) apart from the rest. Both must give the same costs.
+one call at a time; the figures are CPU seconds of the search processes (getrusage of the children and
+what the symbolic servers report, so a loaded machine changes them less than wall-clock), the first
+question (where A* also computes the goal distances) apart from the rest. The A* answers through the
+oracle's servers (symbolic_servers.py), the bidirectional search a call per question, so the figures
+include what the servers save. Both must give the same costs.
 """
 
 from __future__ import annotations
@@ -31,18 +33,19 @@ COLUMNS = ("task", "questions", "first_astar_s", "first_bidir_s", "rest_astar_s"
            "median_ratio", "same_costs")
 
 
-def children_cpu() -> float:
+def children_cpu(oracle: Oracle) -> float:
+    """CPU seconds of the search processes: those ended, and the oracle's symbolic servers still up."""
     usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return usage.ru_utime + usage.ru_stime
+    return usage.ru_utime + usage.ru_stime + sum(source() for source in oracle.budget.cpu_sources)
 
 
 def timed(oracle: Oracle, questions: list[frozenset[int]]) -> tuple[list[float], list[float | None]]:
     """CPU seconds and cost (None: no plan) of each question, asked one at a time."""
     seconds, costs = [], []
     for removed in questions:
-        before = children_cpu()
+        before = children_cpu(oracle)
         result = oracle.solve(removed)
-        seconds.append(children_cpu() - before)
+        seconds.append(children_cpu(oracle) - before)
         costs.append(result.cost if result.solved else None if result.unsolvable else result.status)
     return seconds, costs
 
