@@ -28,8 +28,8 @@ from ...resources import available_cores
 from ..core.budget import MIN_CALL_S, Budget
 from .planner_config import PlannerConfig
 from .processes import CANCEL_POLL_S, LIVE, BinaryRun, stop_all_calls  # noqa: F401 (stop_all_calls: the translator's)
-from .symbolic_servers import SymbolicServers
 from .render import SASText
+from .symbolic_servers import SymbolicServers
 
 SOLVED, UNSOLVABLE, BOUND, GAVE_UP, TIMEOUT, MEMORY, UNSUPPORTED, SKIPPED, ERROR = (
     "solved", "unsolvable", "no-plan-within-bound", "gave-up", "timeout", "out-of-memory",

@@ -28,8 +28,9 @@ class BinaryRun:
 
 
 class LiveCalls:
-    """Every running `downward` process and oracle temp directory of this process, so a signal
-    handler can end them all (`stop_all`) before the translator exits, leaving no orphan behind."""
+    """Every running child (FD's search, a symbolic call or server) and oracle temp directory of this
+    process, so a signal handler can end them all (`stop_all`) before the translator exits, leaving no
+    orphan behind."""
 
     def __init__(self) -> None:
         self.stopping = False
