@@ -112,3 +112,32 @@ def test_a_late_starter_does_not_start_once_the_race_is_over():
     assert result.status == "skipped" and time.monotonic() - started < 5
     assert portfolio._after(0.0, threading.Event(), "x", lambda: "called") == "called"
     assert "symbolic()" in portfolio.STARTS  # it starts late: where FD's searches answer at once, it never runs
+
+
+def test_a_winner_out_of_memory_on_a_later_question_is_replaced_by_a_new_race(monkeypatch):
+    """Blind A* wins nomystery-tc8 prob17's first question and fills 4 GB on its third: the question is
+    raced again among the others, and their winner serves the rest (here blind's memory is made to fail)."""
+    from adversarial_translate.adversary.oracle.fd_search import MEMORY, PlanResult
+    task = translate(DOMAIN, AIR_CARGO / "p04.pddl")
+    reference = Oracle(task, from_text("astar(lmcut())"), Budget(120), jobs=1)
+    oracle = Oracle(task, optimal_planner("auto"), Budget(120), jobs=1)
+    run = Oracle._run
+
+    def blind_fills_memory(self, removed, bound, limit, planner, *rest):
+        if planner.name == "astar(blind())" and removed:
+            return PlanResult(MEMORY, planner=planner.name, message="exit code 22")
+        return run(self, removed, bound, limit, planner, *rest)
+
+    monkeypatch.setattr(Oracle, "_run", blind_fills_memory)
+    try:
+        blind = next(c for c in oracle.portfolio if c.name == "astar(blind())")
+        oracle.switch_planner(blind)  # as if blind had won the first question
+        assert oracle.solve().solved  # the unattacked task: blind answers
+        removed = frozenset(reference.solve().plan[:1])
+        result = oracle.solve(removed)
+        assert result.solved and result.cost == reference.solve(removed).cost
+        assert oracle.planner.name != blind.name and oracle._failed == {blind.name}
+        assert oracle.solve(frozenset(reference.solve().plan[1:2])).planner == oracle.planner.name
+    finally:
+        oracle.close()
+        reference.close()

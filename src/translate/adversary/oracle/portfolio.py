@@ -18,9 +18,10 @@ from __future__ import annotations
 import threading
 import time
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
-from typing import AbstractSet, Callable
+from typing import AbstractSet, Callable, Sequence
 
 from .fd_search import DEFINITIVE, SKIPPED, Oracle, PlanResult
+from .planner_config import PlannerConfig
 
 # candidate search -> (seconds, share of the time left): it stops at the smaller; absent: no window
 WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (3.0, 0.02), "symbolic()": (60.0, 0.20)}
@@ -33,13 +34,15 @@ WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (3.0, 0.02), "symbol
 STARTS = {"symbolic()": (2.0, 0.03)}
 
 
-def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: float | None = None) -> PlanResult:
-    """The first question answered by whichever candidate of the oracle's portfolio is fastest on it;
-    the oracle keeps that one as its planner. Each candidate gets at most `cpu_limit` CPU seconds.
-    Without a portfolio, a plain call."""
-    candidates = list(oracle.planner.portfolio)
+def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: float | None = None,
+         bound: float | None = None, time_limit: float | None = None,
+         candidates: Sequence[PlannerConfig] | None = None) -> PlanResult:
+    """The first question answered by whichever candidate of the oracle's portfolio (or of `candidates`)
+    is fastest on it; the oracle keeps that one as its planner. Each candidate gets at most `cpu_limit`
+    CPU seconds and `time_limit` seconds. Without a portfolio, a plain call."""
+    candidates = list(oracle.planner.portfolio if candidates is None else candidates)
     if not candidates:
-        return oracle.solve(removed, cpu_limit=cpu_limit)
+        return oracle.solve(removed, bound, time_limit, cpu_limit=cpu_limit)
     started, remaining = time.monotonic(), oracle.budget.remaining()
     delays = {c.name: _seconds(STARTS[c.name], remaining) for c in candidates if c.name in STARTS}
     closes = {}
@@ -52,7 +55,7 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
     results: dict[str, PlanResult] = {}
     with ThreadPoolExecutor(max_workers=len(candidates)) as pool:
         running = {pool.submit(_after, delays.get(c.name, 0.0), stops[c.name], c.name,
-                               lambda c=c: oracle.solve(removed, None, None, c, stops[c.name], None, cpu_limit)): c
+                               lambda c=c: oracle.solve(removed, bound, time_limit, c, stops[c.name], None, cpu_limit)): c
                    for c in candidates}
         while running:
             open_windows = [closes[c.name] for c in running.values()
