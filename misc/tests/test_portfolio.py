@@ -7,7 +7,7 @@ from adversarial_translate.adversary.core.budget import Budget
 from adversarial_translate.adversary.oracle import processes
 from adversarial_translate.adversary.oracle.fd_search import Oracle
 from adversarial_translate.adversary.oracle.planner_config import from_text, optimal_planner, portfolio_searches
-from adversarial_translate.adversary.oracle.portfolio import race
+from adversarial_translate.adversary.oracle.portfolio import race, replace_after_memory
 from conftest import AIR_CARGO, DOMAIN, translate
 
 
@@ -132,11 +132,12 @@ def test_a_winner_out_of_memory_on_a_later_question_is_replaced_by_a_new_race(mo
     try:
         blind = next(c for c in oracle.portfolio if c.name == "astar(blind())")
         oracle.switch_planner(blind)  # as if blind had won the first question
+        oracle.on_memory = replace_after_memory
         assert oracle.solve().solved  # the unattacked task: blind answers
         removed = frozenset(reference.solve().plan[:1])
         result = oracle.solve(removed)
         assert result.solved and result.cost == reference.solve(removed).cost
-        assert oracle.planner.name != blind.name and oracle._failed == {blind.name}
+        assert oracle.planner.name != blind.name and oracle.failed == {blind.name}
         assert oracle.solve(frozenset(reference.solve().plan[1:2])).planner == oracle.planner.name
     finally:
         oracle.close()

@@ -18,7 +18,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
-from typing import AbstractSet, Iterable, Sequence
+from typing import AbstractSet, Callable, Iterable, Sequence
 
 from fast_downward.translate.sas_tasks import SASTask
 
@@ -115,7 +115,9 @@ class Oracle:
             self.index_by_name.setdefault(op.name, []).append(index)
         self.stats = OracleStats()
         self.portfolio = planner.portfolio  # planner=auto's candidates, for replacing one that fails
-        self._failed: set[str] = set()  # candidates that ran out of memory on a question
+        self.failed: set[str] = set()  # candidates that ran out of memory on a question
+        # set by planner=auto's race (portfolio.py): what to do when the planner it chose runs out of memory
+        self.on_memory: Callable[..., PlanResult] | None = None
         self._cache: dict[tuple, PlanResult] = {}
         self._lock = threading.Lock()
         self._workdir = tempfile.TemporaryDirectory(prefix="adversary-oracle-")
@@ -130,6 +132,13 @@ class Oracle:
 
     def switch_planner(self, planner: PlannerConfig) -> None:
         self.planner = planner
+
+    def mark_failed(self, planner: PlannerConfig) -> tuple[list[PlannerConfig], bool]:
+        """`planner` ran out of memory: the portfolio's candidates that have not, and whether another
+        question has replaced it as the oracle's planner meanwhile."""
+        with self._lock:
+            self.failed.add(planner.name)
+            return [c for c in self.portfolio if c.name not in self.failed], self.planner is not planner
 
     def solve(self, removed: AbstractSet[int] = frozenset(), bound: float | None = None,
               time_limit: float | None = None, planner: PlannerConfig | None = None,
@@ -157,25 +166,9 @@ class Oracle:
             self.stats.by_status[result.status] = self.stats.by_status.get(result.status, 0) + 1
             if result.status in DEFINITIVE:
                 self._cache[key] = result
-        if result.status == MEMORY and planner is self.planner and initial is None and cancel is None:
-            return self._replace(planner, removed, bound, time_limit, cpu_limit, result)
+        if result.status == MEMORY and self.on_memory and planner is self.planner and initial is None and cancel is None:
+            return self.on_memory(self, planner, removed, bound, time_limit, cpu_limit, result)
         return result
-
-    def _replace(self, failed: PlannerConfig, removed: AbstractSet[int], bound: float | None,
-                 time_limit: float | None, cpu_limit: float | None, result: PlanResult) -> PlanResult:
-        """A question the race's winner ran out of memory on, raced again among the other candidates; the
-        winner serves the rest of the attack. The race judges by the first question alone, and blind A*,
-        fastest on nomystery-tc8 prob17's unattacked task (0.66 s), filled 4 GB on its third question."""
-        with self._lock:
-            self._failed.add(failed.name)
-            others = [c for c in self.portfolio if c.name not in self._failed]
-            replaced = self.planner is not failed  # another question replaced it meanwhile
-        if replaced:
-            return self.solve(removed, bound, time_limit, cpu_limit=cpu_limit)
-        if not others:
-            return result
-        from .portfolio import race  # portfolio.py calls the oracle: imported when needed
-        return race(self, removed, cpu_limit=cpu_limit, bound=bound, time_limit=time_limit, candidates=others)
 
     def cached(self, removed: AbstractSet[int] = frozenset(),
                initial: Sequence[int] | None = None) -> PlanResult | None:

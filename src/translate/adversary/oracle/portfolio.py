@@ -74,6 +74,7 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
                     oracle.switch_planner(candidate)
                     for stop in stops.values():
                         stop.set()  # the others end within CANCEL_POLL_S
+    oracle.on_memory = replace_after_memory
     if winner is not None:
         return winner
     # nobody answered (time, memory, unsupported): the first candidate's answer says why
@@ -92,3 +93,16 @@ def _after(delay: float, stop: threading.Event, name: str, call: Callable[[], Pl
     if delay > 0 and stop.wait(delay):
         return PlanResult(SKIPPED, planner=name, message="the race ended before its start")
     return call()
+
+
+def replace_after_memory(oracle: Oracle, failed: PlannerConfig, removed: AbstractSet[int], bound: float | None,
+                         time_limit: float | None, cpu_limit: float | None, result: PlanResult) -> PlanResult:
+    """A question the race's winner ran out of memory on, raced again among the other candidates; the
+    winner serves the rest of the attack. The race judges by the first question alone, and blind A*,
+    fastest on nomystery-tc8 prob17's unattacked task (0.66 s), filled 4 GB on its third question."""
+    others, replaced = oracle.mark_failed(failed)
+    if replaced:
+        return oracle.solve(removed, bound, time_limit, cpu_limit=cpu_limit)
+    if not others:
+        return result
+    return race(oracle, removed, cpu_limit=cpu_limit, bound=bound, time_limit=time_limit, candidates=others)
