@@ -38,6 +38,7 @@ from stackelberg_peer import (_exit_on_sigterm, _save, add_sweep_arguments, kill
                               resumed_rows, run_command, run_peer, search_config, sweep_tasks, unfinished)
 
 REPO = Path(__file__).resolve().parents[2]
+OPEN_STATUS = {"out-of-memory": "memory", "timeout": "timeout", "gave-up": "error"}
 
 
 def run_ours(domain: Path, problem: Path, time_limit: float, memory_mb: int,
@@ -55,7 +56,8 @@ def run_ours(domain: Path, problem: Path, time_limit: float, memory_mb: int,
             if returncode == 0 and written.is_file():
                 data = json.loads(written.read_text())
                 frontier = [{"budget": p["budget"], "optimum": p["optimum"]} for p in data["frontier"]]
-                status = "complete" if data["complete"] else "timeout"
+                # an unfinished frontier says why; "memory" and "timeout" as for the peer's runs
+                status = "complete" if data["complete"] else OPEN_STATUS.get(data.get("open_because"), "timeout")
             else:
                 log = (cwd / "peer.log").read_text(errors="replace").strip().splitlines()
                 status, message = "error", f"exit code {returncode}: {log[-1] if log else ''}"

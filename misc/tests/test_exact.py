@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import itertools
+import json
 import math
 import subprocess
 import sys
@@ -241,3 +242,25 @@ def test_exact_asks_one_question_per_core_and_still_matches_enumeration(cores, m
         assert result.extra["proved"]
         assert (math.inf if result.extra["unsolvable"] else result.extra["optimum"]) == best, budget
     assert most[0] == 1 if cores == 1 else 2 <= most[0] <= cores  # several at once, never more than the cores
+
+
+def test_a_frontier_left_open_by_memory_says_so(tmp_path, monkeypatch, capsys):
+    """A question that runs out of memory leaves the frontier open, and the table and frontier.json name
+    memory, not time (here lmcut's memory is made to fail once a removal set is asked about)."""
+    from adversarial_translate.adversary.oracle.fd_search import MEMORY, Oracle, PlanResult
+    from adversarial_translate.commands import robustness_curve
+    run = Oracle._run
+
+    def fills_memory(self, removed, bound, limit, planner, *rest):
+        if removed:
+            return PlanResult(MEMORY, planner=planner.name, message="exit code 22")
+        return run(self, removed, bound, limit, planner, *rest)
+
+    monkeypatch.setattr(Oracle, "_run", fills_memory)
+    robustness_curve.main([str(DOMAIN), str(AIR_CARGO / "p02.pddl"), "--max-k", "2", "--planner", "astar(lmcut())",
+                           "--out", str(tmp_path)])
+    printed = capsys.readouterr().out
+    assert "(incomplete: memory ran out)" in printed and "time ran out" not in printed
+    written = json.loads((tmp_path / "frontier.json").read_text())
+    assert written["complete"] is False and written["open_because"] == "out-of-memory"
+    assert written["frontier"][0]["budget"] == 0 and written["frontier"][0]["optimum"] is not None

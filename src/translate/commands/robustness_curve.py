@@ -43,7 +43,7 @@ def curve(task, model: RemovalModel, planner: planner_config.PlannerConfig, time
     last = found.rows[-1] if found.rows else None
     vital = last if last is not None and last["unsolvable"] else None
     return {"base_cost": solver.base.cost, "rows": found.rows, "frontier": found.points,
-            "frontier_complete": found.complete,
+            "frontier_complete": found.complete, "frontier_open_because": found.open_because,
             "min_removals_to_unsolvable": vital["budget_used"] if vital else None,
             "min_removals_proved": found.complete,
             "vital_operators": (vital["removed"] if model.is_plain else vital["units"]) if vital else [],
@@ -56,6 +56,16 @@ def points_text(points: list[dict]) -> str:
     """Pareto points as `(budget, optimal cost)` pairs, `unsolvable` where no plan is left."""
     return " ".join(f"({p['budget']}, {'unsolvable' if p['optimum'] is None else format(p['optimum'], 'g')})"
                     for p in points)
+
+
+# what an unfinished frontier ran into, by the oracle's status; others are printed as they are
+_REASONS = {"timeout": "time ran out", "out-of-memory": "memory ran out", "gave-up": "the planner gave up"}
+
+
+def open_reason(result: dict) -> str:
+    """Why the frontier (and so the fewest removals) is not proved, in words."""
+    status = result.get("frontier_open_because")
+    return _REASONS.get(status, status or "time ran out")
 
 
 def markdown(result: dict) -> str:
@@ -76,9 +86,9 @@ def markdown(result: dict) -> str:
     lines.append("")
     lines.append(f"Fewest removals to unsolvability: {fewest if fewest is not None else 'more than K'}"
                  + (f" ({' '.join(result['vital_operators'])})" if fewest else "")
-                 + ("" if result["min_removals_proved"] else " (not proved: time ran out)"))
+                 + ("" if result["min_removals_proved"] else f" (not proved: {open_reason(result)})"))
     lines.append(f"Pareto frontier (budget, optimal cost): {points_text(result['frontier'])}"
-                 + ("" if result["frontier_complete"] else " (incomplete: time ran out)"))
+                 + ("" if result["frontier_complete"] else f" (incomplete: {open_reason(result)})"))
     return "\n".join(lines) + "\n"
 
 
@@ -169,7 +179,9 @@ def write_outputs(result: dict, text: str, out: Path, title: str | None) -> None
     """curve.json, frontier.json, curve.csv, curve.md and, with a title, the plot curve.png."""
     write_atomically(out / "curve.json", json.dumps(result, indent=2) + "\n")
     write_atomically(out / "frontier.json", json.dumps({"frontier": result["frontier"],
-                                                        "complete": result["frontier_complete"]}, indent=2) + "\n")
+                                                        "complete": result["frontier_complete"],
+                                                        "open_because": result["frontier_open_because"]},
+                                                       indent=2) + "\n")
     stream = io.StringIO()
     writer = csv.writer(stream)
     writer.writerow(["k", "optimal_cost", "unsolvable", "proved", "removed"])

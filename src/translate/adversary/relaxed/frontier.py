@@ -28,6 +28,7 @@ class Frontier:
     rows: list[dict[str, Any]] = field(default_factory=list)  # one per budget tried
     points: list[dict[str, Any]] = field(default_factory=list)  # the Pareto points
     complete: bool = False  # every budget answered and proved, up to the end
+    open_because: str | None = None  # why not complete: the oracle's status (timeout, out-of-memory, ...)
 
 
 def frontier(solver: InterdictionSolver, limit: int) -> Frontier:
@@ -44,6 +45,7 @@ def frontier(solver: InterdictionSolver, limit: int) -> Frontier:
                "units": [model.units[u].name for u in units], "budget_used": model.cost_of(units)}
         result.rows.append(row)
         if not outcome.proved:
+            result.open_because = outcome.failure
             return result
         if previous is None or outcome.unsolvable or (outcome.cost or 0) > (previous.cost or 0):
             result.points.append({"budget": budget, "optimum": None if outcome.unsolvable else outcome.cost,
