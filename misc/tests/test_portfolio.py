@@ -142,3 +142,33 @@ def test_a_winner_out_of_memory_on_a_later_question_is_replaced_by_a_new_race(mo
     finally:
         oracle.close()
         reference.close()
+
+
+def test_a_probe_the_winner_times_out_on_is_raced_among_the_others(monkeypatch):
+    """ipdb wins hiking ptesting-2-2-3's first question and then times out on the frontier's bounded probe,
+    which blind and lmcut answer at once: the probe is raced among the others, whose winner goes on
+    (here ipdb's bounded searches are made to time out). The frontier is the one lmcut alone finds."""
+    from adversarial_translate.adversary.oracle.fd_search import TIMEOUT, PlanResult
+    from adversarial_translate.adversary.relaxed.frontier import frontier
+    from adversarial_translate.adversary.relaxed.interdiction import InterdictionSolver
+    task = translate(DOMAIN, AIR_CARGO / "p04.pddl")
+    reference = Oracle(task, from_text("astar(lmcut())"), Budget(120), jobs=1)
+    oracle = Oracle(task, optimal_planner("auto"), Budget(120), jobs=1)
+    run, probes = Oracle._run, []
+
+    def ipdb_slow_on_bounds(self, removed, bound, limit, planner, *rest):
+        if planner.name == "astar(ipdb())" and bound is not None:
+            probes.append(bound)
+            return PlanResult(TIMEOUT, planner=planner.name, message="made to time out")
+        return run(self, removed, bound, limit, planner, *rest)
+
+    monkeypatch.setattr(Oracle, "_run", ipdb_slow_on_bounds)
+    try:
+        oracle.switch_planner(next(c for c in oracle.portfolio if c.name == "astar(ipdb())"))  # as if it had won
+        found = frontier(InterdictionSolver(oracle), 2)
+        expected = frontier(InterdictionSolver(reference), 2)
+        assert probes and oracle.planner.name != "astar(ipdb())"
+        assert found.complete and found.points == expected.points
+    finally:
+        oracle.close()
+        reference.close()

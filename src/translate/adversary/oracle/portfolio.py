@@ -5,7 +5,9 @@ No heuristic is best everywhere: on Stackelberg transport followers astar(lmcut(
 blind wins on tiny state spaces, and on floortile our BDD search (symbolic/) answers in 4 s where
 lmcut takes 17 s. The candidates (planner_config.portfolio_searches(), all optimal, so any answer is
 the optimum) run side by side on the first question; the first definitive answer stops the others,
-and its planner answers every later question of the attack.
+and its planner answers every later question of the attack. Two later questions are raced again among the
+others: one the winner runs out of memory on (replace_after_memory), and the first bounded probe of an
+exact attack (relaxed/interdiction.py) it runs out of its short time cap on (race_again).
 
 Side by side costs CPU time, which FD's limits count (core/budget.py). So each candidate but the
 first has a window (WINDOWS: seconds, and a share of the time left) after which it stops: blind
@@ -20,7 +22,7 @@ import time
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from typing import AbstractSet, Callable, Sequence
 
-from .fd_search import DEFINITIVE, SKIPPED, Oracle, PlanResult
+from .fd_search import DEFINITIVE, SKIPPED, TIMEOUT, Oracle, PlanResult
 from .planner_config import PlannerConfig
 
 # candidate search -> (seconds, share of the time left): it stops at the smaller; absent: no window
@@ -106,3 +108,24 @@ def replace_after_memory(oracle: Oracle, failed: PlannerConfig, removed: Abstrac
     if not others:
         return result
     return race(oracle, removed, cpu_limit=cpu_limit, bound=bound, time_limit=time_limit, candidates=others)
+
+
+def race_again(oracle: Oracle, removed: AbstractSet[int], bound: float | None, time_limit: float,
+               result: PlanResult) -> PlanResult:
+    """A capped question the race's winner ran out of time on, raced among the other candidates with the
+    same cap; one that answers serves the rest of the attack, else the winner stays (and `result`,
+    whose f-layer bound may still count, is the answer). The first question can be a poor judge: on
+    hiking ptesting-2-2-3 (compiled) ipdb and blind answer it within 0.5 s of each other, and when
+    ipdb wins, the frontier's probe (bound 11, 3-4 s cap) times out where blind answers it in 0.7-1.1 s,
+    and four more questions follow (frontier 7.6-9.3 s instead of 3.1-4.6 s)."""
+    if result.status != TIMEOUT or oracle.budget.expired():
+        return result
+    winner = oracle.planner
+    others = [c for c in oracle.portfolio if c.name != winner.name and c.name not in oracle.failed]
+    if winner.portfolio or not others:
+        return result
+    answer = race(oracle, removed, bound=bound, time_limit=time_limit, candidates=others)
+    if answer.status in DEFINITIVE:
+        return answer
+    oracle.switch_planner(winner)  # nobody did better: the first race's winner goes on
+    return result

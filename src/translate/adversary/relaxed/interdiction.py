@@ -27,7 +27,7 @@ from ..core.progress_log import ProgressLog
 from .hitting_sets import hitting_sets
 from .dead_ends import DeadEnds
 from ..oracle.fd_search import SOLVED, TIMEOUT, UNSOLVABLE, Oracle, PlanResult, parallel_map
-from ..oracle.portfolio import race
+from ..oracle.portfolio import race, race_again
 from .reachability import RelaxedTask, goal_holds_initially
 from ..core.removal import RemovalModel, plain_model
 from .landmarks import RelaxedLandmarks
@@ -75,6 +75,7 @@ class InterdictionSolver:
         self._status: Callable[[], str] = lambda: "interdiction"  # what the current question reports
         self._base: PlanResult | None = None
         self._probing = True  # per question: off after the first probe that refutes nothing
+        self._raced_again = False  # planner=auto: a probe the winner timed out on was raced among the others
 
     @property
     def base(self) -> PlanResult:
@@ -255,6 +256,9 @@ class InterdictionSolver:
         cap = PROBE_TIME_FACTOR * self.base.time_s + PROBE_TIME_MIN_S
         bound = None if math.isinf(best_cost) else best_cost + 1
         result = self.oracle.solve(removed, bound=bound, time_limit=cap)
+        if result.status == TIMEOUT and self.oracle.portfolio and not self._raced_again:  # planner=auto (portfolio.py)
+            self._raced_again = True
+            result = race_again(self.oracle, removed, bound, cap, result)
         self.calls += 1
         evidence.append({"removed": sorted(removed), "status": result.status, "cost": result.cost,
                          "by": "fd (probe)" if bound is None else f"fd (probe, bound {bound:g})"})
