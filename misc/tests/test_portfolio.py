@@ -172,3 +172,29 @@ def test_a_probe_the_winner_times_out_on_is_raced_among_the_others(monkeypatch):
     finally:
         oracle.close()
         reference.close()
+
+
+def test_a_second_race_takes_at_most_a_tenth_of_the_time_left_and_keeps_the_winner_when_no_one_answers(monkeypatch):
+    from adversarial_translate.adversary.oracle import portfolio
+    from adversarial_translate.adversary.oracle.fd_search import TIMEOUT, PlanResult
+    task = translate(DOMAIN, AIR_CARGO / "p04.pddl")
+    oracle = Oracle(task, optimal_planner("auto"), Budget(20), jobs=1)
+    limits = []
+
+    def nobody_answers(oracle, removed, bound=None, time_limit=None, candidates=None, **rest):
+        limits.append((time_limit, [c.name for c in candidates]))
+        oracle.switch_planner(candidates[0])  # as race() does when no one answers
+        return PlanResult(TIMEOUT, planner=candidates[0].name)
+
+    monkeypatch.setattr(portfolio, "race", nobody_answers)
+    try:
+        ipdb = next(c for c in oracle.portfolio if c.name == "astar(ipdb())")
+        oracle.switch_planner(ipdb)
+        timed_out = PlanResult(TIMEOUT, planner=ipdb.name, lower_bound=12.0)
+        assert portfolio.race_again(oracle, frozenset({0}), 13.0, 50.0, timed_out) is timed_out
+        (limit, names), = limits
+        assert limit <= 2.0 and "astar(ipdb())" not in names and oracle.planner is ipdb
+        solved = PlanResult("solved", cost=12.0, planner=ipdb.name)
+        assert portfolio.race_again(oracle, frozenset({0}), 13.0, 50.0, solved) is solved and len(limits) == 1
+    finally:
+        oracle.close()

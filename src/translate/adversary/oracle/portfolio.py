@@ -22,6 +22,7 @@ import time
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from typing import AbstractSet, Callable, Sequence
 
+from ..core.budget import MIN_CALL_S
 from .fd_search import DEFINITIVE, SKIPPED, TIMEOUT, Oracle, PlanResult
 from .planner_config import PlannerConfig
 
@@ -34,6 +35,7 @@ WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (3.0, 0.02), "symbol
 # hiking ptesting-2-4-3 15.3 -> 6.7-7.4 s (the symbolic search now wins), transport-tc1 p02 3.4-3.5 -> 3.4-3.6 s,
 # p03 5.8-6.3 -> 7.2-8.1 s (ipdb wins there; the peer takes 12 s), hiking ptesting-2-2-3 6.7 -> 7.0 s.
 STARTS = {"symbolic()": (2.0, 0.03)}
+RACE_AGAIN_SHARE = 0.1  # of the time left: the most a second race on a timed-out probe may take (race_again)
 
 
 def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: float | None = None,
@@ -117,14 +119,20 @@ def race_again(oracle: Oracle, removed: AbstractSet[int], bound: float | None, t
     whose f-layer bound may still count, is the answer). The first question can be a poor judge: on
     hiking ptesting-2-2-3 (compiled) ipdb and blind answer it within 0.5 s of each other, and when
     ipdb wins, the frontier's probe (bound 11, 3-4 s cap) times out where blind answers it in 0.7-1.1 s,
-    and four more questions follow (frontier 7.6-9.3 s instead of 3.1-4.6 s)."""
+    and four more questions follow (frontier 7.6-9.3 s instead of 3.1-4.6 s). Where no one answers it,
+    the second race costs at most RACE_AGAIN_SHARE of the time left (the cap grows with the first
+    question's time: 100 s where that took 50 s)."""
     if result.status != TIMEOUT or oracle.budget.expired():
         return result
     winner = oracle.planner
     others = [c for c in oracle.portfolio if c.name != winner.name and c.name not in oracle.failed]
     if winner.portfolio or not others:
         return result
-    answer = race(oracle, removed, bound=bound, time_limit=time_limit, candidates=others)
+    remaining = oracle.budget.remaining()
+    limit = time_limit if remaining is None else min(time_limit, RACE_AGAIN_SHARE * remaining)
+    if limit <= MIN_CALL_S:  # so little would count as the budget's end (Oracle.solve)
+        return result
+    answer = race(oracle, removed, bound=bound, time_limit=limit, candidates=others)
     if answer.status in DEFINITIVE:
         return answer
     oracle.switch_planner(winner)  # nobody did better: the first race's winner goes on
