@@ -138,7 +138,11 @@ class Oracle:
         question has replaced it as the oracle's planner meanwhile."""
         with self._lock:
             self.failed.add(planner.name)
-            return [c for c in self.portfolio if c.name not in self.failed], self.planner is not planner
+            return self.other_candidates(planner), self.planner is not planner
+
+    def other_candidates(self, planner: PlannerConfig) -> list[PlannerConfig]:
+        """The portfolio's candidates besides `planner` that have not run out of memory."""
+        return [c for c in self.portfolio if c.name != planner.name and c.name not in self.failed]
 
     def solve(self, removed: AbstractSet[int] = frozenset(), bound: float | None = None,
               time_limit: float | None = None, planner: PlannerConfig | None = None,

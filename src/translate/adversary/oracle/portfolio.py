@@ -125,7 +125,7 @@ def race_again(oracle: Oracle, removed: AbstractSet[int], bound: float | None, t
     if result.status != TIMEOUT or oracle.budget.expired():
         return result
     winner = oracle.planner
-    others = [c for c in oracle.portfolio if c.name != winner.name and c.name not in oracle.failed]
+    others = oracle.other_candidates(winner)
     if winner.portfolio or not others:
         return result
     remaining = oracle.budget.remaining()

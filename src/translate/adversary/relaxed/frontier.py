@@ -28,7 +28,11 @@ class Frontier:
     rows: list[dict[str, Any]] = field(default_factory=list)  # one per budget tried
     points: list[dict[str, Any]] = field(default_factory=list)  # the Pareto points
     complete: bool = False  # every budget answered and proved, up to the end
-    open_because: str | None = None  # why not complete: the oracle's status (timeout, out-of-memory, ...)
+
+    @property
+    def open_because(self) -> str | None:
+        """Why not complete: the last, unproved row's oracle status (timeout, out-of-memory, ...)."""
+        return None if self.complete or not self.rows else self.rows[-1]["open_because"]
 
 
 def frontier(solver: InterdictionSolver, limit: int) -> Frontier:
@@ -45,7 +49,6 @@ def frontier(solver: InterdictionSolver, limit: int) -> Frontier:
                "units": [model.units[u].name for u in units], "budget_used": model.cost_of(units)}
         result.rows.append(row)
         if not outcome.proved:
-            result.open_because = outcome.failure
             return result
         if previous is None or outcome.unsolvable or (outcome.cost or 0) > (previous.cost or 0):
             result.points.append({"budget": budget, "optimum": None if outcome.unsolvable else outcome.cost,
