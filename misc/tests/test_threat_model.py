@@ -206,3 +206,34 @@ def test_list_under_a_threat_model(units_file):
     assert [unit["name"] for unit in report["units"]] == ["close jfk"] and report["budget_used"] == 3
     with pytest.raises(SpecError, match="outside the surface"):
         run_exact(task, "k=1,method=list,ops=(load c1 p1 sfo),surface=(fly * * *)")
+
+
+def test_random_redraws_a_unit_the_planner_finds_no_plan_without(monkeypatch):
+    """keep=solvable with the relaxed check out of the way: a drawn unit after which the witness planner
+    finds no plan is passed over and another drawn, so the budget is spent (p02 keeps a plan after some
+    pairs of fly removals, not after others) and the witness had nothing to undo."""
+    from adversarial_translate.adversary.methods import unit_draw
+    monkeypatch.setattr(unit_draw, "unsupported_features", lambda task: ["disabled in this test"])
+    task = translate(DOMAIN, AIR_CARGO / "p02.pddl")
+    redrawn = 0
+    for seed in range(8):
+        spec = f"k=2,method=random,keep=solvable,surface=(fly * * *),seed={seed}"
+        report = assert_contract(task, spec, _ENUMERATED.setdefault(("p02 fly keep", 2), {}))
+        assert report["budget_used"] == 2, spec
+        assert not any("undid" in note for note in report.get("notes", [])), spec
+        redrawn += any("passed over" in note for note in report.get("notes", []))
+    assert redrawn  # some seed drew a unit that left no plan
+
+
+def test_units_the_witness_search_undoes_are_not_reported(monkeypatch):
+    """A unit the witness search takes back is neither removed nor in `units` and `budget_used`."""
+    from adversarial_translate.adversary.methods import unit_draw
+    monkeypatch.setattr(unit_draw, "_stays_solvable", lambda *args: True)  # the draw checks nothing
+    task = translate(DOMAIN, AIR_CARGO / "p02.pddl")
+    undid = 0
+    for seed in range(8):
+        spec = f"k=2,method=random,keep=solvable,surface=(fly * * *),seed={seed}"
+        report = assert_contract(task, spec, _ENUMERATED.setdefault(("p02 fly keep", 2), {}))
+        assert sorted(name for unit in report["units"] for name in unit["operators"]) == sorted(report["removed"])
+        undid += any("undid" in note for note in report.get("notes", []))
+    assert undid  # some seed drew a pair that leaves no plan, which the witness search took back

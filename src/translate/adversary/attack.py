@@ -63,8 +63,8 @@ def attack(task: SASTask, spec: AdversarySpec, budget: Budget, log: Callable[[st
     if model.is_plain and spec.k > before:
         result.notes.append(f"k={spec.k} exceeds the {before} grounded operators")
     names = [op.name for op in task.operators]
-    extra = {} if model.is_plain else model.report(result.units or [], names)
-    if model.keep_solvable:
-        extra.update(keep_solvable(context, result, witness_budget(budget, reserve)))
+    # the witness search may undo removals: the units reported are those left after it
+    witness = keep_solvable(context, result, witness_budget(budget, reserve)) if model.keep_solvable else {}
+    extra = {**({} if model.is_plain else model.report(result.units or [], names)), **witness}
     remove_operators(task, result.indices)
     return build_report(spec, result, before, len(task.operators), time.monotonic() - start, extra)

@@ -45,6 +45,12 @@ def known_witness(result: AttackResult) -> tuple[tuple[int, ...], float] | None:
     return None if not fitting else min(fitting)[::-1]
 
 
+def witness_oracle(context: AttackContext, budget: Budget | None = None) -> Oracle:
+    """The satisficing planner that decides "solvable" (close it after use)."""
+    return Oracle(context.task, from_text(WITNESS_PLANNER), budget or context.budget, jobs=1,
+                  call_time_cap=WITNESS_TIME_CAP_S)
+
+
 def keep_solvable(context: AttackContext, result: AttackResult, budget: Budget | None = None) -> dict[str, Any]:
     """Find a witness plan of the attacked task within `budget` (default: the attack's), undoing
     removals until there is one; report keys. A plan the method found that fits is taken as it is."""
@@ -52,8 +58,7 @@ def keep_solvable(context: AttackContext, result: AttackResult, budget: Budget |
     known = known_witness(result)
     if known is not None:
         return {"witness_cost": known[1], "witness": [names[op] for op in known[0]]}
-    oracle = Oracle(context.task, from_text(WITNESS_PLANNER), budget or context.budget, jobs=1,
-                    call_time_cap=WITNESS_TIME_CAP_S)
+    oracle = witness_oracle(context, budget)
     undone, statuses = [], []
     try:
         while True:

@@ -25,7 +25,8 @@ class RandomPlanMethod(PlanningMethod):
             result.notes.append(f"the adversary's planner found no plan ({base.status})")
         elif not context.model.is_plain:
             drawn = draw(context, context.model.units_meeting(base.plan), "random unit on the plan")
-            result.removals, result.units, result.notes = drawn.removals, drawn.units, result.notes + drawn.notes
+            result.removals, result.units, result.plans = drawn.removals, drawn.units, drawn.plans
+            result.notes += drawn.notes
         else:
             operators = list(dict.fromkeys(base.plan))
             chosen = context.rng.sample(operators, min(context.k, len(operators)))
