@@ -213,7 +213,7 @@ def test_random_redraws_a_unit_the_planner_finds_no_plan_without(monkeypatch):
     finds no plan is passed over and another drawn, so the budget is spent (p02 keeps a plan after some
     pairs of fly removals, not after others) and the witness had nothing to undo."""
     from adversarial_translate.adversary.methods import unit_draw
-    monkeypatch.setattr(unit_draw, "unsupported_features", lambda task: ["disabled in this test"])
+    monkeypatch.setattr(unit_draw, "relaxed_check", lambda context: None)
     task = translate(DOMAIN, AIR_CARGO / "p02.pddl")
     redrawn = 0
     for seed in range(8):
@@ -228,7 +228,7 @@ def test_random_redraws_a_unit_the_planner_finds_no_plan_without(monkeypatch):
 def test_units_the_witness_search_undoes_are_not_reported(monkeypatch):
     """A unit the witness search takes back is neither removed nor in `units` and `budget_used`."""
     from adversarial_translate.adversary.methods import unit_draw
-    monkeypatch.setattr(unit_draw, "_stays_solvable", lambda *args: True)  # the draw checks nothing
+    monkeypatch.setattr(unit_draw, "stays_solvable", lambda *args: True)  # the draw checks nothing
     task = translate(DOMAIN, AIR_CARGO / "p02.pddl")
     undid = 0
     for seed in range(8):
@@ -237,3 +237,24 @@ def test_units_the_witness_search_undoes_are_not_reported(monkeypatch):
         assert sorted(name for unit in report["units"] for name in unit["operators"]) == sorted(report["removed"])
         undid += any("undid" in note for note in report.get("notes", []))
     assert undid  # some seed drew a pair that leaves no plan, which the witness search took back
+
+
+def test_the_window_method_passes_over_a_unit_that_leaves_no_plan_though_the_relaxation_keeps_one():
+    """p02 without both flights from JFK to SFO has no plan (c2 cannot get to SFO), but in the delete
+    relaxation the planes stay where they were, so only the planner sees it: the window method's unit
+    picker must ask it before taking the second, and reuse a plan it found for a harmless unit."""
+    from adversarial_translate.adversary.core.method import AttackContext
+    from adversarial_translate.adversary.methods.window_units import UnitPicker
+    task, model = model_of(translate(DOMAIN, AIR_CARGO / "p02.pddl"), "k=2,method=window,keep=solvable,surface=(fly * * *)")
+    names = [op.name for op in task.operators]
+    plans: list = []
+    picker = UnitPicker(AttackContext(task, parse("k=2,method=window,keep=solvable"), Budget(None), model=model), plans)
+    first = picker.unit_for(names.index("(fly p2 jfk sfo)"))
+    assert first is not None
+    picker.take(first)
+    assert plans  # the planner's plan without the first unit, kept as a witness
+    assert picker.relaxed.goal_reachable(model.operators_of([first, *model.by_operator[names.index("(fly p1 jfk sfo)")]]))
+    assert picker.unit_for(names.index("(fly p1 jfk sfo)")) is None
+    known = len(plans)
+    assert picker.unit_for(names.index("(fly p2 sfo jfk)")) is not None  # p2 never gets to SFO: harmless
+    assert len(plans) == known  # a known plan avoids it: no planner call

@@ -18,6 +18,7 @@ from .core.budget import Budget
 from .core.method import AttackContext, AttackResult
 from .oracle.fd_search import SOLVED, Oracle
 from .oracle.planner_config import DEFAULT_FALLBACK, from_text
+from .relaxed.reachability import RelaxedTask, unsupported_features
 
 WITNESS_PLANNER = DEFAULT_FALLBACK  # lama-first: finds plans fast; any plan will do
 WITNESS_TIME_CAP_S = 60.0
@@ -49,6 +50,32 @@ def witness_oracle(context: AttackContext, budget: Budget | None = None) -> Orac
     """The satisficing planner that decides "solvable" (close it after use)."""
     return Oracle(context.task, from_text(WITNESS_PLANNER), budget or context.budget, jobs=1,
                   call_time_cap=WITNESS_TIME_CAP_S)
+
+
+def stays_solvable(context: AttackContext, relaxed: RelaxedTask | None, plans: list[tuple[tuple[int, ...], float]],
+                   removed: frozenset[int]) -> bool:
+    """keep=solvable's test of a candidate removal set, cheapest first: the delete relaxation (`relaxed`,
+    None where it cannot judge), a plan in `plans` that avoids `removed`, then the witness planner,
+    whose plan joins `plans` (the witness search later takes it without a call). No answer in time: no."""
+    if relaxed is not None and not relaxed.goal_reachable(removed):
+        return False
+    if any(removed.isdisjoint(plan) for plan, _ in plans):
+        return True
+    if context.budget.expired():
+        return False
+    oracle = witness_oracle(context)
+    try:
+        answer = oracle.solve(removed)
+    finally:
+        oracle.close()
+    if answer.solved:
+        plans.append((tuple(answer.plan), answer.cost))
+    return answer.solved
+
+
+def relaxed_check(context: AttackContext) -> RelaxedTask | None:
+    """The delete relaxation that stays_solvable asks first, where it can judge the task."""
+    return None if unsupported_features(context.task) else RelaxedTask(context.task)
 
 
 def keep_solvable(context: AttackContext, result: AttackResult, budget: Budget | None = None) -> dict[str, Any]:

@@ -98,7 +98,7 @@ class WindowMethod(Method):
 
     def attack(self, context: AttackContext) -> AttackResult:
         result = AttackResult()
-        self.picker = None if context.model.is_plain else UnitPicker(context)
+        self.picker = None if context.model.is_plain else UnitPicker(context, result.plans)
         given = self._given_table(context)  # first: a table for another domain is an error even if unused
         if is_trivially_unsolvable(context.task):
             result.attacked_unsolvable = True
