@@ -126,11 +126,11 @@ FACT_THREATS = ["unit=fact", "unit=fact,surface=(connected * *)", "unit=fact,kee
                 "units-file=ROADS,keep=solvable"]
 
 
-@pytest.mark.parametrize("method", ["random", "random-plan", "bruteforce", "landmark"])
+@pytest.mark.parametrize("method", ["random", "random-plan", "bruteforce", "landmark", "window", "min-unsolvable"])
 @pytest.mark.parametrize("threat", FACT_THREATS)
 def test_other_methods_keep_the_contract_with_fact_units(roads, method, threat):
-    if method == "landmark" and "keep" in threat:
-        return  # landmark refuses keep=solvable
+    if method in ("landmark", "min-unsolvable") and "keep" in threat:
+        return  # they look for unsolvability: keep=solvable is refused
     threat = threat.replace("ROADS", str(ROAD_UNITS))
     for k in (1, 2, 5):
         spec = f"k={k},method={method},{threat}"

@@ -149,10 +149,30 @@ def test_bad_threat_model_input_is_one_line(tmp_path):
             attack(copy.deepcopy(task), parse(spec), Budget(None), log=lambda line: None)
 
 
-def test_a_leader_action_that_enables_the_follower_is_unsupported(tmp_path):
-    (tmp_path / "d.pddl").write_text("""(define (domain s) (:predicates (open) (done))
+def test_bad_threat_model_input_through_the_driver_is_one_line_and_fds_code(fast_downward, tmp_path):
+    """As a user meets them: the driver's input error (36) or unsupported (34), one line, no traceback."""
+    (tmp_path / "bad.json").write_text("{not json")
+    (tmp_path / "d.pddl").write_text(ENABLING_LEADER)
+    (tmp_path / "p.pddl").write_text("(define (problem s1) (:domain s) (:init) (:goal (done)))")
+    cargo = [DOMAIN, AIR_CARGO / "p02.pddl"]
+    for spec, task, code, message in [
+            ("k=1,surface=(drive * *)", cargo, 36, "no grounded operator has"),
+            (f"k=1,units-file={tmp_path / 'bad.json'}", cargo, 36, "cannot be used"),
+            ("k=1,method=exact,format=stackelberg", cargo, 36, "neither a leader"),
+            ("k=1,method=exact", [tmp_path / "d.pddl", tmp_path / "p.pddl"], 34, "leader action (fix_open )")]:
+        run = fast_downward("--adversary", spec, *task, "--search", "astar(lmcut())")
+        lines = [line for line in run.stderr.splitlines() if line.strip()]
+        assert run.returncode == code and len(lines) == 1 and message in lines[0], (spec, run.stderr)
+        assert "Traceback" not in run.stdout + run.stderr
+
+
+ENABLING_LEADER = """(define (domain s) (:predicates (open) (done))
       (:action fix_open :parameters () :precondition () :effect (open))
-      (:action attack_go :parameters () :precondition (open) :effect (done)))""")
+      (:action attack_go :parameters () :precondition (open) :effect (done)))"""
+
+
+def test_a_leader_action_that_enables_the_follower_is_unsupported(tmp_path):
+    (tmp_path / "d.pddl").write_text(ENABLING_LEADER)
     (tmp_path / "p.pddl").write_text("(define (problem s1) (:domain s) (:init) (:goal (done)))")
     task = translate(tmp_path / "d.pddl", tmp_path / "p.pddl")
     with pytest.raises(UnsupportedTask, match="enables follower action"):
@@ -163,12 +183,12 @@ _ENUMERATED: dict[tuple[str, int], dict] = {}  # (threat, k) -> {"best": best ov
 CONTRACT_SPECS = ["surface=(fly * * *)", "keep=solvable,surface=(fly * * *)", "UNITS"]
 
 
-@pytest.mark.parametrize("method", ["random", "random-plan", "bruteforce", "landmark", "exact", "window", "window-plan",
-                                    "window-damage"])
+@pytest.mark.parametrize("method", ["random", "random-plan", "bruteforce", "landmark", "exact", "min-unsolvable", "window",
+                                    "window-plan", "window-damage"])
 @pytest.mark.parametrize("threat", CONTRACT_SPECS)
 def test_every_method_keeps_the_contract(method, threat, units_file):
     threat = threat.replace("UNITS", f"units-file={units_file}")
-    if method == "landmark" and "keep" in threat:
+    if method in ("landmark", "min-unsolvable") and "keep" in threat:
         return  # refused: test_bad_threat_model_input_is_one_line
     task = translate(DOMAIN, DETOURS)
     for k in (1, 2):
@@ -189,7 +209,7 @@ def assert_contract(task, spec: str, enumerated: dict, pddl=None) -> dict:
     assert report["budget_used"] <= model.budget and report["budget_used"] == sum(u["cost"] for u in report["units"])
     assert {unit["name"] for unit in report["units"]} <= {unit.name for unit in model.units}
     if model.keep_solvable:
-        oracle = Oracle(attacked, from_text("astar(blind())"), Budget(None), jobs=1)
+        oracle = Oracle(attacked, from_text("astar(lmcut())"), Budget(None), jobs=1)
         assert oracle.solve().solved, spec  # still a plan, whatever the method did
         oracle.close()
         assert report["witness_cost"] is not None
@@ -258,3 +278,40 @@ def test_the_window_method_passes_over_a_unit_that_leaves_no_plan_though_the_rel
     known = len(plans)
     assert picker.unit_for(names.index("(fly p2 sfo jfk)")) is not None  # p2 never gets to SFO: harmless
     assert len(plans) == known  # a known plan avoids it: no planner call
+
+
+@pytest.mark.parametrize("threat", ["surface=(fly * * *)", "UNITS"])
+def test_min_unsolvable_under_a_threat_model_matches_enumeration(threat, units_file):
+    """The cheapest unit set that leaves no plan, by enumeration: what min-unsolvable must find (or
+    prove that none fits the budget)."""
+    threat = threat.replace("UNITS", f"units-file={units_file}")
+    task = translate(DOMAIN, DETOURS)
+    for budget in (2, 3):
+        spec = f"k={budget},method=min-unsolvable,{threat}"
+        _, model = model_of(task, spec)
+        _, by_cost = enumerate_best(task, model)
+        cheapest = min((spent for spent, cost in by_cost.items() if math.isinf(cost)), default=None)
+        report, _ = run_exact(task, spec)
+        assert report["proved"], spec
+        assert report["min_removals"] == cheapest, spec
+        assert report["budget_used"] == (cheapest or 0), spec
+
+
+@pytest.mark.skipif(not stackelberg_tasks(), reason="the shared Stackelberg benchmarks are not here")
+@pytest.mark.parametrize("family,problem", stackelberg_tasks())
+@pytest.mark.parametrize("keep", ["", ",keep=solvable"])
+def test_every_method_keeps_the_contract_on_stackelberg_tasks(family, problem, keep):
+    """The leader's actions as units with the metric's costs, every method, budgets up to the whole
+    frontier: removals are leader units within the budget, a plan is left under keep=solvable, and
+    a claim of unsolvability is one enumeration confirms."""
+    folder = benchmarks_root() / "stackelberg-aaai18" / family
+    task = translate(folder / "domain.pddl", folder / problem)
+    methods = ["random", "random-plan", "bruteforce", "exact", "window", "window-damage"]
+    if not keep:
+        methods += ["landmark", "min-unsolvable"]
+    for budget in (1, 4):
+        for method in methods:
+            spec = (f"k={budget},method={method}{keep}"
+                    .replace("method=window-damage", "method=window,select=damage,cut=none"))
+            report = assert_contract(task, spec, _ENUMERATED.setdefault((family + problem + keep, budget), {}))
+            assert all(unit["name"].startswith("(fix_") for unit in report["units"]), spec
