@@ -198,3 +198,36 @@ def test_a_second_race_takes_at_most_a_tenth_of_the_time_left_and_keeps_the_winn
         assert portfolio.race_again(oracle, frozenset({0}), 13.0, 50.0, solved) is solved and len(limits) == 1
     finally:
         oracle.close()
+
+
+def test_a_call_that_outgrows_its_memory_window_answers_out_of_memory():
+    """FD's search and a symbolic server alike: over the window, the call ends and says "out of memory"
+    (no process left), while the same call without a window answers."""
+    from test_h2 import follower_task
+    task = follower_task("prob02.pddl")
+    oracle = Oracle(task, from_text("astar(lmcut())"), Budget(120), jobs=1)
+    try:
+        for planner in ("astar(blind())", "symbolic()"):
+            small = oracle.solve(frozenset(), planner=from_text(planner), cancel=processes.CallStop(memory_mb=1.0))
+            assert small.status == "out-of-memory", planner
+            assert not processes.LIVE.processes
+        assert oracle.solve(frozenset(), planner=from_text("astar(blind())"), cancel=processes.CallStop()).solved
+    finally:
+        oracle.close()
+
+
+def test_a_candidate_over_its_memory_window_leaves_the_race(monkeypatch):
+    """Racers but the first stop once they outgrow their window (here every window is 1 MB): lmcut,
+    the first, has none and answers."""
+    from adversarial_translate.adversary.oracle import portfolio
+    from test_h2 import follower_task
+    monkeypatch.setattr(portfolio, "MEMORY_WINDOWS", {name: 1.0 for name in portfolio.MEMORY_WINDOWS})
+    monkeypatch.setattr(portfolio, "STARTS", {})
+    task = follower_task("prob02.pddl")
+    oracle = Oracle(task, optimal_planner("auto"), Budget(120), jobs=1)
+    try:
+        result = race(oracle)
+    finally:
+        oracle.close()
+    assert result.solved and oracle.planner.name == "astar(lmcut())"
+    assert oracle.stats.by_status.get("out-of-memory", 0) == len(portfolio_searches()) - 1

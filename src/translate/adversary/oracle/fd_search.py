@@ -27,7 +27,7 @@ from ...errors import OracleError, code
 from ...resources import available_cores
 from ..core.budget import MIN_CALL_S, Budget
 from .planner_config import PlannerConfig
-from .processes import CANCEL_POLL_S, LIVE, BinaryRun, stop_all_calls  # noqa: F401 (stop_all_calls: the translator's)
+from .processes import CANCEL_POLL_S, LIVE, BinaryRun, outgrown, stop_all_calls  # noqa: F401 (stop_all_calls: the translator's)
 from .render import SASText
 from .symbolic_servers import SymbolicServers
 
@@ -212,11 +212,13 @@ class Oracle:
         process = LIVE.start([*(command or [str(self.binary)]), *args], cpu_limit)
         if process is None:
             return BinaryRun(None, "", "", 0.0, stopped=True)
-        finished = threading.Event()
+        finished, over_memory = threading.Event(), threading.Event()
         if cancel is not None:
             def watch() -> None:
                 while not finished.wait(CANCEL_POLL_S):
-                    if cancel.is_set():
+                    if cancel.is_set() or outgrown(cancel, process.pid):
+                        if not cancel.is_set():
+                            over_memory.set()
                         with contextlib.suppress(OSError):
                             process.kill()
                         return
@@ -232,6 +234,8 @@ class Oracle:
             LIVE.finish(process)
         if cancel is not None and cancel.is_set() and process.returncode < 0:
             return BinaryRun(None, "", "", time.monotonic() - start, stopped=True)
+        if over_memory.is_set():
+            return BinaryRun(code("SEARCH_OUT_OF_MEMORY"), stdout, "outgrew its memory window", time.monotonic() - start)
         return BinaryRun(process.returncode, stdout, stderr, time.monotonic() - start)
 
     def _symbolic_servers(self, planner: PlannerConfig, layers: str) -> SymbolicServers:

@@ -13,6 +13,8 @@ Side by side costs CPU time, which FD's limits count (core/budget.py). So each c
 first has a window (WINDOWS: seconds, and a share of the time left) after which it stops: blind
 soon (it fills memory on large tasks), ipdb later (its pattern search takes seconds before it
 pays off); lmcut, the former default, goes on to the end. The symbolic search starts after 2 s (STARTS).
+Side by side costs memory too: each candidate but the first stops once it holds more than its memory
+window (MEMORY_WINDOWS), so four searches at once do not hold four searches' worth of memory.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from typing import AbstractSet, Callable, Sequence
 from ..core.budget import MIN_CALL_S
 from .fd_search import DEFINITIVE, SKIPPED, TIMEOUT, Oracle, PlanResult
 from .planner_config import PlannerConfig
+from .processes import CallStop
 
 # candidate search -> (seconds, share of the time left): it stops at the smaller; absent: no window
 WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (3.0, 0.02), "symbolic()": (60.0, 0.20)}
@@ -35,6 +38,11 @@ WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (3.0, 0.02), "symbol
 # hiking ptesting-2-4-3 15.3 -> 6.7-7.4 s (the symbolic search now wins), transport-tc1 p02 3.4-3.5 -> 3.4-3.6 s,
 # p03 5.8-6.3 -> 7.2-8.1 s (ipdb wins there; the peer takes 12 s), hiking ptesting-2-2-3 6.7 -> 7.0 s.
 STARTS = {"symbolic()": (2.0, 0.03)}
+# candidate -> the resident MB it may hold while racing (the winner, after, has no window): one that
+# outgrows it stops and answers "out of memory". On nomystery-tc1 prob20 (Stackelberg) lmcut answers
+# in 12 MB while the symbolic search grew to 344 MB and ipdb to 135 MB; where they win they held
+# about 55 MB (symbolic: floortile p01-4-3-2, hiking ptesting-2-4-3) and 89 MB (ipdb: transport-tc1 p03).
+MEMORY_WINDOWS = {"astar(ipdb())": 128.0, "astar(blind())": 64.0, "symbolic()": 128.0}
 RACE_AGAIN_SHARE = 0.1  # of the time left: the most a second race on a timed-out probe may take (race_again)
 
 
@@ -54,7 +62,7 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
         if candidate.name in WINDOWS:
             closes[candidate.name] = (started + delays.get(candidate.name, 0.0)
                                       + _seconds(WINDOWS[candidate.name], remaining))
-    stops = {candidate.name: threading.Event() for candidate in candidates}
+    stops = {c.name: CallStop(MEMORY_WINDOWS.get(c.name) if c is not candidates[0] else None) for c in candidates}
     winner: PlanResult | None = None
     results: dict[str, PlanResult] = {}
     with ThreadPoolExecutor(max_workers=len(candidates)) as pool:

@@ -11,6 +11,7 @@ import os
 import resource
 import shutil
 import subprocess
+import threading
 import time
 from dataclasses import dataclass
 
@@ -25,6 +26,35 @@ class BinaryRun:
     stderr: str
     seconds: float
     stopped: bool = False
+
+
+class CallStop(threading.Event):
+    """A call's stop flag (set: the call ends, status skipped) with an optional memory window: a call
+    whose process holds more than `memory_mb` resident is ended too, and answers "out of memory" (a
+    race's candidate that outgrows its window, portfolio.MEMORY_WINDOWS). The call's watcher looks
+    every CANCEL_POLL_S."""
+
+    def __init__(self, memory_mb: float | None = None) -> None:
+        super().__init__()
+        self.memory_mb = memory_mb
+
+    def outgrown(self, pid: int) -> bool:
+        return self.memory_mb is not None and resident_mb(pid) > self.memory_mb
+
+
+def outgrown(cancel: threading.Event | None, pid: int) -> bool:
+    """Whether a call with this stop flag has outgrown its memory window (a plain Event has none)."""
+    return isinstance(cancel, CallStop) and cancel.outgrown(pid)
+
+
+def resident_mb(pid: int) -> float:
+    """A process's resident memory in MB (VmRSS); 0 once it has ended."""
+    with contextlib.suppress(OSError, ValueError):
+        with open(f"/proc/{pid}/status") as status:
+            for line in status:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1]) / 1024
+    return 0.0
 
 
 class LiveCalls:

@@ -16,7 +16,7 @@ import time
 from typing import AbstractSet, Sequence
 
 from ...errors import code
-from .processes import CANCEL_POLL_S, LIVE, BinaryRun
+from .processes import CANCEL_POLL_S, LIVE, BinaryRun, outgrown
 
 
 class _Server:
@@ -126,6 +126,10 @@ class SymbolicServers:
                 if cancel is not None and cancel.is_set():
                     self._end(server)
                     return {}, BinaryRun(None, "", "", time.monotonic() - start, stopped=True)
+                if outgrown(cancel, server.process.pid):  # a race's memory window: the server ends
+                    self._end(server)
+                    return {}, BinaryRun(code("SEARCH_OUT_OF_MEMORY"), "\n".join(log), "outgrew its memory window",
+                                         time.monotonic() - start)
                 continue
             if line is None:
                 return {}, self._died(server, log, start)
