@@ -90,15 +90,22 @@ def test_a_long_race_leaves_the_first_candidate_alone(monkeypatch):
     """When the other candidates' windows close, lmcut goes on alone: three searches side by side
     would burn the time limit (CPU time, as FD counts it) three times as fast."""
     from adversarial_translate.adversary.oracle import portfolio
+    result, oracle = race_on_a_follower(monkeypatch, WINDOWS={name: (0.0, 0.0) for name in portfolio.WINDOWS})
+    assert result.solved and oracle.planner.name == "astar(lmcut())"
+
+
+def race_on_a_follower(monkeypatch, **settings):
+    """The race on nomystery prob02's follower task with portfolio.py's `settings` changed: its answer
+    and the (closed) oracle."""
+    from adversarial_translate.adversary.oracle import portfolio
     from test_h2 import follower_task
-    monkeypatch.setattr(portfolio, "WINDOWS", {name: (0.0, 0.0) for name in portfolio.WINDOWS})
-    task = follower_task("prob02.pddl")
-    oracle = Oracle(task, optimal_planner("auto"), Budget(120), jobs=1)
+    for name, value in settings.items():
+        monkeypatch.setattr(portfolio, name, value)
+    oracle = Oracle(follower_task("prob02.pddl"), optimal_planner("auto"), Budget(120), jobs=1)
     try:
-        result = race(oracle)
+        return race(oracle), oracle
     finally:
         oracle.close()
-    assert result.solved and oracle.planner.name == "astar(lmcut())"
 
 
 def test_a_late_starter_does_not_start_once_the_race_is_over():
@@ -220,14 +227,7 @@ def test_a_candidate_over_its_memory_window_leaves_the_race(monkeypatch):
     """Racers but the first stop once they outgrow their window (here every window is 1 MB): lmcut,
     the first, has none and answers."""
     from adversarial_translate.adversary.oracle import portfolio
-    from test_h2 import follower_task
-    monkeypatch.setattr(portfolio, "MEMORY_WINDOWS", {name: 1.0 for name in portfolio.MEMORY_WINDOWS})
-    monkeypatch.setattr(portfolio, "STARTS", {})
-    task = follower_task("prob02.pddl")
-    oracle = Oracle(task, optimal_planner("auto"), Budget(120), jobs=1)
-    try:
-        result = race(oracle)
-    finally:
-        oracle.close()
+    result, oracle = race_on_a_follower(monkeypatch, STARTS={},
+                                        MEMORY_WINDOWS={name: 1.0 for name in portfolio.MEMORY_WINDOWS})
     assert result.solved and oracle.planner.name == "astar(lmcut())"
     assert oracle.stats.by_status.get("out-of-memory", 0) == len(portfolio_searches()) - 1
