@@ -315,3 +315,28 @@ def test_every_method_keeps_the_contract_on_stackelberg_tasks(family, problem, k
                     .replace("method=window-damage", "method=window,select=damage,cut=none"))
             report = assert_contract(task, spec, _ENUMERATED.setdefault((family + problem + keep, budget), {}))
             assert all(unit["name"].startswith("(fix_") for unit in report["units"]), spec
+
+
+@pytest.mark.parametrize("threat", ["surface=(load * * *)(unload * * *)", "UNITS"])  # cheapest cuts: 3 and 2
+@pytest.mark.parametrize("method", ["landmark", "window"])
+def test_the_certified_cut_is_the_cheapest_relaxed_landmark_within_the_surface(method, threat, units_file):
+    """By enumeration of every unit set within the budget: the cut costs what the cheapest set that cuts
+    the goal off in the delete relaxation costs; where none fits, landmark removes nothing."""
+    from adversarial_translate.adversary.relaxed.reachability import RelaxedTask
+    threat = threat.replace("UNITS", f"units-file={units_file}")
+    task = translate(DOMAIN, DETOURS)
+    cut_at = []
+    for budget in (1, 2, 3, 4):
+        spec = f"k={budget},method={method},{threat}"
+        _, model = model_of(task, spec)
+        relaxed = RelaxedTask(task)
+        cutting = [model.cost_of(c) for size in range(len(model.units) + 1)
+                   for c in itertools.combinations(range(len(model.units)), size)
+                   if model.cost_of(c) <= budget and not relaxed.goal_reachable(model.operators_of(c))]
+        report, _ = run_exact(task, spec)
+        if cutting:
+            assert report["attacked_unsolvable"] is True and report["budget_used"] == min(cutting), spec
+            cut_at.append(budget)
+        elif method == "landmark":
+            assert report["budget_used"] == 0 and report.get("attacked_unsolvable") is not True, spec
+    assert cut_at and cut_at != [1, 2, 3, 4]  # some budgets afford a cut, some do not
