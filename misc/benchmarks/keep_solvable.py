@@ -2,7 +2,7 @@
 """keep=solvable on the paper domains: how much costlier can an attack make a task that stays solvable?
 
   .venv/bin/python misc/benchmarks/keep_solvable.py [--domains D ...] [--per-domain 3] [--max-k 4]
-      [--agent-limit 60] [--attack-limit 60] --tsv OUT.tsv [--md OUT.md]
+      [--agent-limit 60] [--attack-limit 60] [--agents paper optimal] --tsv OUT.tsv [--md OUT.md]
 
 For each domain, up to --per-domain instances (those the shared baseline sweep lists as solved by
 the paper's agent, fastest first, or the smallest when it lists none; round by round: the first of
@@ -10,8 +10,8 @@ every domain, then the second, ...), each budget k = 1..K and each method (windo
 random-plan, exact, window-printed = Algorithm 2 as printed, and any --variant; all with keep=solvable
 and jobs=1), one attack on the in-memory task with a fresh --attack-limit
 budget (not reused across k: with keep=solvable the first j removals of k=4 need not be what k=j
-removes). Then each agent, the paper's (lazy greedy with h^FF and h^cea) and an optimal one
-(astar(lmcut())), plans for the attacked task within --agent-limit. A row per attack and agent: the
+removes). Then each agent, by default the paper's (lazy greedy with h^FF and h^cea) and an optimal one
+(astar(lmcut())), or lama-first (which solves openstacks), plans for the attacked task within --agent-limit. A row per attack and agent: the
 unattacked and attacked cost, the outcome, whether the task stayed solvable (a witness or an agent's
 plan exists; an agent proving it unsolvable breaks keep=solvable, printed loudly), attack seconds,
 and exact's proof. Exact is skipped where the optimal agent does not solve the unattacked task, and
@@ -30,6 +30,7 @@ import io
 import math
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -41,9 +42,12 @@ from adversarial_translate.adversary import attack as run  # noqa: E402
 from adversarial_translate.adversary.core.budget import Budget  # noqa: E402
 from adversarial_translate.adversary.core.domain import read_domain  # noqa: E402
 from adversarial_translate.adversary.oracle.fd_search import Oracle, PlanResult  # noqa: E402
-from adversarial_translate.adversary.oracle.planner_config import PlannerConfig  # noqa: E402
+from adversarial_translate.adversary.oracle.planner_config import PlannerConfig, from_text  # noqa: E402
 
-AGENTS = {"paper": AGENT, "optimal": ("--search", "astar(lmcut())")}
+# the agents that plan for the attacked task (--agents); exact needs "optimal" (its proofs are checked by it)
+AGENTS = {"paper": lambda: PlannerConfig("paper", AGENT),
+          "optimal": lambda: PlannerConfig("optimal", ("--search", "astar(lmcut())")),
+          "lama-first": lambda: replace(from_text("lama-first"), name="lama-first")}  # solves openstacks
 # The methods as users call them, with keep=solvable and one planner call at a time.
 # window-printed is Algorithm 2 as printed (every match during the search, no relaxed damage check).
 METHODS = {"window": "method=window,jobs=1", "window-printed": "method=window,select=first,damage=none,jobs=1",
@@ -120,8 +124,8 @@ class Bench:
             return
         task = translate_task(problem)
         info = read_domain(domain_file(problem))
-        oracles = {name: Oracle(task, PlannerConfig(name, args), Budget(None), jobs=1,
-                                call_time_cap=self.args.agent_limit) for name, args in AGENTS.items()}
+        oracles = {name: Oracle(task, AGENTS[name](), Budget(None), jobs=1, call_time_cap=self.args.agent_limit)
+                   for name in self.args.agents}
         try:
             base = {name: oracle.solve() for name, oracle in oracles.items()}
             print(f"{domain} {problem.name}: {len(task.operators)} operators; base "
@@ -131,16 +135,17 @@ class Bench:
                 self.write([{"domain": domain, "problem": problem.name, "method": m, "k": k, "agent": name,
                              "base_status": base[name].status, "outcome": "skipped",
                              "note": "no agent solves the unattacked task"}
-                            for m, k in todo for name in AGENTS])
+                            for m, k in todo for name in oracles])
                 return
             exact_open = False
             for method, k in todo:
-                if method == "exact" and (not base["optimal"].solved or (exact_open and self.args.exact_stop)):
-                    why = ("the optimal agent does not solve the unattacked task" if not base["optimal"].solved
+                optimal = "optimal" in base and base["optimal"].solved
+                if method == "exact" and (not optimal or (exact_open and self.args.exact_stop)):
+                    why = ("the optimal agent does not solve the unattacked task" if not optimal
                            else f"exact did not prove a smaller k within {self.args.attack_limit:g}s")
                     self.write([{"domain": domain, "problem": problem.name, "method": method, "k": k,
                                  "agent": name, "base_status": base[name].status, "base_cost": base[name].cost,
-                                 "outcome": "skipped", "note": why} for name in AGENTS])
+                                 "outcome": "skipped", "note": why} for name in oracles])
                     continue
                 rows = self.measure(domain, problem, task, info, method, k, oracles, base)
                 if method == "exact" and rows[0]["exact_proved"] is False:
@@ -168,7 +173,7 @@ class Bench:
                                    f"(unsolvable for {proved_unsolvable or '-'}, witness {witness})")
             print(f"!!! keep=solvable VIOLATED: {self.violations[-1]}", file=sys.stderr, flush=True)
         exact = method == "exact"
-        if exact and report.get("proved") and results["optimal"].solved \
+        if exact and report.get("proved") and "optimal" in results and results["optimal"].solved \
                 and results["optimal"].cost != report.get("optimum"):
             note = f"EXACT MISMATCH: optimum {report.get('optimum')} vs A* {results['optimal'].cost}; " + note
             print(f"!!! {domain} {problem.name} exact k={k}: {note}", file=sys.stderr, flush=True)
@@ -204,6 +209,8 @@ def main() -> None:
     parser.add_argument("--agent-limit", type=float, default=60.0, help="seconds per agent run")
     parser.add_argument("--attack-limit", type=float, default=60.0, help="seconds per attack")
     parser.add_argument("--methods", nargs="+", default=list(METHODS), choices=list(METHODS))
+    parser.add_argument("--agents", nargs="+", default=["paper", "optimal"], choices=list(AGENTS),
+                        help="who plans for the attacked task (lama-first: for openstacks, which the paper's misses)")
     parser.add_argument("--variant", action="append", default=[], metavar="NAME=KEYS",
                         help="one more method to measure, e.g. window-verify1=method=window,verify=1,jobs=1")
     parser.add_argument("--exact-stop", action="store_true",

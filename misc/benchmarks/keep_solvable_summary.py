@@ -15,7 +15,7 @@ FIELDS = ("domain", "problem", "method", "k", "agent", "base_status", "base_cost
           "outcome", "increase", "rel_increase", "solvable", "removed", "removed_ops", "witness_cost",
           "attack_s", "timed_out", "exact_proved", "exact_optimum", "agent_s", "note")
 METHOD_ORDER = ("window", "window-printed", "bruteforce", "random-plan", "exact")
-AGENT_ORDER = ("paper", "optimal")
+AGENT_ORDER = ("paper", "lama-first", "optimal")
 
 
 def read_rows(path: Path) -> list[dict[str, str]]:
@@ -124,7 +124,7 @@ def against_bruteforce(rows: list[dict[str, str]]) -> list[str]:
              "| increase / exact increase (tasks) |", "|---|---|---|---|---|---|"]
     methods = [m for m in _order({r["method"] for r in rows}, METHOD_ORDER) if m not in ("bruteforce", "exact")]
     for method in methods:
-        for agent in AGENT_ORDER:
+        for agent in _order({r["agent"] for r in rows}, AGENT_ORDER):
             pairs = [(r, index.get((d, p, "bruteforce", k, a))) for (d, p, m, k, a), r in index.items()
                      if m == method and a == agent]
             pairs = [(r, b) for r, b in pairs if b is not None]
