@@ -11,6 +11,8 @@ import copy
 import itertools
 import json
 import math
+import subprocess
+import sys
 
 import pytest
 
@@ -340,3 +342,21 @@ def test_the_certified_cut_is_the_cheapest_relaxed_landmark_within_the_surface(m
         elif method == "landmark":
             assert report["budget_used"] == 0 and report.get("attacked_unsolvable") is not True, spec
     assert cut_at and cut_at != [1, 2, 3, 4]  # some budgets afford a cut, some do not
+
+
+def test_a_stackelberg_task_whose_leader_actions_the_translator_dropped_stays_one(tmp_path):
+    """fix_block can never apply, so the translator drops it and only attack_go is left (as on nomystery-tc1
+    prob08): still the follower's task with no unit to remove, so the frontier is the optimum alone, not
+    the plain frontier that removes the follower's own action."""
+    (tmp_path / "d.pddl").write_text("""(define (domain s) (:requirements :strips) (:predicates (never) (blocked) (done))
+      (:action fix_block :parameters () :precondition (never) :effect (blocked))
+      (:action attack_go :parameters () :precondition (not (blocked)) :effect (done)))""")
+    (tmp_path / "p.pddl").write_text("(define (problem s1) (:domain s) (:init) (:goal (done)))")
+    pddl = (tmp_path / "d.pddl", tmp_path / "p.pddl")
+    task, model = model_of(translate(*pddl), "k=1,method=exact", pddl)
+    assert model.kind == "stackelberg" and not model.units and [op.name for op in task.operators] == ["(attack_go )"]
+    done = subprocess.run([sys.executable, str(REPO / "robustness-curve.py"), *map(str, pddl), "--out", str(tmp_path / "out")],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    frontier = json.loads((tmp_path / "out" / "frontier.json").read_text())
+    assert [(p["budget"], p["optimum"]) for p in frontier["frontier"]] == [(0, 1)] and frontier["complete"]

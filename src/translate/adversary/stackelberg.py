@@ -12,6 +12,9 @@ refused with FD's "unsupported" code, naming the action.
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 from fast_downward.translate.sas_tasks import SASTask
 
 from ..errors import SpecError, UnsupportedTask
@@ -28,8 +31,22 @@ def is_stackelberg(task: SASTask) -> bool:
     return any(s.startswith(LEADER_PREFIX) for s in schemas) and any(s.startswith(FOLLOWER_PREFIX) for s in schemas)
 
 
-def split_task(task: SASTask) -> list[Unit]:
-    """Make `task` the follower's task (in place) and return the leader actions as units over it."""
+def leaders_pruned(task: SASTask, domain: str | Path | None) -> bool:
+    """A Stackelberg task whose leader actions the translator dropped (none applicable or relevant: seen on
+    nomystery-tc1 prob08): only follower actions are left, and the domain declares leader actions."""
+    schemas = {split_name(op.name)[0] for op in task.operators}
+    if domain is None or not schemas or not all(s.startswith(FOLLOWER_PREFIX) for s in schemas):
+        return False
+    try:
+        text = Path(domain).read_text(errors="replace")
+    except OSError:
+        return False
+    return re.search(rf"\(\s*:action\s+{LEADER_PREFIX}", text, re.IGNORECASE) is not None
+
+
+def split_task(task: SASTask, leaders_optional: bool = False) -> list[Unit]:
+    """Make `task` the follower's task (in place) and return the leader actions as units over it (none
+    with `leaders_optional`, where the translator dropped them all)."""
     kinds = [split_name(op.name)[0] for op in task.operators]
     leaders = [i for i, s in enumerate(kinds) if s.startswith(LEADER_PREFIX)]
     followers = [i for i, s in enumerate(kinds) if s.startswith(FOLLOWER_PREFIX)]
@@ -38,7 +55,7 @@ def split_task(task: SASTask) -> list[Unit]:
     if others:
         raise SpecError(f"format=stackelberg: action {others[0]} is neither a leader (fix_*) nor a follower "
                         f"(attack_*) action")
-    if not leaders or not followers:
+    if not followers or not (leaders or leaders_optional):
         raise SpecError("format=stackelberg needs leader (fix_*) and follower (attack_*) actions")
     compiled = compile_operators(task)
     init = task.init.values

@@ -43,14 +43,17 @@ def build(task: SASTask, spec: AdversarySpec, pddl: PddlFiles | None = None) -> 
     keep = options.get("keep") == "solvable"
     by_fact = options.get("unit") == "fact"
     fmt = options.get("format", "auto")
-    if fmt == "stackelberg" or (fmt == "auto" and stackelberg.is_stackelberg(task)):
+    pruned = fmt != "plain" and stackelberg.leaders_pruned(task, pddl[0] if pddl else None)
+    if fmt == "stackelberg" or (fmt == "auto" and stackelberg.is_stackelberg(task)) or pruned:
         if by_fact:
             raise SpecError("unit=fact does not apply to a Stackelberg task: its leader actions are the units")
         leaders = len(task.operators)
-        units = stackelberg.split_task(task)
+        units = stackelberg.split_task(task, leaders_optional=pruned)
         model = RemovalModel(units, spec.k, keep, "stackelberg", None, len(task.operators))
         model.notes.append(f"Stackelberg task: {len(units)} leader actions are the units, the "
-                           f"{len(task.operators)} follower actions of {leaders} the agent's task")
+                           f"{len(task.operators)} follower actions of {leaders} the agent's task"
+                           + ("; the translator kept no leader action (none is applicable or relevant), so "
+                              "nothing can be removed" if pruned else ""))
         return _restricted(model, task, options)
     names = [op.name for op in task.operators]
     facts = _static_facts(pddl, names)
