@@ -25,16 +25,20 @@ from .core.surface import split_name
 LEADER_PREFIX, FOLLOWER_PREFIX = "fix_", "attack_"
 
 
+def _schemas(task: SASTask) -> set[str]:
+    return {split_name(op.name)[0] for op in task.operators}
+
+
 def is_stackelberg(task: SASTask) -> bool:
     """Leader and follower actions by the planner's naming convention."""
-    schemas = {split_name(op.name)[0] for op in task.operators}
+    schemas = _schemas(task)
     return any(s.startswith(LEADER_PREFIX) for s in schemas) and any(s.startswith(FOLLOWER_PREFIX) for s in schemas)
 
 
 def leaders_pruned(task: SASTask, domain: str | Path | None) -> bool:
     """A Stackelberg task whose leader actions the translator dropped (none applicable or relevant: seen on
     nomystery-tc1 prob08): only follower actions are left, and the domain declares leader actions."""
-    schemas = {split_name(op.name)[0] for op in task.operators}
+    schemas = _schemas(task)
     if domain is None or not schemas or not all(s.startswith(FOLLOWER_PREFIX) for s in schemas):
         return False
     try:
