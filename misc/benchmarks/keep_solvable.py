@@ -11,7 +11,9 @@ random-plan, exact, window-printed = Algorithm 2 as printed, and any --variant; 
 and jobs=1), one attack on the in-memory task with a fresh --attack-limit
 budget (not reused across k: with keep=solvable the first j removals of k=4 need not be what k=j
 removes). Then each agent, by default the paper's (lazy greedy with h^FF and h^cea) and an optimal one
-(astar(lmcut())), or lama-first (which solves openstacks), plans for the attacked task within --agent-limit. A row per attack and agent: the
+(astar(lmcut())), or lama-first (which solves openstacks), plans for the attacked task within --agent-limit;
+the window methods attack once per agent, knowing its search (as the driver passes --search to them),
+the others once for all. A row per attack and agent: the
 unattacked and attacked cost, the outcome, whether the task stayed solvable (a witness or an agent's
 plan exists; an agent proving it unsolvable breaks keep=solvable, printed loudly), attack seconds,
 and exact's proof. Exact is skipped where the optimal agent does not solve the unattacked task, and
@@ -70,14 +72,21 @@ def outcome(base: float | None, result: PlanResult) -> str:
     return "raised" if result.cost > base else "lowered" if result.cost < base else "same"
 
 
-def attack_once(task, domain, method: str, k: int, limit: float) -> tuple[frozenset[int], dict]:
-    """Attack a copy of `task` with `method` and budget `k` under keep=solvable: removed indices, report."""
+def agent_aware(method: str) -> bool:
+    """Does the method read the agent's search (window: threat=auto mirrors a satisficing agent)?"""
+    return "method=window" in METHODS[method]
+
+
+def attack_once(task, domain, method: str, k: int, limit: float,
+                agent_search: tuple[str, ...] = AGENT) -> tuple[frozenset[int], dict]:
+    """Attack a copy of `task` with `method` and budget `k` under keep=solvable, the agent's search
+    `agent_search` known to it: removed indices, report."""
     attacked = copy.copy(task)
     attacked.operators = list(task.operators)
     spec = run.parse(f"k={k},{METHODS[method]},keep=solvable,seed=0")
     with contextlib.redirect_stdout(io.StringIO()):
         report = run.attack(attacked, spec, Budget(limit), log=lambda line: None,
-                            agent_search=list(AGENT), domain=domain)
+                            agent_search=list(agent_search), domain=domain)
     kept = {id(op) for op in attacked.operators}
     removed = frozenset(i for i, op in enumerate(task.operators) if id(op) not in kept)
     if len(removed) != len(report["removed"]):
@@ -157,48 +166,56 @@ class Bench:
 
     def measure(self, domain: str, problem: Path, task, info, method: str, k: int,
                 oracles: dict[str, Oracle], base: dict[str, PlanResult]) -> list[dict]:
-        """One attack and the agents on the attacked task: a row per agent."""
-        start = time.monotonic()
-        removed, report = attack_once(task, info, method, k, self.args.attack_limit)
-        attack_s = time.monotonic() - start
+        """The attack and each agent on the attacked task: a row per agent. A method that reads the
+        agent's search (agent_aware) attacks once per agent, knowing its search, as the driver passes
+        --search to it; the others attack once for all."""
+        attacks: dict[tuple[str, ...], tuple[frozenset[int], dict, float]] = {}
+        for name, oracle in oracles.items():
+            search = oracle.planner.search_args if agent_aware(method) else AGENT
+            if search not in attacks:
+                start = time.monotonic()
+                removed, report = attack_once(task, info, method, k, self.args.attack_limit, search)
+                attacks[search] = removed, report, time.monotonic() - start
         skip = PlanResult("not-run", message="the agent does not solve the unattacked task")
-        results = {name: oracle.solve(removed) if base[name].solved else skip for name, oracle in oracles.items()}
+        rows = []
+        for name, oracle in oracles.items():
+            removed, report, attack_s = attacks[oracle.planner.search_args if agent_aware(method) else AGENT]
+            result = oracle.solve(removed) if base[name].solved else skip
+            rows.append(self.row(domain, problem, method, k, name, base[name], result, removed, report, attack_s))
+        self.attacks += len(attacks)
+        costs = ", ".join(f"{r['agent']} {fmt(r['base_cost'])}->{fmt(r['cost']) if r['status'] == 'solved' else r['status']}"
+                          f" ({r['removed']} removed, {r['attack_s']}s)" for r in rows)
+        proof = f", proved={rows[0]['exact_proved']}" if method == "exact" else ""
+        print(f"[{self.attacks}] {domain} {problem.name} {method} k={k}: {costs}{proof}", file=sys.stderr, flush=True)
+        return rows
+
+    def row(self, domain: str, problem: Path, method: str, k: int, name: str, b: PlanResult, result: PlanResult,
+            removed: frozenset[int], report: dict, attack_s: float) -> dict:
+        """One agent on one attacked task; keep=solvable violations and exact mismatches printed loudly."""
         witness = report.get("witness_cost")
-        proved_unsolvable = [name for name, r in results.items() if r.unsolvable]
-        solvable = "no" if proved_unsolvable else "yes" if witness is not None or any(
-            r.solved for r in results.values()) else "unknown"
+        solvable = "no" if result.unsolvable else "yes" if witness is not None or result.solved else "unknown"
         note = "; ".join(report.get("notes", []))
         if solvable != "yes":
-            self.violations.append(f"{domain} {problem.name} {method} k={k}: solvable={solvable} "
-                                   f"(unsolvable for {proved_unsolvable or '-'}, witness {witness})")
+            self.violations.append(f"{domain} {problem.name} {method} k={k} ({name}): solvable={solvable} "
+                                   f"(agent {result.status}, witness {witness})")
             print(f"!!! keep=solvable VIOLATED: {self.violations[-1]}", file=sys.stderr, flush=True)
         exact = method == "exact"
-        if exact and report.get("proved") and "optimal" in results and results["optimal"].solved \
-                and results["optimal"].cost != report.get("optimum"):
-            note = f"EXACT MISMATCH: optimum {report.get('optimum')} vs A* {results['optimal'].cost}; " + note
+        if exact and report.get("proved") and name == "optimal" and result.solved \
+                and result.cost != report.get("optimum"):
+            note = f"EXACT MISMATCH: optimum {report.get('optimum')} vs A* {result.cost}; " + note
             print(f"!!! {domain} {problem.name} exact k={k}: {note}", file=sys.stderr, flush=True)
-        rows = []
-        for name, result in results.items():
-            b = base[name]
-            row = {"domain": domain, "problem": problem.name, "method": method, "k": k, "agent": name,
-                   "base_status": b.status, "base_cost": b.cost, "status": result.status, "cost": result.cost,
-                   "outcome": outcome(b.cost, result) if b.solved else "no-base", "solvable": solvable,
-                   "removed": len(removed), "removed_ops": " ".join(report["removed"]), "witness_cost": witness,
-                   "attack_s": round(attack_s, 2), "timed_out": report.get("timed_out"),
-                   "exact_proved": report.get("proved") if exact else None,
-                   "exact_optimum": report.get("optimum") if exact else None,
-                   "agent_s": round(result.time_s, 2), "note": note}
-            if b.solved and result.solved:
-                row["increase"] = result.cost - b.cost
-                row["rel_increase"] = round((result.cost - b.cost) / b.cost, 4) if b.cost else None
-            rows.append(row)
-        self.attacks += 1
-        costs = ", ".join(f"{n} {fmt(base[n].cost)}->{fmt(r.cost) if r.solved else r.status}"
-                          for n, r in results.items())
-        proof = f", proved={report.get('proved')}" if exact else ""
-        print(f"[{self.attacks}] {domain} {problem.name} {method} k={k}: removed {len(removed)}, "
-              f"witness {fmt(witness)}, {costs}, attack {attack_s:.1f}s{proof}", file=sys.stderr, flush=True)
-        return rows
+        row = {"domain": domain, "problem": problem.name, "method": method, "k": k, "agent": name,
+               "base_status": b.status, "base_cost": b.cost, "status": result.status, "cost": result.cost,
+               "outcome": outcome(b.cost, result) if b.solved else "no-base", "solvable": solvable,
+               "removed": len(removed), "removed_ops": " ".join(report["removed"]), "witness_cost": witness,
+               "attack_s": round(attack_s, 2), "timed_out": report.get("timed_out"),
+               "exact_proved": report.get("proved") if exact else None,
+               "exact_optimum": report.get("optimum") if exact else None,
+               "agent_s": round(result.time_s, 2), "note": note}
+        if b.solved and result.solved:
+            row["increase"] = result.cost - b.cost
+            row["rel_increase"] = round((result.cost - b.cost) / b.cost, 4) if b.cost else None
+        return row
 
 
 def main() -> None:

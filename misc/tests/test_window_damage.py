@@ -268,3 +268,39 @@ def test_an_unsolvable_re_plan_is_not_counted_as_bounded(monkeypatch):
     report = check_report(attack(copy.deepcopy(task), parse("k=1,method=window,select=damage,cut=none,jobs=1"),
                                  Budget(None), log=lambda line: None))
     assert report["damage"]["bounded"] == 0 and report["removals"][0]["makes_unsolvable"] is True
+
+
+def test_threat_auto_predicts_with_a_satisficing_agents_own_search(monkeypatch):
+    """threat=auto: a satisficing agent's own search predicts its plans (capped at AGENT_CAP_S CPU
+    seconds a call, then lama-first); an optimal agent's plans are the race's; threat=blackbox never
+    asks the agent; an agent that does not answer the unattacked task within the cap leaves it to the race."""
+    from adversarial_translate.adversary.methods import window_damage
+    from adversarial_translate.adversary.oracle.session import PlanningSession
+
+    caps = []
+    real_init = PlanningSession.__init__
+
+    def recording_init(self, *args, **kwargs):
+        caps.append(kwargs.get("primary_cap"))
+        real_init(self, *args, **kwargs)
+
+    monkeypatch.setattr(PlanningSession, "__init__", recording_init)
+    task = translate(DOMAIN, DETOURS)
+    greedy = ["--evaluator", "hff=ff()", "--search", "lazy_greedy([hff], preferred=[hff])"]
+    for agent, keys, primary, threat in ((greedy, "", "agent", "agent-heuristic"),
+                                         (greedy, ",threat=blackbox", "astar(lmcut())", "blackbox"),
+                                         (["--search", "astar(lmcut())"], "", "astar(lmcut())", "blackbox")):
+        report = check_report(attack(copy.deepcopy(task), parse(f"k=1,method=window,select=damage,cut=none,"
+                                                                f"keep=solvable{keys}"),
+                                     Budget(None), log=lambda line: None, agent_search=agent))
+        assert report["damage"]["planner"]["planner_primary"] == primary, (agent, keys)
+        assert report["threat"] == threat and report["removed"], (agent, keys)
+        assert caps[-1] == (window_damage.AGENT_CAP_S if primary == "agent" else 2.0)
+    monkeypatch.setattr(window_damage, "AGENT_CAP_S", 0.001)
+    slow = ["--search", "eager_greedy([blind()])"]
+    lines = []
+    report = check_report(attack(translate(DOMAIN, AIR_CARGO / "p06.pddl"),
+                                 parse("k=1,method=window,select=damage,cut=none,keep=solvable"),
+                                 Budget(None), log=lines.append, agent_search=slow))
+    assert report["damage"]["planner"]["planner_primary"] == "astar(lmcut())" and report["threat"] == "blackbox"
+    assert any("the agent's search gave no answer" in line for line in lines)

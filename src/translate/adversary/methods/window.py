@@ -38,7 +38,7 @@ from .window_build_time import AUTO, build_seconds, build_time_value
 from ..relaxed.cut import certified_cut
 from ..relaxed.reachability import RelaxedTask, unsupported_features
 from .fill import FILL_KEY, complete
-from .window_damage import DEFAULT_VERIFY, damage_ranked, prediction_threat
+from .window_damage import DEFAULT_VERIFY, damage_ranked
 
 DEFAULT_SEARCH, DEFAULT_H = "astar", "add"
 DEFAULT_EXPANSIONS = 200_000
@@ -76,7 +76,8 @@ class WindowMethod(Method):
             "(Algorithm 2 as printed; select=auto then means first)"),
         Key("threat", choice("auto", "blackbox", "agent-heuristic"), "auto",
             "blackbox: own heuristic; agent-heuristic: the agent's --search heuristic when implemented; "
-            "auto: agent-heuristic for the window search without search=/h=, blackbox for select=damage"),
+            "auto: agent-heuristic for the window search without search=/h=; for select=damage the agent's "
+            "own plans when its search is satisficing and answers the unattacked task in 4 CPU s, else blackbox"),
         Key("expansions", positive_int, DEFAULT_EXPANSIONS, "maximum expansions of the adversary's search"),
         Key("search-time", positive_float, DEFAULT_SEARCH_TIME, "maximum seconds of the adversary's search"),
         Key("stall", non_negative_int, DEFAULT_STALL,
@@ -125,7 +126,7 @@ class WindowMethod(Method):
         view = TaskView(context.task)
         result.extra.update({"table": table.source, "table_windows": len(table.entries),
                              "search": algorithm, "h": heuristic,
-                             "threat": threat if select != "damage" else prediction_threat(context.spec.options),
+                             "threat": threat,  # select=damage: whose plans it predicts (damage_ranked)
                              "select": select})
         if select == "damage":
             damage_ranked(context, table, view, result, context.spec.options.get("verify", DEFAULT_VERIFY))

@@ -5,9 +5,10 @@ most of those matches end in operators the agent cannot do without (forbidden) o
 at no cost, and the attack removes nothing (floortile, openstacks). This selection aims where the
 agent goes instead, and asks the planner only about a few candidates, where bruteforce asks about
 every one:
-1. predict the agent's plan: the agent's own search under threat=agent-heuristic, else the planner
-   keys (by default the exact methods' race of lmcut, ipdb and blind, each call at most 2 CPU
-   seconds, then lama-first);
+1. predict the agent's plan: the agent's own search under threat=agent-heuristic, and under
+   threat=auto when the agent's search is satisficing and answers the unattacked task within 4 CPU
+   seconds; else the planner keys (by default the exact methods' race of lmcut, ipdb and blind,
+   each call at most 2 CPU seconds, then lama-first);
 2. every affordable unit that breaks that plan is a candidate; h^FF without it (C++, milliseconds),
    from the initial state and from the state where the plan first needs it, estimates its damage;
    an infinite estimate is a relaxed dead end (passed over under keep=solvable, else it is a cut);
@@ -27,7 +28,7 @@ from dataclasses import dataclass
 
 from ..core.method import AttackContext, AttackResult, removals_of_units
 from ..oracle import planner_config
-from ..oracle.fd_search import UNSOLVABLE, PlanResult
+from ..oracle.fd_search import DEFINITIVE, UNSOLVABLE, PlanResult
 from ..oracle.planner_config import PlannerConfig
 from ..oracle.session import PlanningSession
 from ..relaxed.most_damaging import cheapest_avoiding
@@ -40,6 +41,7 @@ from ..windows.task_view import TaskView
 
 DEFAULT_VERIFY = 3
 PRIMARY_CAP_S = 2.0  # CPU seconds per call for the optimal prediction before lama-first takes over (as in table builds)
+AGENT_CAP_S = 4.0  # CPU seconds per call for the agent's own search under threat=auto before lama-first takes over
 
 
 @dataclass
@@ -59,6 +61,7 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     model = context.model
     estimate = RelaxedEstimate(view)
     session = prediction_session(context)
+    result.extra["threat"] = "agent-heuristic" if session.primary.name == "agent" else "blackbox"
     figures = {"rounds": 0, "candidates": 0, "relaxed_dead_ends": 0, "planner_calls": 1, "table_ranked": 0,
                "unverified": 0, "bounded": 0, "skipped_by_plan": 0, "no_rise": 0}
     chosen: list[int] = []
@@ -163,9 +166,38 @@ def relaxed_cut_unit(context: AttackContext, estimate: RelaxedEstimate, view: Ta
 
 
 def prediction_threat(options: dict) -> str:
-    """Whose search predicts the agent's plan: the agent's own only when asked (threat=agent-heuristic;
-    threat=auto mirrors the agent in the window search, not here)."""
+    """Whose search predicts the agent's plan when asked for one (threat=agent-heuristic or blackbox);
+    threat=auto decides with the agent's first answer (_agent_first)."""
     return "agent-heuristic" if options.get("threat") == "agent-heuristic" else "blackbox"
+
+
+def _agent_first(context: AttackContext) -> PlanningSession | None:
+    """threat=auto, a satisficing agent search known and no planner keys: the agent's own session, if
+    it answers the unattacked task within AGENT_CAP_S CPU seconds (its answer stays in the cache).
+
+    Against a satisficing agent an optimal prediction aims at the wrong plan: under keep=solvable with
+    the paper's agent (lazy greedy, h^FF and h^cea), its own predictions raised barman p435-1 k=1 from
+    63 to 81 where the optimal race's reached 62, and data-network p03 to 131-138 where it reached
+    101-133. Where the agent is slow (floortile: no plan in 8 s) the race predicts instead, as before.
+    An optimal agent's plans are what the race predicts already."""
+    options = context.spec.options
+    args = tuple(context.agent_search)
+    if options.get("threat", "auto") != "auto" or "--search" not in args:
+        return None
+    if options.get("planner") or options.get("planner-alias") or options.get("planner-time"):
+        return None
+    if planner_config.is_optimal(args):
+        return None
+    session = PlanningSession(context.task, PlannerConfig("agent", args, optimal=False),
+                              planner_config.from_text(planner_config.DEFAULT_FALLBACK), context.budget,
+                              jobs=options.get("jobs"), log=context.log, primary_cap=AGENT_CAP_S)
+    first = session.oracle.solve(frozenset(), cpu_limit=AGENT_CAP_S)  # cached: session.plan() reuses it
+    if first.status in DEFINITIVE:
+        return session
+    session.close()
+    context.log(f"Adversary threat=auto: the agent's search gave no answer within {AGENT_CAP_S:g} CPU s "
+                "on the unattacked task; the planner keys predict its plans")
+    return None
 
 
 def prediction_session(context: AttackContext) -> PlanningSession:
@@ -176,6 +208,9 @@ def prediction_session(context: AttackContext) -> PlanningSession:
     time, and its re-plans finish where lmcut's are cut off). An optimal plan is the better guess (on
     tetris, lama-first's plans cost three times the optimum and breaking them costs the agent nothing);
     where the optimal search is slow (barman), the cap keeps the attack fast."""
+    agent = _agent_first(context)
+    if agent is not None:
+        return agent
     options = context.spec.options
     primary, fallback = planner_config.from_options(options)
     cap = options.get("planner-time")
