@@ -304,3 +304,21 @@ def test_threat_auto_predicts_with_a_satisficing_agents_own_search(monkeypatch):
                                  Budget(None), log=lines.append, agent_search=slow))
     assert report["damage"]["planner"]["planner_primary"] == "astar(lmcut())" and report["threat"] == "blackbox"
     assert any("the agent's search gave no answer" in line for line in lines)
+
+
+def test_a_round_whose_re_plans_are_all_cheaper_keeps_the_budget(monkeypatch):
+    """A satisficing prediction can re-plan cheaper than the plan it re-plans; removing the dearest of
+    such re-plans would help the agent by the prediction's own account, so the attack stops there."""
+    from dataclasses import replace
+
+    from adversarial_translate.adversary.oracle.session import PlanningSession
+
+    real = PlanningSession.plan_many
+    monkeypatch.setattr(PlanningSession, "plan_many",
+                        lambda self, sets: [replace(r, cost=1.0) if r.solved else r for r in real(self, sets)])
+    task = translate(DOMAIN, DETOURS)
+    report, cost = attacked_optimum(
+        task, "k=2,method=window,select=damage,cut=none,verify=1,planner=astar(lmcut()),keep=solvable")
+    assert report["removed"] == [] and report["damage"]["lowered"] == 1
+    assert any("cheaper than the predicted plan" in note for note in report["notes"])
+    assert cost == report["base_cost"]

@@ -63,7 +63,8 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     session = prediction_session(context)
     result.extra["threat"] = "agent-heuristic" if session.primary.name == "agent" else "blackbox"
     figures = {"rounds": 0, "candidates": 0, "relaxed_dead_ends": 0, "planner_calls": 1, "table_ranked": 0,
-               "unverified": 0, "bounded": 0, "skipped_by_plan": 0, "no_rise": 0}
+               "unverified": 0, "bounded": 0, "skipped_by_plan": 0, "no_rise": 0,
+               "lowered": 0}
     chosen: list[int] = []
     excluded: set[int] = set()  # units whose removal now leaves no plan (keep=solvable)
     outcomes: list[PlanResult | None] = []  # the re-plan after each removal (None: not re-planned)
@@ -115,6 +116,11 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                     figures["unverified"] += 1
                     pick = allowed[0]
                     outcomes.append(None)
+                elif _cheaper(picked[1], base):  # by the prediction's own account the removal helps the agent
+                    figures["lowered"] += 1
+                    result.notes.append(f"window (select=damage): every re-plan after {len(chosen)} removal(s) was "
+                                        f"cheaper than the predicted plan ({base.cost:g}); the rest of the budget is kept")
+                    break
                 else:
                     pick, answer = picked
                     follow = answer
@@ -345,6 +351,13 @@ def _plan_beyond_bound(session: PlanningSession, result: AttackResult, removed: 
         return None
     result.remember(follow)
     return follow
+
+
+def _cheaper(answer: PlanResult, base: PlanResult) -> bool:
+    """A finished re-plan cheaper than the plan it re-plans: only a satisficing prediction does that
+    (the paper's agent on floortile p03-4-3-2, keep=solvable: 82 -> 88 after one removal, then every second
+    removal it tried re-planned at 78 or less, and k=2 ended at 78 where bruteforce reached 82)."""
+    return answer.solved and base.solved and answer.cost < base.cost
 
 
 def _bounded_only(answer: PlanResult) -> bool:
