@@ -194,8 +194,8 @@ def _agent_first(context: AttackContext) -> PlanningSession | None:
         return None
     if planner_config.is_optimal(args):
         return None
-    session = PlanningSession(context.task, PlannerConfig("agent", args, optimal=False),
-                              planner_config.from_text(planner_config.DEFAULT_FALLBACK), context.budget,
+    _, fallback = planner_config.from_options(options)  # fallback=none: the agent uncapped
+    session = PlanningSession(context.task, PlannerConfig("agent", args, optimal=False), fallback, context.budget,
                               jobs=options.get("jobs"), log=context.log, primary_cap=AGENT_CAP_S)
     first = session.oracle.solve(frozenset(), cpu_limit=AGENT_CAP_S)  # cached: session.plan() reuses it
     if first.status in DEFINITIVE:
