@@ -169,17 +169,20 @@ class Bench:
         """The attack and each agent on the attacked task: a row per agent. A method that reads the
         agent's search (agent_aware) attacks once per agent, knowing its search, as the driver passes
         --search to it; the others attack once for all."""
+        # whose search each agent's row is attacked with: its own for agent_aware methods, if it solves the
+        # unattacked task (else it is not run, and any attack gives its row); one for all otherwise
+        solving = [name for name in oracles if base[name].solved]
+        searches = {name: oracles[name if name in solving else solving[0]].planner.search_args
+                    if agent_aware(method) else AGENT for name in oracles}
         attacks: dict[tuple[str, ...], tuple[frozenset[int], dict, float]] = {}
-        for name, oracle in oracles.items():
-            search = oracle.planner.search_args if agent_aware(method) else AGENT
-            if search not in attacks:
-                start = time.monotonic()
-                removed, report = attack_once(task, info, method, k, self.args.attack_limit, search)
-                attacks[search] = removed, report, time.monotonic() - start
+        for search in dict.fromkeys(searches.values()):
+            start = time.monotonic()
+            removed, report = attack_once(task, info, method, k, self.args.attack_limit, search)
+            attacks[search] = removed, report, time.monotonic() - start
         skip = PlanResult("not-run", message="the agent does not solve the unattacked task")
         rows = []
         for name, oracle in oracles.items():
-            removed, report, attack_s = attacks[oracle.planner.search_args if agent_aware(method) else AGENT]
+            removed, report, attack_s = attacks[searches[name]]
             result = oracle.solve(removed) if base[name].solved else skip
             rows.append(self.row(domain, problem, method, k, name, base[name], result, removed, report, attack_s))
         self.attacks += len(attacks)

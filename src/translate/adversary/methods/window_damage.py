@@ -42,6 +42,7 @@ from ..windows.task_view import TaskView
 DEFAULT_VERIFY = 3
 PRIMARY_CAP_S = 2.0  # CPU seconds per call for the optimal prediction before lama-first takes over (as in table builds)
 AGENT_CAP_S = 4.0  # CPU seconds per call for the agent's own search under threat=auto before lama-first takes over
+AGENT = "agent"  # the name of the planner that is the agent's own search
 
 
 @dataclass
@@ -61,7 +62,7 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     model = context.model
     estimate = RelaxedEstimate(view)
     session = prediction_session(context)
-    result.extra["threat"] = "agent-heuristic" if session.primary.name == "agent" else "blackbox"
+    result.extra["threat"] = "agent-heuristic" if session.primary.name == AGENT else "blackbox"
     figures = {"rounds": 0, "candidates": 0, "relaxed_dead_ends": 0, "planner_calls": 1, "table_ranked": 0,
                "unverified": 0, "bounded": 0, "skipped_by_plan": 0, "no_rise": 0,
                "lowered": 0}
@@ -195,7 +196,7 @@ def _agent_first(context: AttackContext) -> PlanningSession | None:
     if planner_config.is_optimal(args):
         return None
     _, fallback = planner_config.from_options(options)  # fallback=none: the agent uncapped
-    session = PlanningSession(context.task, PlannerConfig("agent", args, optimal=False), fallback, context.budget,
+    session = PlanningSession(context.task, PlannerConfig(AGENT, args, optimal=False), fallback, context.budget,
                               jobs=options.get("jobs"), log=context.log, primary_cap=AGENT_CAP_S)
     first = session.oracle.solve(frozenset(), cpu_limit=AGENT_CAP_S)  # cached: session.plan() reuses it
     if first.status in DEFINITIVE:
@@ -225,7 +226,7 @@ def prediction_session(context: AttackContext) -> PlanningSession:
         primary = planner_config.optimal_planner(planner_config.AUTO)  # lmcut, ipdb and blind race once
     if prediction_threat(options) == "agent-heuristic" and "--search" in context.agent_search:
         args = tuple(context.agent_search)
-        primary = PlannerConfig("agent", args, optimal=planner_config.is_optimal(args))
+        primary = PlannerConfig(AGENT, args, optimal=planner_config.is_optimal(args))
         fallback = fallback or planner_config.from_text(planner_config.DEFAULT_FALLBACK)
         primary_cap = None  # the agent's own plans are the prediction: no cap takes them away
     return PlanningSession(context.task, primary, fallback, context.budget, jobs=options.get("jobs"),
