@@ -18,6 +18,7 @@ from pathlib import Path
 from fast_downward.translate.sas_tasks import SASTask
 
 from ..errors import SpecError, UnsupportedTask
+from .core.constant_variables import drop_constant_variables
 from .core.operators import compile_operators
 from .core.removal import Unit
 from .core.surface import split_name
@@ -92,6 +93,9 @@ def split_task(task: SASTask, leaders_optional: bool = False) -> list[Unit]:
                                   f"{task.operators[followers[min(enabled)]].name}: that needs a leader search, not supported")
         killed = frozenset().union(*(needing_var.get(var, set()) - needing.get((var, value), set())
                                      for var, value in changes.items()))
-        units.append(Unit(name, killed, op.cost))
+        units.append((name, killed, op.cost))
     task.operators = [task.operators[i] for i in followers]
-    return units
+    # the leader's facts are constants of the follower's task now: gone, as static facts are
+    position = drop_constant_variables(task)
+    return [Unit(name, frozenset(position[p] for p in killed if position[p] is not None), cost)
+            for name, killed, cost in units]
