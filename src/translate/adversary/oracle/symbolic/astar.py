@@ -10,6 +10,7 @@ the layers once.
 
 from __future__ import annotations
 
+import bisect
 import math
 import time
 from typing import Any, AbstractSet, Callable
@@ -26,10 +27,11 @@ class AStar:
                  bound: float = math.inf, report: Callable[[float], None] = lambda bound: None,
                  node_limit: int = NODE_LIMIT) -> None:
         self.enc, self.layers, self.bound, self.report = enc, layers, bound, report
+        self.distances = [distance for distance, _ in layers]  # ascending
         self.node_limit = node_limit
         self.ops = enc.kept(removed)
         self.by_cost: dict[int, list[Relation]] = {}  # zero-cost steps first: they stay in the bucket's g
-        for relation in sorted(enc.relations(self.ops), key=lambda r: r.cost):
+        for relation in sorted(enc.relations_without(removed), key=lambda r: r.cost):
             self.by_cost.setdefault(relation.cost, []).append(relation)
         self.open: dict[tuple[int, int], Any] = {}  # (f, g) -> states
         self.expanded: list[tuple[int, Any]] = []  # (g, states) in the order of expansion
@@ -58,15 +60,18 @@ class AStar:
             for step, relations in self.by_cost.items():
                 self._check_nodes()
                 images = [enc.successors(states, r) for r in relations]
-                self._add(g + step, union(images) & ~closed)  # each cost has a relation
+                self._add(g + step, union(images) & ~closed, f - g - step)  # each cost has a relation
         bounded = self.bound < math.inf
         return Outcome(math.inf, [], self.bound if bounded else math.inf, proved_unsolvable=not bounded)
 
-    def _add(self, g: int, states: Any) -> None:
+    def _add(self, g: int, states: Any, nearest: float = 0) -> None:
         """States reached at cost g, into their buckets by goal distance; those in no layer cannot reach
-        the goal even in the whole task, and those at f >= bound cannot be on a plan that counts."""
+        the goal even in the whole task, and those at f >= bound cannot be on a plan that counts.
+
+        The distances are consistent (a step of cost c lowers one by at most c), so successors of states
+        at distance h are at `nearest` = h - c or more: the layers below are not looked at."""
         false = self.enc.bdd.false
-        for distance, layer in self.layers:
+        for distance, layer in self.layers[bisect.bisect_left(self.distances, nearest):]:
             if states == false or g + distance >= self.bound:
                 break
             part = states & layer
@@ -90,8 +95,9 @@ class AStar:
         position = len(self.expanded) - 1
         while state & enc.init == false:
             g = self.expanded[position][0]
+            may_reach = enc.may_reach(state)
             for op in self.ops:
-                if op.cost > g:
+                if op.cost > g or not may_reach(op):
                     continue
                 before = enc.preimage(state, op)
                 found = next((index for index in range(position - 1, -1, -1)

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from typing import Any, AbstractSet, Sequence
+from typing import Any, AbstractSet, Callable, Sequence
 
 from dd import cudd
 
@@ -56,6 +56,7 @@ class Relation:
     bdd: Any
     written: frozenset[str]
     size: int  # nodes
+    ops: frozenset[int]  # the operators' indices in the SAS task
 
 
 class Encoding:
@@ -108,6 +109,10 @@ class Encoding:
                     valid &= ~(facts[first] & facts[second])
         self.valid = valid
         self.goal &= valid
+        self._whole: list[Relation] | None = None  # the whole task's relations (relations_without)
+        # each operator's effects, to find the operators that can have led to one state (may_reach)
+        self._effects = {op.index: [(var, value) for var, value in task.operators[op.index].eff
+                                    if var not in self.static] for op in self.operators}
 
     def static_value(self, var: int) -> int:
         """The value a variable no operator writes has throughout (its initial one)."""
@@ -136,6 +141,22 @@ class Encoding:
     def kept(self, removed: AbstractSet[int]) -> list[SymbolicOperator]:
         return [op for op in self.operators if op.index not in removed]
 
+    def relations_without(self, removed: AbstractSet[int]) -> list[Relation]:
+        """The relations of the operators not in `removed`: the whole task's (merged once, on first use) that
+        hold none of them, and the rest of the others' operators merged again. Merging anew for each question
+        took 1.1 s (MERGE_S) of each question on tetris p03-4 (compiled), 20 % of them on floortile p01-4-3-2."""
+        if self._whole is None:
+            self._whole = self.relations(self.operators)
+        if not removed:
+            return list(self._whole)
+        kept, again = [], set()
+        for relation in self._whole:
+            if relation.ops.isdisjoint(removed):
+                kept.append(relation)
+            else:
+                again |= relation.ops - removed
+        return kept + self.relations([op for op in self.operators if op.index in again])
+
     def image(self, states: Any, op: SymbolicOperator) -> Any:
         return cudd.and_exists(states, op.pre, op.written) & op.post
 
@@ -148,7 +169,8 @@ class Encoding:
         by_cost: dict[int, list[Relation]] = {}
         for op in ops:
             post = self.bdd.let({name: self._prime[name] for name in op.written}, op.post)
-            by_cost.setdefault(op.cost, []).append(_relation(op.cost, op.pre & post, frozenset(op.written)))
+            by_cost.setdefault(op.cost, []).append(_relation(op.cost, op.pre & post, frozenset(op.written),
+                                                             frozenset({op.index})))
         deadline = time.perf_counter() + MERGE_S
         done = []
         for relations in by_cost.values():
@@ -169,7 +191,7 @@ class Encoding:
         """One relation for both: each keeps the bits only the other writes."""
         written = first.written | second.written
         return _relation(first.cost, self._keep(first, written - first.written) |
-                         self._keep(second, written - second.written), written)
+                         self._keep(second, written - second.written), written, first.ops | second.ops)
 
     def _keep(self, relation: Relation, bits: AbstractSet[str]) -> Any:
         frame = relation.bdd
@@ -185,6 +207,14 @@ class Encoding:
         primed = self.bdd.let({name: self._prime[name] for name in relation.written}, states)
         return cudd.and_exists(primed, relation.bdd, {self._prime[name] for name in relation.written})
 
+    def may_reach(self, state: Any) -> Callable[[SymbolicOperator], bool]:
+        """Whether an operator's effects hold in `state` (a single state): only such operators can have been
+        the step into it. Decided on the state's values, without a BDD operation per operator."""
+        bits = self.bdd.pick(state, care_vars=self.all_bits)
+        values = {var: sum(1 << bit for bit, name in enumerate(names) if bits[name])
+                  for var, names in enumerate(self.bits) if names}
+        return lambda op: all(values[var] == value for var, value in self._effects[op.index])
+
     def one_state(self, states: Any) -> Any:
         """A single state of a nonempty set, as a BDD."""
         return self.bdd.cube(self.bdd.pick(states, care_vars=self.all_bits))
@@ -194,5 +224,5 @@ def _primed(name: str) -> str:
     return name + "'"
 
 
-def _relation(cost: int, bdd: Any, written: frozenset[str]) -> Relation:
-    return Relation(cost, bdd, written, bdd.dag_size)
+def _relation(cost: int, bdd: Any, written: frozenset[str], ops: frozenset[int]) -> Relation:
+    return Relation(cost, bdd, written, bdd.dag_size, ops)

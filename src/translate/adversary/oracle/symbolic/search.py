@@ -60,7 +60,7 @@ class Search:
         self._next_check = 0.0
         self.enc = encoding
         self.ops = encoding.kept(removed)
-        self.relations = encoding.relations(self.ops)
+        self.relations = encoding.relations_without(removed)
         self.bound = bound  # exclusive, as FD's: only plans cheaper than it count
         self.report = report
         false = encoding.bdd.false
