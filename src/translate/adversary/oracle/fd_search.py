@@ -214,9 +214,12 @@ class Oracle:
             return BinaryRun(None, "", "", 0.0, stopped=True)
         finished, over_memory = threading.Event(), threading.Event()
         if cancel is not None:
-            def watch() -> None:
-                while not finished.wait(CANCEL_POLL_S):
-                    if cancel.is_set() or outgrown(cancel, process.pid):
+            def watch() -> None:  # waits on the flag, so a set flag ends the call at once (a race's losers)
+                while not finished.is_set():
+                    stopped = cancel.wait(CANCEL_POLL_S)
+                    if finished.is_set():
+                        return
+                    if stopped or outgrown(cancel, process.pid):
                         if not cancel.is_set():
                             over_memory.set()
                         with contextlib.suppress(OSError):

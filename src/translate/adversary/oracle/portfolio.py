@@ -12,7 +12,8 @@ exact attack (relaxed/interdiction.py) it runs out of its short time cap on (rac
 Side by side costs CPU time, which FD's limits count (core/budget.py). So each candidate but the
 first has a window (WINDOWS: seconds, and a share of the time left) after which it stops: blind
 soon (it fills memory on large tasks), ipdb later (its pattern search takes seconds before it
-pays off); lmcut, the former default, goes on to the end. The symbolic search starts after 2 s (STARTS).
+pays off); lmcut, the former default, goes on to the end. The others start a little later (STARTS): ipdb and
+blind after 0.1 s, the symbolic search after 2 s.
 Side by side costs memory too: each candidate but the first stops once it holds more than its memory
 window (MEMORY_WINDOWS), so four searches at once do not hold four searches' worth of memory.
 """
@@ -37,7 +38,9 @@ WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (3.0, 0.02), "symbol
 # two runs each) with a start at 2 s instead of 5 s: floortile p01-4-3-2 compiled 15.1-15.4 -> 11.7-12.7 s,
 # hiking ptesting-2-4-3 15.3 -> 6.7-7.4 s (the symbolic search now wins), transport-tc1 p02 3.4-3.5 -> 3.4-3.6 s,
 # p03 5.8-6.3 -> 7.2-8.1 s (ipdb wins there; the peer takes 12 s), hiking ptesting-2-2-3 6.7 -> 7.0 s.
-STARTS = {"symbolic()": (2.0, 0.03)}
+# ipdb and blind start 30 ms after lmcut: on a task lmcut answers at once (most of a first attack on a small
+# domain: logistics00 probLOGISTICS-4-0, 13 ms alone) three searches started together took 30 ms.
+STARTS = {"symbolic()": (2.0, 0.03), "astar(ipdb())": (0.03, 0.01), "astar(blind())": (0.03, 0.01)}
 # candidate -> the resident MB it may hold while racing (the winner, after, has no window): one that
 # outgrows it stops and answers "out of memory". On nomystery-tc1 prob20 (Stackelberg) lmcut answers
 # in 12 MB while the symbolic search grew to 344 MB and ipdb to 135 MB; where they win they held
@@ -56,7 +59,7 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
     if not candidates:
         return oracle.solve(removed, bound, time_limit, cpu_limit=cpu_limit)
     started, remaining = time.monotonic(), oracle.budget.remaining()
-    delays = {c.name: _seconds(STARTS[c.name], remaining) for c in candidates if c.name in STARTS}
+    delays = {c.name: _seconds(STARTS[c.name], remaining) for c in candidates[1:] if c.name in STARTS}
     closes = {}
     for candidate in candidates[1:]:
         if candidate.name in WINDOWS:
