@@ -30,8 +30,10 @@ from .fd_search import DEFINITIVE, SKIPPED, TIMEOUT, Oracle, PlanResult
 from .planner_config import PlannerConfig
 from .processes import CallStop
 
-# candidate search -> (seconds, share of the time left): it stops at the smaller; absent: no window
-WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (3.0, 0.02), "symbolic()": (60.0, 0.20)}
+# candidate search -> (seconds, share of the time left): it stops at the smaller; absent: no window.
+# Blind stops when the symbolic search starts (2 s): on floortile p01-4-3-2 (compiled) the two overlapped
+# for a second, blind at 59 MB, and the frontier's peak was 168 MB; with blind gone by then, 133 MB.
+WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (2.0, 0.02), "symbolic()": (60.0, 0.20)}
 # candidate -> when it starts (seconds, share of the time left, the smaller), its window counted from then.
 # The symbolic search starts a second before blind stops: its first call runs the whole task's backward search
 # (symbolic/distances.py), and with it every later question is cheap. Frontiers (robustness-curve.py,
