@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import contextlib
 import io
-import pickle
 from pathlib import Path
 
 from fast_downward.translate import normalize, options, pddl_parser, timers
@@ -71,12 +70,5 @@ def translate(domain: str | Path, problem: str | Path, quiet: bool = True,
             raise TranslateError(f"cannot translate {domain} with {problem}: {_explain(error)}") from None
         if not quiet:
             dump_statistics(sas_task)
-    return _compacted(sas_task)
-
-
-def _compacted(task: SASTask) -> SASTask:
-    """A copy of the task in fresh memory. The translator's own objects, freed by now, were allocated among
-    the task's, so the task held their memory pages: on a Stackelberg nomystery prob20 (7095 operators)
-    the process kept 53 MB after translating, 35 MB with the copy (its pickle: 0.9 MB)."""
-    return pickle.loads(pickle.dumps(task, protocol=pickle.HIGHEST_PROTOCOL))
+    return sas_task
 
