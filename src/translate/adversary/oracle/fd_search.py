@@ -109,7 +109,8 @@ class Oracle:
         self.jobs = jobs or available_cores()
         self.call_time_cap = call_time_cap
         self.binary = fd_install.search_binary(build)
-        self.text = SASText(task)
+        self._text: SASText | None = None  # rendered on the first call (a task the relaxation answers needs none)
+        self._text_lock = threading.Lock()
         self.index_by_name: dict[str, list[int]] = {}
         for index, op in enumerate(task.operators):
             self.index_by_name.setdefault(op.name, []).append(index)
@@ -123,6 +124,14 @@ class Oracle:
         self._workdir = tempfile.TemporaryDirectory(prefix="adversary-oracle-")
         LIVE.workdirs.add(self._workdir.name)
         self._servers: SymbolicServers | None = None  # the symbolic search's, once it is asked
+
+    @property
+    def text(self) -> SASText:
+        """The task's FD input text, rendered once (0.24 s for 18518 operators on Stackelberg nomystery prob22)."""
+        with self._text_lock:  # not self._lock, which a caller may hold (_symbolic_servers)
+            if self._text is None:
+                self._text = SASText(self.task)
+            return self._text
 
     def close(self) -> None:
         if self._servers is not None:

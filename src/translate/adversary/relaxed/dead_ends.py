@@ -17,7 +17,7 @@ from typing import AbstractSet
 
 from fast_downward.translate.sas_tasks import SASTask
 
-from .h2 import H2Reachability
+from .h2 import H2Reachability, h2_native
 
 MAX_FACTS, MAX_WORK, ASK_FIRST_WORK = 10_000, 500_000_000, 20_000_000
 
@@ -26,11 +26,13 @@ class DeadEnds:
     """Which removal sets leave the goal h^2-unreachable (C++; off without the library or when unsafe)."""
 
     def __init__(self, task: SASTask) -> None:
-        self._h2 = H2Reachability(task)
+        self._task = task
+        self._h2: H2Reachability | None = None  # built when first asked (0.24 s for 18518 operators)
         # One fixpoint sweep costs about operators x facts steps and the pair table facts^2 bytes:
         # small tasks ask before every search, large ones only for searches that ran long, huge never.
-        work, facts = self._h2.num_operators * len(self._h2.var_of), len(self._h2.var_of)
-        self.available = self._h2.native and facts <= MAX_FACTS and work <= MAX_WORK
+        facts = sum(task.variables.ranges)
+        work = len(task.operators) * facts
+        self.available = h2_native(task) and facts <= MAX_FACTS and work <= MAX_WORK
         self.ask_first = self.available and work <= ASK_FIRST_WORK
         self.dead: list[frozenset[int]] = []  # minimal known dead sets (supersets are dead too)
         self.alive: list[frozenset[int]] = []  # maximal known alive sets (subsets are alive too)
@@ -51,6 +53,8 @@ class DeadEnds:
         if not self.available or any(removed <= alive for alive in self.alive):
             return False
         self.computed += 1
+        if self._h2 is None:
+            self._h2 = H2Reachability(self._task)
         if self._h2.dead_end(removed):
             self.dead = [d for d in self.dead if not removed <= d] + [removed]
             return True

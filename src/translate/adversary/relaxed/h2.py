@@ -20,6 +20,14 @@ from ..core.operators import compile_operators
 from ..windows.native_heuristics import compressed_rows, load
 
 
+def h2_native(task: SASTask) -> bool:
+    """Whether H2Reachability(task) would answer in C++: the library loads and the task has no axioms or
+    conditional effects (decided without building it)."""
+    if task.axioms or any(conditions for op in task.operators for _, _, _, conditions in op.pre_post):
+        return False
+    return load() is not None
+
+
 class H2Reachability:
     """Asks "is the task without these operators an h^2 dead end?" on one task."""
 
