@@ -13,7 +13,7 @@ Side by side costs CPU time, which FD's limits count (core/budget.py). So each c
 first has a window (WINDOWS: seconds, and a share of the time left) after which it stops: blind
 soon (it fills memory on large tasks), ipdb later (its pattern search takes seconds before it
 pays off); lmcut, the former default, goes on to the end. The others start a little later (STARTS): ipdb and
-blind after 0.1 s, the symbolic search after 2 s.
+blind after 30 ms, the symbolic search after 2 s, when blind stops.
 Side by side costs memory too: each candidate but the first stops once it holds more than its memory
 window (MEMORY_WINDOWS), so four searches at once do not hold four searches' worth of memory.
 """
@@ -35,8 +35,8 @@ from .processes import CallStop
 # for a second, blind at 59 MB, and the frontier's peak was 168 MB; with blind gone by then, 133 MB.
 WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (2.0, 0.02), "symbolic()": (60.0, 0.20)}
 # candidate -> when it starts (seconds, share of the time left, the smaller), its window counted from then.
-# The symbolic search starts a second before blind stops: its first call runs the whole task's backward search
-# (symbolic/distances.py), and with it every later question is cheap. Frontiers (robustness-curve.py,
+# The symbolic search starts when blind stops (a second before, until 028bcd3): its first call runs the whole
+# task's backward search (symbolic/distances.py), and with it every later question is cheap. Frontiers (robustness-curve.py,
 # two runs each) with a start at 2 s instead of 5 s: floortile p01-4-3-2 compiled 15.1-15.4 -> 11.7-12.7 s,
 # hiking ptesting-2-4-3 15.3 -> 6.7-7.4 s (the symbolic search now wins), transport-tc1 p02 3.4-3.5 -> 3.4-3.6 s,
 # p03 5.8-6.3 -> 7.2-8.1 s (ipdb wins there; the peer takes 12 s), hiking ptesting-2-2-3 6.7 -> 7.0 s.
