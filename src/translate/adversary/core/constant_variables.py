@@ -43,8 +43,7 @@ def drop_constant_variables(task: SASTask) -> list[int | None]:
     positions: list[int | None] = []
     operators = []
     for op in task.operators:
-        prevail = list(op.prevail) + [(var, pre) for var, pre, _, _ in op.pre_post if pre != -1]
-        if not holds(prevail):
+        if not holds(op.prevail):  # an effect's own precondition is on a written variable: never a constant
             positions.append(None)
             continue
         positions.append(len(operators))
@@ -64,9 +63,9 @@ def drop_constant_variables(task: SASTask) -> list[int | None]:
         group.facts = kept(group.facts)
     task.mutexes = [group for group in task.mutexes if len(group.facts) > 1]
     task.goal.pairs = kept(task.goal.pairs)
-    task.init.values = [value for var, value in enumerate(init) if var not in constant]
+    task.init.values = [init[var] for var in number]
     variables = task.variables
-    keep = [var for var in range(len(variables.ranges)) if var not in constant]
+    keep = list(number)  # the kept variables, in order
     variables.ranges = [variables.ranges[var] for var in keep]
     variables.axiom_layers = [variables.axiom_layers[var] for var in keep]
     variables.value_names = [variables.value_names[var] for var in keep]

@@ -20,12 +20,14 @@ from ..core.operators import compile_operators
 from ..windows.native_heuristics import compressed_rows, load
 
 
+def supported(task: SASTask) -> bool:
+    """Whether h^2 may be asked about the task: no axioms and no conditional effects."""
+    return not task.axioms and not any(conditions for op in task.operators for _, _, _, conditions in op.pre_post)
+
+
 def h2_native(task: SASTask) -> bool:
-    """Whether H2Reachability(task) would answer in C++: the library loads and the task has no axioms or
-    conditional effects (decided without building it)."""
-    if task.axioms or any(conditions for op in task.operators for _, _, _, conditions in op.pre_post):
-        return False
-    return load() is not None
+    """Whether H2Reachability(task) would answer in C++ (decided without building it)."""
+    return supported(task) and load() is not None
 
 
 class H2Reachability:
@@ -33,7 +35,7 @@ class H2Reachability:
 
     def __init__(self, task: SASTask, native: bool = True) -> None:
         operators = compile_operators(task)
-        self.supported = not task.axioms and not any(op.conditional for op in operators)
+        self.supported = supported(task)
         self.num_operators = len(operators)
         offsets, total = [], 0
         for size in task.variables.ranges:
