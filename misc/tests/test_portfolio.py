@@ -3,6 +3,8 @@ the oracle keeps the winner, and a plain planner is called as before."""
 
 from __future__ import annotations
 
+import pytest
+
 from adversarial_translate.adversary.core.budget import Budget
 from adversarial_translate.adversary.oracle import processes
 from adversarial_translate.adversary.oracle.fd_search import Oracle
@@ -112,12 +114,12 @@ def test_a_late_starter_does_not_start_once_the_race_is_over():
     import threading
     import time
     from adversarial_translate.adversary.oracle import portfolio
-    stop = threading.Event()
+    stop = processes.CallStop()
     threading.Timer(0.2, stop.set).start()
     started = time.monotonic()
     result = portfolio._after(30.0, stop, "symbolic()", lambda: (_ for _ in ()).throw(AssertionError("started")))
     assert result.status == "skipped" and time.monotonic() - started < 5
-    assert portfolio._after(0.0, threading.Event(), "x", lambda: "called") == "called"
+    assert portfolio._after(0.0, processes.CallStop(), "x", lambda: "called") == "called"
     assert "symbolic()" in portfolio.STARTS  # it starts late: where FD's searches answer at once, it never runs
 
 
@@ -223,11 +225,27 @@ def test_a_call_that_outgrows_its_memory_window_answers_out_of_memory():
         oracle.close()
 
 
-def test_a_candidate_over_its_memory_window_leaves_the_race(monkeypatch):
-    """Racers but the first stop once they outgrow their window (here every window is 1 MB): lmcut,
-    the first, has none and answers."""
+@pytest.mark.parametrize("window", ["own", "shared"])
+def test_a_candidate_over_its_memory_window_leaves_the_race(monkeypatch, window):
+    """Racers but the first stop once they outgrow their own window or the one they share (here 1 MB):
+    lmcut, the first, has none and answers."""
     from adversarial_translate.adversary.oracle import portfolio
-    result, oracle = race_on_a_follower(monkeypatch, STARTS={},
-                                        MEMORY_WINDOWS={name: 1.0 for name in portfolio.MEMORY_WINDOWS})
+    small = ({"MEMORY_WINDOWS": {name: 1.0 for name in portfolio.MEMORY_WINDOWS}} if window == "own"
+             else {"RACE_MEMORY_MB": 1.0})
+    result, oracle = race_on_a_follower(monkeypatch, STARTS={}, **small)
     assert result.solved and oracle.planner.name == "astar(lmcut())"
     assert oracle.stats.by_status.get("out-of-memory", 0) == len(portfolio_searches()) - 1
+
+
+def test_over_the_shared_window_the_candidate_that_started_last_stops():
+    """Two candidates fit the window alone but not together: the later one (higher rank) is the one to
+    stop, whichever reports first; once it has left, the earlier one may hold the whole window."""
+    shared = processes.SharedWindow(100.0)
+    assert not shared.over(1, 60.0)
+    assert shared.over(2, 60.0)  # 120 together: rank 2 started last
+    assert not shared.over(1, 61.0)
+    shared.release(2)
+    assert not shared.over(1, 99.0) and shared.over(1, 101.0)  # alone, over the window
+    stop = processes.CallStop(shared=shared, rank=3)
+    stop.release()  # a call that never reported leaves nothing behind
+    assert not shared.over(1, 99.0)

@@ -15,7 +15,8 @@ soon (it fills memory on large tasks), ipdb later (its pattern search takes seco
 pays off); lmcut, the former default, goes on to the end. The others start a little later (STARTS): ipdb and
 blind after 30 ms, the symbolic search after 2 s, when blind stops.
 Side by side costs memory too: each candidate but the first stops once it holds more than its memory
-window (MEMORY_WINDOWS), so four searches at once do not hold four searches' worth of memory.
+window (MEMORY_WINDOWS), and once they hold more than RACE_MEMORY_MB together the one that started last
+stops, so four searches at once do not hold four searches' worth of memory.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ from typing import AbstractSet, Callable, Sequence
 from ..core.budget import MIN_CALL_S
 from .fd_search import DEFINITIVE, SKIPPED, TIMEOUT, Oracle, PlanResult
 from .planner_config import PlannerConfig
-from .processes import CallStop
+from .processes import CallStop, SharedWindow
 
 # candidate search -> (seconds, share of the time left): it stops at the smaller; absent: no window.
 # Blind stops when the symbolic search starts (2 s): on floortile p01-4-3-2 (compiled) the two overlapped
@@ -48,6 +49,12 @@ STARTS = {"symbolic()": (2.0, 0.03), "astar(ipdb())": (0.03, 0.01), "astar(blind
 # in 12 MB while the symbolic search grew to 344 MB and ipdb to 135 MB; where they win they held
 # about 55 MB (symbolic: floortile p01-4-3-2, hiking ptesting-2-4-3) and 89 MB (ipdb: transport-tc1 p03).
 MEMORY_WINDOWS = {"astar(ipdb())": 128.0, "astar(blind())": 64.0, "symbolic()": 128.0}
+# The resident MB the candidates but the first may hold together; over it, the one that started last stops
+# (processes.SharedWindow). On nomystery-tc4 prob20 (Stackelberg) lmcut answers after 7 s while ipdb grew to
+# 94 MB and the symbolic search to 129 MB beside it: the frontier's peak was 293 MB. Losers held together at most
+# 92 MB on floortile p01-4-3-2 (compiled: ipdb 42, symbolic 50, winning) and 86 MB (blind 61, ipdb 25); on
+# transport-tc1 p03, where ipdb wins with 70 MB, the symbolic search beside it reached 66 MB.
+RACE_MEMORY_MB = 112.0
 RACE_AGAIN_SHARE = 0.1  # of the time left: the most a second race on a timed-out probe may take (race_again)
 
 
@@ -67,7 +74,10 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
         if candidate.name in WINDOWS:
             closes[candidate.name] = (started + delays.get(candidate.name, 0.0)
                                       + _seconds(WINDOWS[candidate.name], remaining))
-    stops = {c.name: CallStop(MEMORY_WINDOWS.get(c.name) if c is not candidates[0] else None) for c in candidates}
+    shared = SharedWindow(RACE_MEMORY_MB)
+    later = sorted(candidates[1:], key=lambda c: delays.get(c.name, 0.0))  # stable: list order breaks ties
+    stops = {candidates[0].name: CallStop()}
+    stops.update({c.name: CallStop(MEMORY_WINDOWS.get(c.name), shared, rank) for rank, c in enumerate(later, 1)})
     winner: PlanResult | None = None
     results: dict[str, PlanResult] = {}
     with ThreadPoolExecutor(max_workers=len(candidates)) as pool:
@@ -105,11 +115,15 @@ def _seconds(setting: tuple[float, float], remaining: float | None) -> float:
     return seconds if remaining is None else min(seconds, share * remaining)
 
 
-def _after(delay: float, stop: threading.Event, name: str, call: Callable[[], PlanResult]) -> PlanResult:
-    """`call()` once `delay` seconds have passed, unless the race ended before."""
+def _after(delay: float, stop: CallStop, name: str, call: Callable[[], PlanResult]) -> PlanResult:
+    """`call()` once `delay` seconds have passed, unless the race ended before; after it, the call
+    holds nothing of the race's shared memory window."""
     if delay > 0 and stop.wait(delay):
         return PlanResult(SKIPPED, planner=name, message="the race ended before its start")
-    return call()
+    try:
+        return call()
+    finally:
+        stop.release()
 
 
 def replace_after_memory(oracle: Oracle, failed: PlannerConfig, removed: AbstractSet[int], bound: float | None,

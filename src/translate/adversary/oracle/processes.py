@@ -28,17 +28,53 @@ class BinaryRun:
     stopped: bool = False
 
 
-class CallStop(threading.Event):
-    """A call's stop flag (set: the call ends, status skipped) with an optional memory window: a call
-    whose process holds more than `memory_mb` resident is ended too, and answers "out of memory" (a
-    race's candidate that outgrows its window, portfolio.MEMORY_WINDOWS). The call's watcher looks
-    every CANCEL_POLL_S."""
+class SharedWindow:
+    """The resident MB a race's later candidates may hold together (portfolio.RACE_MEMORY_MB): when
+    their sum is over it, the candidate that started last stops, so three searches at once do not hold
+    three windows' worth. Each call reports its own process's MB when its watcher looks, and leaves
+    (`release`) when it ends."""
 
-    def __init__(self, memory_mb: float | None = None) -> None:
+    def __init__(self, limit_mb: float) -> None:
+        self.limit_mb = limit_mb
+        self._held: dict[int, float] = {}  # start rank -> MB at its last look
+        self._lock = threading.Lock()
+
+    def over(self, rank: int, mb: float) -> bool:
+        """Record that the call of `rank` holds `mb`; whether it is the one to stop."""
+        with self._lock:
+            self._held[rank] = mb
+            return sum(self._held.values()) > self.limit_mb and rank == max(self._held)
+
+    def release(self, rank: int) -> None:
+        with self._lock:
+            self._held.pop(rank, None)
+
+
+class CallStop(threading.Event):
+    """A call's stop flag (set: the call ends, status skipped) with optional memory windows: a call
+    whose process holds more than `memory_mb` resident, or that is the one to stop when a race's
+    `shared` window is full (it started last, `rank`), is ended too, and answers "out of memory" (a
+    race's candidate, portfolio.MEMORY_WINDOWS). The call's watcher looks every CANCEL_POLL_S."""
+
+    def __init__(self, memory_mb: float | None = None, shared: SharedWindow | None = None,
+                 rank: int = 0) -> None:
         super().__init__()
-        self.memory_mb = memory_mb
+        self.memory_mb, self.shared, self.rank = memory_mb, shared, rank
 
     def outgrown(self, pid: int) -> bool:
+        if self.memory_mb is None and self.shared is None:
+            return False
+        mb = resident_mb(pid)
+        over_shared = self.shared is not None and self.shared.over(self.rank, mb)
+        return over_shared or (self.memory_mb is not None and mb > self.memory_mb)
+
+    def release(self) -> None:
+        """The call has ended: it holds nothing of the shared window any more."""
+        if self.shared is not None:
+            self.shared.release(self.rank)
+
+
+def outgrown(self, pid: int) -> bool:
         return self.memory_mb is not None and resident_mb(pid) > self.memory_mb
 
 
