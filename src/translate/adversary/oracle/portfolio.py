@@ -21,7 +21,6 @@ stops, so four searches at once do not hold four searches' worth of memory.
 
 from __future__ import annotations
 
-import threading
 import time
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from typing import AbstractSet, Callable, Sequence
