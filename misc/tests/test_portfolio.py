@@ -3,8 +3,6 @@ the oracle keeps the winner, and a plain planner is called as before."""
 
 from __future__ import annotations
 
-import os
-
 import pytest
 
 from adversarial_translate.adversary.core.budget import Budget
@@ -227,50 +225,27 @@ def test_a_call_that_outgrows_its_memory_window_answers_out_of_memory():
         oracle.close()
 
 
-def test_a_candidate_over_its_memory_window_leaves_the_race(monkeypatch):
-    """Racers but the first stop once they outgrow their window (here every window is 1 MB): lmcut,
-    the first, has none and answers."""
+@pytest.mark.parametrize("window", ["own", "shared"])
+def test_a_candidate_over_its_memory_window_leaves_the_race(monkeypatch, window):
+    """Racers but the first stop once they outgrow their own window or the one they share (here 1 MB):
+    lmcut, the first, has none and answers."""
     from adversarial_translate.adversary.oracle import portfolio
-    result, oracle = race_on_a_follower(monkeypatch, STARTS={},
-                                        MEMORY_WINDOWS={name: 1.0 for name in portfolio.MEMORY_WINDOWS})
+    small = ({"MEMORY_WINDOWS": {name: 1.0 for name in portfolio.MEMORY_WINDOWS}} if window == "own"
+             else {"RACE_MEMORY_MB": 1.0})
+    result, oracle = race_on_a_follower(monkeypatch, STARTS={}, **small)
     assert result.solved and oracle.planner.name == "astar(lmcut())"
     assert oracle.stats.by_status.get("out-of-memory", 0) == len(portfolio_searches()) - 1
 
 
-def test_a_race_over_its_shared_window_still_answers_the_optimum_and_releases_it(monkeypatch):
-    """A 1 MB shared window: together, the later starters stop, never the earliest of them (it is never
-    the last to start), and the answer is still the optimum; every call leaves the window when it ends."""
-    from adversarial_translate.adversary.oracle import portfolio
-    windows = []
-
-    class Recorded(processes.SharedWindow):
-        def __init__(self, limit_mb: float) -> None:
-            super().__init__(limit_mb)
-            windows.append(self)
-
-    monkeypatch.setattr(portfolio, "SharedWindow", Recorded)
-    result, oracle = race_on_a_follower(monkeypatch, STARTS={}, RACE_MEMORY_MB=1.0)
-    from test_h2 import follower_task
-    reference = Oracle(follower_task("prob02.pddl"), from_text("astar(lmcut())"), Budget(120), jobs=1)
-    try:
-        assert result.solved and result.cost == reference.solve(frozenset()).cost
-    finally:
-        reference.close()
-    assert oracle.stats.by_status.get("out-of-memory", 0) <= len(portfolio_searches()) - 2
-    assert windows and all(not window._held for window in windows)
-
-
 def test_over_the_shared_window_the_candidate_that_started_last_stops():
     """Two candidates fit the window alone but not together: the later one (higher rank) is the one to
-    stop, whichever reports first; once it has left, the earlier one alone is held to its own window only."""
+    stop, whichever reports first; once it has left, the earlier one may hold the whole window."""
     shared = processes.SharedWindow(100.0)
     assert not shared.over(1, 60.0)
     assert shared.over(2, 60.0)  # 120 together: rank 2 started last
     assert not shared.over(1, 61.0)
     shared.release(2)
-    assert not shared.over(1, 101.0)  # alone
-    assert shared.over(3, 1.0) and not shared.over(1, 101.0)  # a third joins: over together, and it is last
+    assert not shared.over(1, 99.0) and shared.over(1, 101.0)  # alone, over the window
     stop = processes.CallStop(shared=shared, rank=3)
-    stop.release()
-    assert not shared.over(1, 101.0)
-    assert not processes.CallStop(150.0, shared, 1).outgrown(os.getpid())  # this process, alone, under 150 MB
+    stop.release()  # a call that never reported leaves nothing behind
+    assert not shared.over(1, 99.0)

@@ -29,10 +29,10 @@ class BinaryRun:
 
 
 class SharedWindow:
-    """The resident MB a race's later candidates may hold together (portfolio.RACE_MEMORY_MB): when two
-    or more hold more than that, the candidate that started last stops, so three searches at once do not
-    hold three windows' worth (one alone is held to its own window). Each call reports its own process's
-    MB when its watcher looks, and leaves (`release`) when it ends."""
+    """The resident MB a race's later candidates may hold together (portfolio.RACE_MEMORY_MB): when
+    their sum is over it, the candidate that started last stops, so three searches at once do not hold
+    three windows' worth. Each call reports its own process's MB when its watcher looks, and leaves
+    (`release`) when it ends."""
 
     def __init__(self, limit_mb: float) -> None:
         self.limit_mb = limit_mb
@@ -43,8 +43,7 @@ class SharedWindow:
         """Record that the call of `rank` holds `mb`; whether it is the one to stop."""
         with self._lock:
             self._held[rank] = mb
-            return (len(self._held) > 1 and sum(self._held.values()) > self.limit_mb
-                    and rank == max(self._held))
+            return sum(self._held.values()) > self.limit_mb and rank == max(self._held)
 
     def release(self, rank: int) -> None:
         with self._lock:
