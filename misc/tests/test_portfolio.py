@@ -242,8 +242,8 @@ def test_over_the_shared_window_the_candidate_that_started_last_stops():
     stop, whichever reports first; once it has left, the earlier one may hold the whole window."""
     shared = processes.SharedWindow(100.0)
     assert not shared.over(1, 60.0)
-    assert shared.over(2, 60.0)  # 120 together: rank 2 started last
-    assert not shared.over(1, 61.0)
+    assert shared.over(2, 60.0)  # 120 together: rank 2 started last, and it leaves at once
+    assert not shared.over(1, 61.0) and not shared.over(1, 99.0)
     shared.release(2)
     assert not shared.over(1, 99.0) and shared.over(1, 101.0)  # alone, over the window
     stop = processes.CallStop(shared=shared, rank=3)

@@ -40,10 +40,14 @@ class SharedWindow:
         self._lock = threading.Lock()
 
     def over(self, rank: int, mb: float) -> bool:
-        """Record that the call of `rank` holds `mb`; whether it is the one to stop."""
+        """Record that the call of `rank` holds `mb`; whether it is the one to stop (it then leaves the
+        window at once, so the others' next looks count without the memory it is about to free)."""
         with self._lock:
             self._held[rank] = mb
-            return sum(self._held.values()) > self.limit_mb and rank == max(self._held)
+            stop = sum(self._held.values()) > self.limit_mb and rank == max(self._held)
+            if stop:
+                del self._held[rank]
+            return stop
 
     def release(self, rank: int) -> None:
         with self._lock:
