@@ -52,7 +52,9 @@ MEMORY_WINDOWS = {"astar(ipdb())": 128.0, "astar(blind())": 64.0, "symbolic()": 
 # (processes.SharedWindow). On nomystery-tc4 prob20 (Stackelberg) lmcut answers after 7 s while ipdb grew to
 # 94 MB and the symbolic search to 129 MB beside it: the frontier's peak was 293 MB. Losers held together at most
 # 92 MB on floortile p01-4-3-2 (compiled: ipdb 42, symbolic 50, winning) and 86 MB (blind 61, ipdb 25); on
-# transport-tc1 p03, where ipdb wins with 70 MB, the symbolic search beside it reached 66 MB.
+# transport-tc1 p03, where ipdb wins with 70 MB, the symbolic search beside it reached 66 MB. One candidate
+# alone is held to it too (exempt, nomystery-tc1 prob20's peak was 223 MB instead of 200), so it is what binds
+# ipdb and the symbolic search; their own 128 MB windows only act where it is raised.
 RACE_MEMORY_MB = 112.0
 RACE_AGAIN_SHARE = 0.1  # of the time left: the most a second race on a timed-out probe may take (race_again)
 
