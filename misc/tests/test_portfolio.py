@@ -230,7 +230,7 @@ def test_a_candidate_over_its_memory_window_leaves_the_race(monkeypatch, window)
     """Racers but the first stop once they outgrow their own window or the one they share (here 1 MB):
     lmcut, the first, has none and answers."""
     from adversarial_translate.adversary.oracle import portfolio
-    small = ({"MEMORY_WINDOWS": {name: 1.0 for name in portfolio.MEMORY_WINDOWS}} if window == "own"
+    small = ({"MEMORY_WINDOWS": {name: 1.0 for name in portfolio_searches()}} if window == "own"
              else {"RACE_MEMORY_MB": 1.0})
     result, oracle = race_on_a_follower(monkeypatch, STARTS={}, **small)
     assert result.solved and oracle.planner.name == "astar(lmcut())"

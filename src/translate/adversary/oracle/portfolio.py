@@ -47,14 +47,15 @@ STARTS = {"symbolic()": (2.0, 0.03), "astar(ipdb())": (0.03, 0.01), "astar(blind
 # outgrows it stops and answers "out of memory". On nomystery-tc1 prob20 (Stackelberg) lmcut answers
 # in 12 MB while the symbolic search grew to 344 MB and ipdb to 135 MB; where they win they held
 # about 55 MB (symbolic: floortile p01-4-3-2, hiking ptesting-2-4-3) and 89 MB (ipdb: transport-tc1 p03).
-MEMORY_WINDOWS = {"astar(ipdb())": 128.0, "astar(blind())": 64.0, "symbolic()": 128.0}
+# ipdb and the symbolic search have none of their own: RACE_MEMORY_MB holds them, alone or together.
+MEMORY_WINDOWS = {"astar(blind())": 64.0}
 # The resident MB the candidates but the first may hold together; over it, the one that started last stops
 # (processes.SharedWindow). On nomystery-tc4 prob20 (Stackelberg) lmcut answers after 7 s while ipdb grew to
 # 94 MB and the symbolic search to 129 MB beside it: the frontier's peak was 293 MB. Losers held together at most
 # 92 MB on floortile p01-4-3-2 (compiled: ipdb 42, symbolic 50, winning) and 86 MB (blind 61, ipdb 25); on
 # transport-tc1 p03, where ipdb wins with 70 MB, the symbolic search beside it reached 66 MB. One candidate
-# alone is held to it too (exempt, nomystery-tc1 prob20's peak was 223 MB instead of 200), so it is what binds
-# ipdb and the symbolic search; their own 128 MB windows only act where it is raised.
+# alone is held to it too (exempt, with 128 MB windows of their own for ipdb and the symbolic search,
+# nomystery-tc1 prob20's peak was 223 MB instead of 200).
 RACE_MEMORY_MB = 112.0
 RACE_AGAIN_SHARE = 0.1  # of the time left: the most a second race on a timed-out probe may take (race_again)
 

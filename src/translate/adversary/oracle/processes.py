@@ -78,10 +78,6 @@ class CallStop(threading.Event):
             self.shared.release(self.rank)
 
 
-def outgrown(self, pid: int) -> bool:
-        return self.memory_mb is not None and resident_mb(pid) > self.memory_mb
-
-
 def outgrown(cancel: threading.Event | None, pid: int) -> bool:
     """Whether a call with this stop flag has outgrown its memory window (a plain Event has none)."""
     return isinstance(cancel, CallStop) and cancel.outgrown(pid)
