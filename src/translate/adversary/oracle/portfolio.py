@@ -12,8 +12,9 @@ exact attack (relaxed/interdiction.py) it runs out of its short time cap on (rac
 Side by side costs CPU time, which FD's limits count (core/budget.py). So each candidate but the
 first has a window (WINDOWS: seconds, and a share of the time left) after which it stops: blind
 soon (it fills memory on large tasks), ipdb later (its pattern search takes seconds before it
-pays off); lmcut, the former default, goes on to the end. The others start a little later (STARTS): ipdb and
-blind after 30 ms, the symbolic search after 2 s, when blind stops.
+pays off); lmcut, the former default, goes on to the end. The others start 30 ms later (STARTS), and
+the symbolic search races in blind's place (IN_PLACE_OF): on two cores a fourth search slows the three
+others, and the small state spaces blind wins on, the symbolic search exhausts too.
 Side by side costs memory too: each candidate but the first stops once it holds more than its memory
 window (MEMORY_WINDOWS), and once they hold more than RACE_MEMORY_MB together the one that started last
 stops, so four searches at once do not hold four searches' worth of memory.
@@ -31,18 +32,20 @@ from .planner_config import PlannerConfig
 from .processes import CallStop, SharedWindow
 
 # candidate search -> (seconds, share of the time left): it stops at the smaller; absent: no window.
-# Blind stops when the symbolic search starts (2 s): on floortile p01-4-3-2 (compiled) the two overlapped
-# for a second, blind at 59 MB, and the frontier's peak was 168 MB; with blind gone by then, 133 MB.
 WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (2.0, 0.02), "symbolic()": (60.0, 0.20)}
 # candidate -> when it starts (seconds, share of the time left, the smaller), its window counted from then.
-# The symbolic search starts when blind stops (a second before, until 028bcd3): its first call runs the whole
-# task's backward search (symbolic/distances.py), and with it every later question is cheap. Frontiers (robustness-curve.py,
-# two runs each) with a start at 2 s instead of 5 s: floortile p01-4-3-2 compiled 15.1-15.4 -> 11.7-12.7 s,
-# hiking ptesting-2-4-3 15.3 -> 6.7-7.4 s (the symbolic search now wins), transport-tc1 p02 3.4-3.5 -> 3.4-3.6 s,
-# p03 5.8-6.3 -> 7.2-8.1 s (ipdb wins there; the peer takes 12 s), hiking ptesting-2-2-3 6.7 -> 7.0 s.
-# ipdb and blind start 30 ms after lmcut: on a task lmcut answers at once (most of a first attack on a small
+# The others start 30 ms after lmcut: on a task lmcut answers at once (most of a first attack on a small
 # domain: logistics00 probLOGISTICS-4-0, 13 ms alone) three searches started together took 30 ms.
-STARTS = {"symbolic()": (2.0, 0.03), "astar(ipdb())": (0.03, 0.01), "astar(blind())": (0.03, 0.01)}
+STARTS = {"symbolic()": (0.03, 0.01), "astar(ipdb())": (0.03, 0.01), "astar(blind())": (0.03, 0.01)}
+# candidate -> the candidate it races in place of, where both are candidates. The symbolic search's first call
+# runs the whole task's backward search (symbolic/distances.py; floortile p01-4-3-2's takes 1.1 s alone), and with
+# it every later question is cheap; beside lmcut, ipdb and blind it took 2.9 s. Until then it started at 2 s, when
+# blind stopped (they had overlapped for a second, blind at 59 MB: a frontier peak of 168 MB instead of 133). With
+# it in blind's place from 30 ms, floortile p01-4-3-2's frontier took 4.9-5.8 s instead of 7.1-7.7 (three runs each,
+# alternating, robustness-curve.py); starting at 0.5 s instead of 2 beside blind changed nothing (5.9 / 5.8 s), and
+# blind starting at 2 s instead, beside the symbolic search, took 6.1-6.5 s on floortile and on nomystery-tc8 prob17
+# (Stackelberg) let lmcut win after 78 s where ipdb wins in 12.
+IN_PLACE_OF = {"symbolic()": "astar(blind())"}
 # candidate -> the resident MB it may hold while racing (the winner, after, has no window): one that
 # outgrows it stops and answers "out of memory". On nomystery-tc1 prob20 (Stackelberg) lmcut answers
 # in 12 MB while the symbolic search grew to 344 MB and ipdb to 135 MB; where they win they held
@@ -66,7 +69,7 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
     """The first question answered by whichever candidate of the oracle's portfolio (or of `candidates`)
     is fastest on it; the oracle keeps that one as its planner. Each candidate gets at most `cpu_limit`
     CPU seconds and `time_limit` seconds. Without a portfolio, a plain call."""
-    candidates = list(oracle.planner.portfolio if candidates is None else candidates)
+    candidates = _racing(oracle.planner.portfolio if candidates is None else candidates)
     if not candidates:
         return oracle.solve(removed, bound, time_limit, cpu_limit=cpu_limit)
     started, remaining = time.monotonic(), oracle.budget.remaining()
@@ -109,6 +112,12 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
     # nobody answered (time, memory, unsupported): the first candidate's answer says why
     oracle.switch_planner(candidates[0])
     return results[candidates[0].name]
+
+
+def _racing(candidates: Sequence[PlannerConfig]) -> list[PlannerConfig]:
+    """The candidates but those another candidate races in place of (IN_PLACE_OF)."""
+    displaced = {IN_PLACE_OF[c.name] for c in candidates if c.name in IN_PLACE_OF}
+    return [c for c in candidates if c.name not in displaced]
 
 
 def _seconds(setting: tuple[float, float], remaining: float | None) -> float:
