@@ -43,8 +43,9 @@ STARTS = {"symbolic()": (0.03, 0.01), "astar(ipdb())": (0.03, 0.01), "astar(blin
 # blind stopped (they had overlapped for a second, blind at 59 MB: a frontier peak of 168 MB instead of 133). With
 # it in blind's place from 30 ms, floortile p01-4-3-2's frontier took 4.9-5.8 s instead of 7.1-7.7 (three runs each,
 # alternating, robustness-curve.py); starting at 0.5 s instead of 2 beside blind changed nothing (5.9 / 5.8 s), and
-# blind starting at 2 s instead, beside the symbolic search, took 6.1-6.5 s on floortile and on nomystery-tc8 prob17
-# (Stackelberg) let lmcut win after 78 s where ipdb wins in 12.
+# blind starting at 2 s instead, beside the symbolic search, took 6.1-6.5 s on floortile, and nomystery-tc8 prob17's
+# (Stackelberg) frontier took 78 s instead of 12 (lmcut won its first question instead of ipdb). On the others tried
+# (hiking, data-network, tetris, nomystery and transport tasks) the frontier took between 0.3 s less and 0.3 s more.
 IN_PLACE_OF = {"symbolic()": "astar(blind())"}
 # candidate -> the resident MB it may hold while racing (the winner, after, has no window): one that
 # outgrows it stops and answers "out of memory". On nomystery-tc1 prob20 (Stackelberg) lmcut answers
