@@ -234,18 +234,14 @@ def test_a_candidate_over_its_memory_window_leaves_the_race(monkeypatch, window)
              else {"RACE_MEMORY_MB": 1.0})
     result, oracle = race_on_a_follower(monkeypatch, STARTS={}, **small)
     assert result.solved and oracle.planner.name == "astar(lmcut())"
-    racing = portfolio._racing(oracle.portfolio)
-    assert oracle.stats.by_status.get("out-of-memory", 0) == len(racing) - 1
+    assert oracle.stats.by_status.get("out-of-memory", 0) == len(portfolio_searches()) - 1
 
 
-def test_the_symbolic_search_races_in_blinds_place():
-    """Where the symbolic search is a candidate, blind does not race (a fourth search on two cores slowed the
-    symbolic search's first question from 1.1 s to 2.9 s on floortile); where it is not, blind does."""
-    from adversarial_translate.adversary.oracle import portfolio
-    names = lambda candidates: [c.name for c in portfolio._racing(candidates)]
-    every = [from_text(name) for name in ("astar(lmcut())", "astar(ipdb())", "astar(blind())", "symbolic()")]
-    assert names(every) == ["astar(lmcut())", "astar(ipdb())", "symbolic()"]
-    assert names(every[:3]) == ["astar(lmcut())", "astar(ipdb())", "astar(blind())"]  # after the symbolic search won
+def test_blind_is_the_race_candidate_listed_last():
+    """The candidates started together rank by list order in the shared memory window, the last stopping first:
+    that is blind, which wins only where it answers at once (within 20 MB where it won)."""
+    names = portfolio_searches()
+    assert names[0] == "astar(lmcut())" and names[-1] == "astar(blind())"
 
 
 def test_over_the_shared_window_the_candidate_that_started_last_stops():

@@ -96,7 +96,10 @@ def _symbolic(text: str) -> PlannerConfig:
 
 def portfolio_searches() -> tuple[str, ...]:
     """What planner=auto races: FD's A* searches, and the symbolic search where it can run."""
-    return OPTIMAL_PORTFOLIO + ((SYMBOLIC,) if symbolic.available() else ())
+    symbolic_search = (SYMBOLIC,) if symbolic.available() else ()
+    # blind last: of the race's candidates started together, the last listed stops first when they hold too
+    # much memory together (portfolio.py), and blind is the one least likely to answer by then
+    return OPTIMAL_PORTFOLIO[:2] + symbolic_search + OPTIMAL_PORTFOLIO[2:]
 
 
 # Evaluators whose estimates never exceed the optimal cost: A* with one of them is optimal.

@@ -12,9 +12,7 @@ exact attack (relaxed/interdiction.py) it runs out of its short time cap on (rac
 Side by side costs CPU time, which FD's limits count (core/budget.py). So each candidate but the
 first has a window (WINDOWS: seconds, and a share of the time left) after which it stops: blind
 soon (it fills memory on large tasks), ipdb later (its pattern search takes seconds before it
-pays off); lmcut, the former default, goes on to the end. The others start 30 ms later (STARTS), and
-the symbolic search races in blind's place (IN_PLACE_OF): on two cores a fourth search slows the three
-others, and the small state spaces blind wins on, the symbolic search exhausts too.
+pays off); lmcut, the former default, goes on to the end. The others start 30 ms later (STARTS).
 Side by side costs memory too: each candidate but the first stops once it holds more than its memory
 window (MEMORY_WINDOWS), and once they hold more than RACE_MEMORY_MB together the one that started last
 stops, so four searches at once do not hold four searches' worth of memory.
@@ -36,23 +34,21 @@ WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (2.0, 0.02), "symbol
 # candidate -> when it starts (seconds, share of the time left, the smaller), its window counted from then.
 # The others start 30 ms after lmcut: on a task lmcut answers at once (most of a first attack on a small
 # domain: logistics00 probLOGISTICS-4-0, 13 ms alone) three searches started together took 30 ms.
+# The symbolic search started at 2 s until db8b918, when blind stopped (they had overlapped for a second, blind
+# at 59 MB: a frontier peak of 168 MB instead of 133). Its first call runs the whole task's backward search
+# (symbolic/distances.py; floortile p01-4-3-2's takes 1.1 s alone), with which every later question is cheap, and
+# it took 2.9 s beside lmcut, ipdb and blind. Starting at 30 ms, with blind stopped at 32 MB (MEMORY_WINDOWS),
+# floortile p01-4-3-2's frontier took NEW s instead of 7.1-7.7 (robustness-curve.py, runs alternating).
 STARTS = {"symbolic()": (0.03, 0.01), "astar(ipdb())": (0.03, 0.01), "astar(blind())": (0.03, 0.01)}
-# candidate -> the candidate it races in place of, where both are candidates. The symbolic search's first call
-# runs the whole task's backward search (symbolic/distances.py; floortile p01-4-3-2's takes 1.1 s alone), and with
-# it every later question is cheap; beside lmcut, ipdb and blind it took 2.9 s. Until then it started at 2 s, when
-# blind stopped (they had overlapped for a second, blind at 59 MB: a frontier peak of 168 MB instead of 133). With
-# it in blind's place from 30 ms, floortile p01-4-3-2's frontier took 4.9-5.8 s instead of 7.1-7.7 (three runs each,
-# alternating, robustness-curve.py); starting at 0.5 s instead of 2 beside blind changed nothing (5.9 / 5.8 s), and
-# blind starting at 2 s instead, beside the symbolic search, took 6.1-6.5 s on floortile, and nomystery-tc8 prob17's
-# (Stackelberg) frontier took 78 s instead of 12 (lmcut won its first question instead of ipdb). On the others tried
-# (hiking, data-network, tetris, nomystery and transport tasks) the frontier took between 0.3 s less and 0.3 s more.
-IN_PLACE_OF = {"symbolic()": "astar(blind())"}
 # candidate -> the resident MB it may hold while racing (the winner, after, has no window): one that
 # outgrows it stops and answers "out of memory". On nomystery-tc1 prob20 (Stackelberg) lmcut answers
 # in 12 MB while the symbolic search grew to 344 MB and ipdb to 135 MB; where they win they held
 # about 55 MB (symbolic: floortile p01-4-3-2, hiking ptesting-2-4-3) and 89 MB (ipdb: transport-tc1 p03).
 # ipdb and the symbolic search have none of their own: RACE_MEMORY_MB holds them, alone or together.
-MEMORY_WINDOWS = {"astar(blind())": 64.0}
+# Blind answered within 20 MB where it won (tetris p05-6 16 MB, where lmcut takes 11 s and the symbolic search
+# fills CUDD's cap; Stackelberg nomystery-tc8 prob17 17 MB, hiking ptesting-2-2-3 11 MB), while on floortile
+# p01-4-3-2 it reaches 32 MB after 0.7 s alone, 64 MB (its window until now) after 2.2 s, beside the others' searches.
+MEMORY_WINDOWS = {"astar(blind())": 32.0}
 # The resident MB the candidates but the first may hold together; over it, the one that started last stops
 # (processes.SharedWindow). On nomystery-tc4 prob20 (Stackelberg) lmcut answers after 7 s while ipdb grew to
 # 94 MB and the symbolic search to 129 MB beside it: the frontier's peak was 293 MB. Losers held together at most
@@ -70,7 +66,7 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
     """The first question answered by whichever candidate of the oracle's portfolio (or of `candidates`)
     is fastest on it; the oracle keeps that one as its planner. Each candidate gets at most `cpu_limit`
     CPU seconds and `time_limit` seconds. Without a portfolio, a plain call."""
-    candidates = _racing(oracle.planner.portfolio if candidates is None else candidates)
+    candidates = list(oracle.planner.portfolio if candidates is None else candidates)
     if not candidates:
         return oracle.solve(removed, bound, time_limit, cpu_limit=cpu_limit)
     started, remaining = time.monotonic(), oracle.budget.remaining()
@@ -113,12 +109,6 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
     # nobody answered (time, memory, unsupported): the first candidate's answer says why
     oracle.switch_planner(candidates[0])
     return results[candidates[0].name]
-
-
-def _racing(candidates: Sequence[PlannerConfig]) -> list[PlannerConfig]:
-    """The candidates but those another candidate races in place of (IN_PLACE_OF)."""
-    displaced = {IN_PLACE_OF[c.name] for c in candidates if c.name in IN_PLACE_OF}
-    return [c for c in candidates if c.name not in displaced]
 
 
 def _seconds(setting: tuple[float, float], remaining: float | None) -> float:
