@@ -38,7 +38,11 @@ WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (2.0, 0.02), "symbol
 # at 59 MB: a frontier peak of 168 MB instead of 133). Its first call runs the whole task's backward search
 # (symbolic/distances.py; floortile p01-4-3-2's takes 1.1 s alone), with which every later question is cheap, and
 # it took 2.9 s beside lmcut, ipdb and blind. Starting at 30 ms, with blind stopped at 32 MB (MEMORY_WINDOWS),
-# floortile p01-4-3-2's frontier took NEW s instead of 7.1-7.7 (robustness-curve.py, runs alternating).
+# floortile p01-4-3-2's frontier took 6.5-8.0 s instead of 8.9-10.3 (robustness-curve.py, three runs each,
+# alternating, on a loaded day); method=exact,k=1,keep=solvable on the 3 smallest tasks of the 7 paper domains
+# (misc/benchmarks/exact_speed.py, 60 s) took 332.6 s in all instead of 356.0, the same 15 proved; tasks lmcut
+# answers within a second took up to 0.4 s more (data-network p09 1.1 -> 1.5 s). Without blind, tetris p05-6 took
+# 40 s and was not proved (blind answers it in 0.47 s alone, lmcut in 11 s; the symbolic search fills CUDD's cap).
 STARTS = {"symbolic()": (0.03, 0.01), "astar(ipdb())": (0.03, 0.01), "astar(blind())": (0.03, 0.01)}
 # candidate -> the resident MB it may hold while racing (the winner, after, has no window): one that
 # outgrows it stops and answers "out of memory". On nomystery-tc1 prob20 (Stackelberg) lmcut answers
