@@ -256,3 +256,33 @@ def test_over_the_shared_window_the_candidate_that_started_last_stops():
     stop = processes.CallStop(shared=shared, rank=3)
     stop.release()  # a call that never reported leaves nothing behind
     assert not shared.over(1, 99.0)
+
+
+class _TimedOracle:
+    """A stand-in oracle whose candidates answer the optimum after fixed seconds (unless stopped first)."""
+
+    def __init__(self, seconds: dict[str, float]) -> None:
+        from adversarial_translate.adversary.core.budget import Budget
+        self.planner = optimal_planner("auto")
+        self.budget = Budget(60)
+        self.seconds = seconds
+
+    def solve(self, removed, bound, time_limit, planner, stop, initial, cpu_limit):
+        from adversarial_translate.adversary.oracle.fd_search import PlanResult
+        if stop.wait(self.seconds.get(planner.name, 30.0)):
+            return PlanResult("skipped", planner=planner.name)
+        return PlanResult("solved", cost=4.0, planner=planner.name)
+
+    def switch_planner(self, planner) -> None:
+        self.planner = planner
+
+
+@pytest.mark.parametrize("ipdb_s, expected", [(0.45, "astar(ipdb())"), (3.0, "astar(blind())")])
+def test_blind_answering_first_waits_a_moment_for_an_informed_search(monkeypatch, ipdb_s, expected):
+    """On nomystery-tc8 prob17 blind and ipdb answer the first question 0.1 s apart, and blind is the worse judge
+    of the questions after it: an informed answer that follows within half the race's time so far wins."""
+    from adversarial_translate.adversary.oracle import portfolio
+    monkeypatch.setattr(portfolio, "STARTS", {})
+    oracle = _TimedOracle({"astar(blind())": 0.3, "astar(ipdb())": ipdb_s})
+    result = portfolio.race(oracle)
+    assert result.solved and oracle.planner.name == expected

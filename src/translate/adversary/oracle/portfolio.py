@@ -61,6 +61,12 @@ MEMORY_WINDOWS = {"astar(blind())": 32.0}
 # alone is held to it too (exempt, with 128 MB windows of their own for ipdb and the symbolic search,
 # nomystery-tc1 prob20's peak was 223 MB instead of 200).
 RACE_MEMORY_MB = 112.0
+# candidate -> the share of the race's time so far that the race waits, once it has answered first, for another
+# candidate's answer; one that comes in time serves the attack instead. Blind is the fastest judge of a small first
+# question and the worst of the larger ones after it: on Stackelberg nomystery-tc8 prob17 blind, ipdb and lmcut
+# answer the first question within about 0.1 s of one another (blind won 2 of 4 races), and where blind won, its
+# second question took 8 s and its third ran out of the 30 s the frontier had (ipdb's frontier: 11-12 s).
+GRACE = {"astar(blind())": 0.5}
 RACE_AGAIN_SHARE = 0.1  # of the time left: the most a second race on a timed-out probe may take (race_again)
 
 
@@ -85,15 +91,23 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
     stops = {candidates[0].name: CallStop()}
     stops.update({c.name: CallStop(MEMORY_WINDOWS.get(c.name), shared, rank) for rank, c in enumerate(later, 1)})
     winner: PlanResult | None = None
+    waiting: tuple[PlannerConfig, PlanResult, float] | None = None  # a GRACE candidate's answer, and until when
     results: dict[str, PlanResult] = {}
+
+    def decide(candidate: PlannerConfig, result: PlanResult) -> PlanResult:
+        oracle.switch_planner(candidate)
+        for stop in stops.values():
+            stop.set()  # the others end within CANCEL_POLL_S
+        return result
+
     with ThreadPoolExecutor(max_workers=len(candidates)) as pool:
         running = {pool.submit(_after, delays.get(c.name, 0.0), stops[c.name], c.name,
                                lambda c=c: oracle.solve(removed, bound, time_limit, c, stops[c.name], None, cpu_limit)): c
                    for c in candidates}
         while running:
-            open_windows = [closes[c.name] for c in running.values()
-                            if c.name in closes and not stops[c.name].is_set()]
-            timeout = max(0.0, min(open_windows) - time.monotonic()) if open_windows else None
+            deadlines = [closes[c.name] for c in running.values() if c.name in closes and not stops[c.name].is_set()]
+            deadlines += [waiting[2]] if waiting and winner is None else []
+            timeout = max(0.0, min(deadlines) - time.monotonic()) if deadlines else None
             done, _ = wait(running, timeout=timeout, return_when=FIRST_COMPLETED)
             now = time.monotonic()
             for candidate in running.values():
@@ -102,11 +116,14 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
             for future in done:
                 candidate = running.pop(future)
                 results[candidate.name] = future.result()
-                if winner is None and results[candidate.name].status in DEFINITIVE:
-                    winner = results[candidate.name]
-                    oracle.switch_planner(candidate)
-                    for stop in stops.values():
-                        stop.set()  # the others end within CANCEL_POLL_S
+                if winner is not None or results[candidate.name].status not in DEFINITIVE:
+                    continue
+                if waiting is None and candidate.name in GRACE and running:
+                    waiting = (candidate, results[candidate.name], now + GRACE[candidate.name] * (now - started))
+                else:
+                    winner = decide(candidate, results[candidate.name])
+            if winner is None and waiting is not None and (now >= waiting[2] or not running):
+                winner = decide(waiting[0], waiting[1])
     oracle.on_memory = replace_after_memory
     if winner is not None:
         return winner
