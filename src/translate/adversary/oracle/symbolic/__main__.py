@@ -27,7 +27,6 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--layers", type=Path, default=None, help="where the whole task's goal distances are kept")
     parser.add_argument("--serve", action="store_true", help="answer many questions on the task (serve.py)")
     args = parser.parse_args(argv)
-    skip_networkx()
     if args.serve:
         from .serve import serve
         return serve(sys.stdin, sys.stdout, args.layers)
@@ -54,10 +53,12 @@ def main(argv: list[str] | None = None) -> int:
 
 def skip_networkx() -> None:
     """dd imports networkx if it can, for graph exports this search never makes: 0.1 s of the 0.13 s that
-    importing dd takes, paid by every server and call. This process imports nothing else that needs it, and
-    None in sys.modules makes that import fail as if it were not installed (dd then goes on without it)."""
+    importing dd takes, paid by every server and call. The search's own process imports nothing else that needs it
+    (so only it does this, not a caller of main()), and None in sys.modules makes that import fail as if it were
+    not installed (dd then goes on without it)."""
     sys.modules.setdefault("networkx", None)
 
 
 if __name__ == "__main__":
+    skip_networkx()
     sys.exit(main())
