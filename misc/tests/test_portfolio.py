@@ -277,10 +277,11 @@ class _TimedOracle:
         self.planner = planner
 
 
-@pytest.mark.parametrize("ipdb_s, expected", [(0.45, "astar(ipdb())"), (3.0, "astar(blind())")])
+@pytest.mark.parametrize("ipdb_s, expected", [(0.38, "astar(ipdb())"), (3.0, "astar(blind())")])
 def test_blind_answering_first_waits_a_moment_for_an_informed_search(monkeypatch, ipdb_s, expected):
     """On nomystery-tc8 prob17 blind and ipdb answer the first question 0.1 s apart, and blind is the worse judge
-    of the questions after it: an informed answer that follows within half the race's time so far wins."""
+    of the questions after it: an informed answer that follows within half the race's time so far wins (here
+    0.08 s after blind's at 0.3 s, inside the 0.15 s grace; 2.7 s after is not)."""
     from adversarial_translate.adversary.oracle import portfolio
     monkeypatch.setattr(portfolio, "STARTS", {})
     oracle = _TimedOracle({"astar(blind())": 0.3, "astar(ipdb())": ipdb_s})

@@ -4,8 +4,8 @@ No heuristic is best everywhere: on Stackelberg transport followers astar(lmcut(
 47 s of CPU for the optimum, astar(ipdb()) 1.5 s and 5.7 s, while on nomystery lmcut is fastest,
 blind wins on tiny state spaces, and on floortile our BDD search (symbolic/) answers in 4 s where
 lmcut takes 17 s. The candidates (planner_config.portfolio_searches(), all optimal, so any answer is
-the optimum) run side by side on the first question; the first definitive answer stops the others,
-and its planner answers every later question of the attack. Two later questions are raced again among the
+the optimum) run side by side on the first question; the first definitive answer stops the others (blind's
+after a short wait for an informed search's, GRACE), and its planner answers every later question of the attack. Two later questions are raced again among the
 others: one the winner runs out of memory on (replace_after_memory), and the first bounded probe of an
 exact attack (relaxed/interdiction.py) it runs out of its short time cap on (race_again).
 
@@ -51,7 +51,7 @@ STARTS = {"symbolic()": (0.03, 0.01), "astar(ipdb())": (0.03, 0.01), "astar(blin
 # ipdb and the symbolic search have none of their own: RACE_MEMORY_MB holds them, alone or together.
 # Blind answered within 20 MB where it won (tetris p05-6 16 MB, where lmcut takes 11 s and the symbolic search
 # fills CUDD's cap; Stackelberg nomystery-tc8 prob17 17 MB, hiking ptesting-2-2-3 11 MB), while on floortile
-# p01-4-3-2 it reaches 32 MB after 0.7 s alone, 64 MB (its window until now) after 2.2 s, beside the others' searches.
+# p01-4-3-2 it reaches 32 MB after 0.7 s alone and 64 MB (its window until 465063d) after 2.2 s, beside the others'.
 MEMORY_WINDOWS = {"astar(blind())": 32.0}
 # The resident MB the candidates but the first may hold together; over it, the one that started last stops
 # (processes.SharedWindow). On nomystery-tc4 prob20 (Stackelberg) lmcut answers after 7 s while ipdb grew to
@@ -74,7 +74,8 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
          bound: float | None = None, time_limit: float | None = None,
          candidates: Sequence[PlannerConfig] | None = None) -> PlanResult:
     """The first question answered by whichever candidate of the oracle's portfolio (or of `candidates`)
-    is fastest on it; the oracle keeps that one as its planner. Each candidate gets at most `cpu_limit`
+    is fastest on it (a GRACE candidate answering first waits a moment for another); the oracle keeps that one
+    as its planner. Each candidate gets at most `cpu_limit`
     CPU seconds and `time_limit` seconds. Without a portfolio, a plain call."""
     candidates = list(oracle.planner.portfolio if candidates is None else candidates)
     if not candidates:
@@ -91,7 +92,8 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
     stops = {candidates[0].name: CallStop()}
     stops.update({c.name: CallStop(MEMORY_WINDOWS.get(c.name), shared, rank) for rank, c in enumerate(later, 1)})
     winner: PlanResult | None = None
-    waiting: tuple[PlannerConfig, PlanResult, float] | None = None  # a GRACE candidate's answer, and until when
+    first: tuple[PlannerConfig, PlanResult] | None = None  # a GRACE candidate's answer, held until `grace_until`
+    grace_until = 0.0
     results: dict[str, PlanResult] = {}
 
     def decide(candidate: PlannerConfig, result: PlanResult) -> PlanResult:
@@ -106,7 +108,7 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
                    for c in candidates}
         while running:
             deadlines = [closes[c.name] for c in running.values() if c.name in closes and not stops[c.name].is_set()]
-            deadlines += [waiting[2]] if waiting and winner is None else []
+            deadlines += [grace_until] if first else []
             timeout = max(0.0, min(deadlines) - time.monotonic()) if deadlines else None
             done, _ = wait(running, timeout=timeout, return_when=FIRST_COMPLETED)
             now = time.monotonic()
@@ -118,12 +120,13 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
                 results[candidate.name] = future.result()
                 if winner is not None or results[candidate.name].status not in DEFINITIVE:
                     continue
-                if waiting is None and candidate.name in GRACE and running:
-                    waiting = (candidate, results[candidate.name], now + GRACE[candidate.name] * (now - started))
+                if first is None and candidate.name in GRACE and running:
+                    first = (candidate, results[candidate.name])
+                    grace_until = now + GRACE[candidate.name] * (now - started)
                 else:
                     winner = decide(candidate, results[candidate.name])
-            if winner is None and waiting is not None and (now >= waiting[2] or not running):
-                winner = decide(waiting[0], waiting[1])
+            if winner is None and first is not None and (now >= grace_until or not running):
+                winner = decide(*first)
     oracle.on_memory = replace_after_memory
     if winner is not None:
         return winner
