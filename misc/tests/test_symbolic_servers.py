@@ -82,6 +82,7 @@ FAKE = {  # servers that misbehave: silent after the task, dying on the first qu
     "silent": "import sys, time; sys.stdin.readline(); print('{\"ready\": true}', flush=True); time.sleep(60)",
     "dying": "import sys; sys.stdin.readline(); print('{\"ready\": true}', flush=True); sys.stdin.readline();"
              " sys.stderr.write('boom'); sys.exit(3)",
+    "slow-reader": "import sys, time; time.sleep(3); sys.stdin.read()",  # a server still starting: reads late
 }
 
 
@@ -96,6 +97,19 @@ def test_a_question_out_of_time_or_stopped_ends_its_server(limit, cancel_after, 
     assert time.monotonic() - started < 5
     assert run.exit_code is None and run.stopped == (want == "stopped")
     assert servers.live_cpu() == 0 and not servers._live and not processes.LIVE.processes
+
+
+def test_a_question_stopped_while_its_server_is_still_reading_the_task_ends_at_once():
+    """A race's loser stopped while its server has not yet read the task (4 MB here, far more than a pipe
+    holds) ends within the flag's poll, not once the server has read it all."""
+    servers = SymbolicServers([sys.executable, "-c", FAKE["slow-reader"]], "x" * 4_000_000)
+    cancel = threading.Event()
+    threading.Timer(0.2, cancel.set).start()
+    started = time.monotonic()
+    run = servers.ask(frozenset(), None, "plan", None, cancel)
+    assert time.monotonic() - started < 1.5
+    assert run.exit_code is None and run.stopped
+    assert not servers._live and not processes.LIVE.processes
 
 
 def test_a_server_that_dies_in_a_question_gives_its_exit_code_and_last_words():

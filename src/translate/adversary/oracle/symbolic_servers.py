@@ -16,7 +16,11 @@ import time
 from typing import AbstractSet, Sequence
 
 from ...errors import code
-from .processes import CANCEL_POLL_S, LIVE, BinaryRun, outgrown
+from .processes import LIVE, BinaryRun, outgrown
+
+# how often a question waiting for its server looks at its stop flag and memory window: a race waits for its
+# losers to end, and FD's calls end at once (their watcher waits on the flag itself)
+SERVER_POLL_S = 0.01
 
 
 class _Server:
@@ -41,6 +45,13 @@ class _Server:
             return True
         except (BrokenPipeError, OSError, ValueError):
             return False
+
+    def send_behind(self, text: str) -> None:
+        """`send` from a thread of its own, so the caller can wait for the reply and be stopped meanwhile: a
+        server still starting reads a large task slowly, and a race's loser blocked in the write ended only
+        once it had read it all (data-network p02: the race decided at 0.18 s, its symbolic loser ended at
+        0.31-0.40 s, and the race waits for its losers). Ending the server breaks the pipe, which ends the write."""
+        threading.Thread(target=self.send, args=(text,), daemon=True).start()
 
 
 class SymbolicServers:
@@ -106,14 +117,14 @@ class SymbolicServers:
         server = _Server(process)
         with self._lock:
             self._live.add(server)
-        server.send(f"{len(self.text)}\n{self.text}")
+        server.send_behind(f"{len(self.text)}\n{self.text}")  # the reply ("ready") comes after it is read
         return server
 
     def _reply(self, server: _Server, deadline: float | None, cancel: threading.Event | None,
                log: list[str], start: float) -> tuple[dict, BinaryRun | None]:
         """The server's next JSON line (log lines before it go to `log`), or the run that ended without one."""
         while True:
-            wait = CANCEL_POLL_S if cancel is not None else None
+            wait = SERVER_POLL_S if cancel is not None else None
             if deadline is not None:
                 left = deadline - time.monotonic()
                 if left <= 0:
