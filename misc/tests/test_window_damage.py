@@ -70,6 +70,18 @@ def test_a_batch_that_raises_nothing_is_followed_by_the_next_until_none_is_left(
     assert figures["skipped_by_plan"] > 0
 
 
+def test_with_one_job_a_re_plan_skips_the_candidates_its_plan_avoids_in_the_same_block():
+    """verify=3 re-plans go out `jobs` at a time: with one job, the plan of the first re-plan already skips
+    a later candidate of its block that it avoids (it cannot cost more than that plan), with the same answer."""
+    task = translate(DOMAIN, AIR_CARGO / "p02.pddl")
+    spec = "k=1,method=window,select=damage,cut=none,verify=3,planner=astar(lmcut()),keep=solvable,jobs={}"
+    one, one_cost = attacked_optimum(task, spec.format(1))
+    three, three_cost = attacked_optimum(task, spec.format(3))
+    assert one_cost == three_cost
+    assert one["damage"]["skipped_by_plan"] > three["damage"]["skipped_by_plan"]
+    assert one["damage"]["planner_calls"] < three["damage"]["planner_calls"]
+
+
 def test_the_first_batch_that_raises_the_cost_ends_the_round():
     task = translate(DOMAIN, DETOURS)
     report, cost = attacked_optimum(

@@ -15,8 +15,8 @@ every one:
 3. rank the candidates by estimated damage, then by the table count of the window the plan ends in
    at that unit's operator (the paper's table as prior), then by plan step;
 4. re-plan without each of the best `verify=` candidates (in parallel), and the next `verify`, until
-   a re-plan is dearer than the predicted plan (a candidate that a plan found as cheap avoids is
-   skipped: it cannot raise the cost); remove the one whose re-plan is dearest; repeat from 2 on
+   a re-plan is dearer than the predicted plan (a candidate that a plan found avoids, as cheap as the
+   predicted plan and the dearest re-plan so far, is skipped: it can neither raise the cost nor win); remove the one whose re-plan is dearest; repeat from 2 on
    that plan until the budget is spent. With verify=0, or when no re-plan answers in time, the
    best-ranked goes without one, and the next is ranked on the same plan.
 """
@@ -269,24 +269,30 @@ def _ranked(context: AttackContext, table: WindowTable, view: TaskView, estimate
 def _verified(context: AttackContext, session: PlanningSession, result: AttackResult, removed: frozenset[int],
               base: PlanResult, ranked: list[Candidate], verify: int, known: list[tuple[float, frozenset[int]]],
               excluded: set[int], figures: dict) -> tuple[list[Candidate], list[PlanResult], tuple | None]:
-    """The candidates re-planned this round, their answers and the dearest (_dearest): batches of
-    `verify` in ranked order until a re-plan is dearer than `base` (or unsolvable where allowed), or
-    none are left.
+    """The candidates re-planned this round, their answers and the dearest (_dearest): blocks of
+    `verify` re-plans in ranked order until a re-plan is dearer than `base` (or unsolvable where
+    allowed), or none are left.
 
-    Where the first batch raises nothing, removing its dearest would spend budget for nothing
+    Where the first block raises nothing, removing its dearest would spend budget for nothing
     (data-network p03 k=1: the three best by h^FF all re-planned at 78, the base cost; bruteforce
-    found 100). A candidate that a known plan no dearer than `base` avoids cannot raise the cost
-    (that plan survives its removal), so it is skipped without a call; every re-plan adds a plan."""
+    found 100). A candidate that a known plan avoids cannot cost more than that plan, so one whose
+    known bound is no dearer than `base` and than the dearest re-plan so far is skipped without a call
+    (it could not raise the cost, nor win); every re-plan adds a plan. The calls go out `jobs` at a
+    time, so a plan found by one re-plan already skips candidates of the same block (with one job,
+    hiking ptesting-1-2-3 k=1 re-planned 8 of its 11 candidates in blocks of 3 sent at once)."""
     model = context.model
     trial: list[Candidate] = []
     answers: list[PlanResult] = []
     picked = None
     pool = list(ranked)
+    in_block = 0  # re-plans since the last look at whether one raised the cost
+    jobs = max(1, session.oracle.jobs)
     while pool and not context.budget.expired():
         batch: list[Candidate] = []
-        while pool and len(batch) < verify:
+        while pool and len(batch) < min(jobs, verify - in_block):
             candidate = pool.pop(0)
-            if base.cost is not None and cheapest_avoiding(known, removed | model.units[candidate.unit].operators) <= base.cost:
+            if base.cost is not None and cheapest_avoiding(known, removed | model.units[candidate.unit].operators) \
+                    <= max(base.cost, _value(picked, model.keep_solvable)):
                 figures["skipped_by_plan"] += 1
                 continue
             batch.append(candidate)
@@ -302,9 +308,23 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
         trial += batch
         answers += replies
         picked = _dearest(trial, answers, model.keep_solvable)
-        if picked is not None and _raises(picked[1], base.cost):
-            break
+        in_block += len(batch)
+        if in_block >= verify:
+            if picked is not None and _raises(picked[1], base.cost):
+                break
+            in_block = 0
     return trial, answers, picked
+
+
+def _value(picked: tuple | None, keep_solvable: bool) -> float:
+    """What the dearest re-plan so far is worth (-inf: none yet): the bar a skipped candidate cannot pass."""
+    if picked is None:
+        return -math.inf
+    answer = picked[1]
+    if answer.unsolvable:
+        return math.inf
+    value = answer.cost if answer.solved else answer.lower_bound
+    return -math.inf if value is None else value
 
 
 def _learn(known: list[tuple[float, frozenset[int]]], answer: PlanResult | None) -> None:
