@@ -16,9 +16,10 @@ every one:
    at that unit's operator (the paper's table as prior), then by plan step;
 4. re-plan without each of the best `verify=` candidates (in parallel), and the next `verify`, until
    a re-plan is dearer than the predicted plan (a candidate that a plan found avoids, as cheap as the
-   predicted plan and the dearest re-plan so far, is skipped: it can neither raise the cost nor win); remove the one whose re-plan is dearest; repeat from 2 on
-   that plan until the budget is spent. With verify=0, or when no re-plan answers in time, the
-   best-ranked goes without one, and the next is ranked on the same plan.
+   predicted plan and the dearest re-plan so far, is skipped: it can neither raise the cost nor win);
+   remove the one whose re-plan is dearest; repeat from 2 on that plan until the budget is spent.
+   With verify=0, or when no re-plan answers in time, the best-ranked goes without one, and the next
+   is ranked on the same plan.
 """
 
 from __future__ import annotations
@@ -292,7 +293,7 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
         while pool and len(batch) < min(jobs, verify - in_block):
             candidate = pool.pop(0)
             if base.cost is not None and cheapest_avoiding(known, removed | model.units[candidate.unit].operators) \
-                    <= max(base.cost, _value(picked, model.keep_solvable)):
+                    <= max(base.cost, _value(picked)):
                 figures["skipped_by_plan"] += 1
                 continue
             batch.append(candidate)
@@ -316,7 +317,7 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
     return trial, answers, picked
 
 
-def _value(picked: tuple | None, keep_solvable: bool) -> float:
+def _value(picked: tuple | None) -> float:
     """What the dearest re-plan so far is worth (-inf: none yet): the bar a skipped candidate cannot pass."""
     if picked is None:
         return -math.inf
