@@ -334,3 +334,39 @@ def test_a_round_whose_re_plans_are_all_cheaper_keeps_the_budget(monkeypatch):
     assert report["removed"] == [] and report["damage"]["lowered"] == 1
     assert any("cheaper than the predicted plan" in note for note in report["notes"])
     assert cost == report["base_cost"]
+
+
+def test_a_bounded_pick_without_a_plan_gives_way_to_the_next_dearest_answer_in_hand():
+    """The dearest re-plan known only by its bound (120) leaves no plan (the fallback proves it unsolvable,
+    forbidden under keep=solvable): the next dearest that raises the cost (90, a finished re-plan) is taken
+    at once, with one fallback call and no new re-plan; where nothing left raises the cost, None."""
+    from types import SimpleNamespace
+
+    from adversarial_translate.adversary.methods import window_damage as wd
+    from adversarial_translate.adversary.oracle.fd_search import SOLVED, TIMEOUT, UNSOLVABLE, PlanResult
+
+    units = [SimpleNamespace(operators=frozenset([op])) for op in range(3)]
+    context = SimpleNamespace(model=SimpleNamespace(units=units, keep_solvable=True))
+    asked = []
+
+    def plan_fallback(removed, cpu_limit=None):
+        asked.append((removed, cpu_limit))
+        return PlanResult(UNSOLVABLE)
+
+    session = SimpleNamespace(plan_fallback=plan_fallback)
+    result = SimpleNamespace(remember=lambda answer: None)
+    trial = [wd.Candidate(1, 0, 0, 0, unit) for unit in range(3)]
+    answers = [PlanResult(SOLVED, 80, (5,)), PlanResult(TIMEOUT, lower_bound=120), PlanResult(SOLVED, 90, (6,))]
+    base = PlanResult(SOLVED, 70, (0, 1, 2))
+    excluded: set[int] = set()
+    figures = {"planner_calls": 0}
+    picked = wd._dearest(trial, answers, True)
+    settled = wd._settled(context, session, result, frozenset(), base, trial, answers, picked, excluded, figures)
+    assert settled is not None
+    pick, answer, follow = settled
+    assert (pick.unit, answer.cost, follow.cost) == (2, 90, 90)
+    assert excluded == {1} and asked == [(frozenset([1]), wd.FALLBACK_CAP_S)] and figures["planner_calls"] == 1
+    higher = PlanResult(SOLVED, 95, (0, 1, 2))  # the answers left raise nothing over this plan
+    excluded.clear()
+    assert wd._settled(context, session, result, frozenset(), higher, trial, answers, picked, excluded,
+                       {"planner_calls": 0}) is None

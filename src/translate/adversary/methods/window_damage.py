@@ -43,6 +43,10 @@ from ..windows.task_view import TaskView
 DEFAULT_VERIFY = 3
 PRIMARY_CAP_S = 2.0  # CPU seconds per call for the optimal prediction before lama-first takes over (as in table builds)
 AGENT_CAP_S = 4.0  # CPU seconds per call for the agent's own search under threat=auto before lama-first takes over
+# CPU seconds for the fallback's plan where the primary only bounded the dearest re-plan's cost: such a
+# removal can leave no plan at all, and lama-first took 22 s to prove floortile p03-4-3-2's second one
+# unsolvable (the symbolic search had bounded it at 76 within its 2 s); one it cuts off is passed over
+FALLBACK_CAP_S = 2 * PRIMARY_CAP_S
 AGENT = "agent"  # the name of the planner that is the agent's own search
 
 
@@ -124,14 +128,11 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                                         f"cheaper than the predicted plan ({base.cost:g}); the rest of the budget is kept")
                     break
                 else:
-                    pick, answer = picked
-                    follow = answer
-                    if _bounded_only(answer):  # a plan to go on from
-                        figures["planner_calls"] += 1
-                        follow = _plan_beyond_bound(session, result, removed | model.units[pick.unit].operators)
-                    if follow is None or (follow.unsolvable and model.keep_solvable):
-                        excluded.add(pick.unit)  # no plan to go on from, or none at all: try the others
+                    settled = _settled(context, session, result, removed, base, trial, answers, picked, excluded,
+                                       figures)
+                    if settled is None:  # no plan to go on from among the answers in hand: look further
                         continue
+                    pick, answer, follow = settled
                     figures["bounded"] += _bounded_only(answer)
                     _learn(known, follow)
                     outcomes.append(answer)
@@ -317,6 +318,32 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
     return trial, answers, picked
 
 
+def _settled(context: AttackContext, session: PlanningSession, result: AttackResult, removed: frozenset[int],
+             base: PlanResult, trial: list[Candidate], answers: list[PlanResult], picked: tuple,
+             excluded: set[int], figures: dict) -> tuple[Candidate, PlanResult, PlanResult] | None:
+    """The pick, its re-plan and the plan to go on from: the dearest re-plan's own plan or, where the
+    primary only bounded it, the fallback's. Where the fallback finds none, or proves that the removal
+    leaves none (keep=solvable), the unit is excluded and the next dearest answer in hand that still
+    raises the cost is taken, without re-planning the round (floortile p03-4-3-2 k=2, optimal
+    prediction: a re-plan bounded at 102 was unsolvable, and the round re-planned from scratch until
+    the budget ran out, where a finished re-plan at 64 was in hand). None when no such answer is left."""
+    model = context.model
+    while picked is not None:
+        pick, answer = picked
+        follow = answer
+        if _bounded_only(answer):  # a plan to go on from
+            figures["planner_calls"] += 1
+            follow = _plan_beyond_bound(session, result, removed | model.units[pick.unit].operators)
+        if follow is not None and not (follow.unsolvable and model.keep_solvable):
+            return pick, answer, follow
+        excluded.add(pick.unit)  # no plan to go on from, or none at all
+        left = [(c, a) for c, a in zip(trial, answers) if c.unit not in excluded]
+        picked = _dearest([c for c, _ in left], [a for _, a in left], model.keep_solvable)
+        if picked is not None and not _raises(picked[1], base.cost):
+            return None
+    return None
+
+
 def _value(picked: tuple | None) -> float:
     """What the dearest re-plan so far is worth (-inf: none yet): the bar a skipped candidate cannot pass."""
     if picked is None:
@@ -368,7 +395,7 @@ def _plan_beyond_bound(session: PlanningSession, result: AttackResult, removed: 
     """A plan without `removed`, whose optimum the primary only bounded: the fallback's (the next
     round's prediction and, under keep=solvable, the proof that the task stays solvable). None when
     the fallback finds none and proves nothing."""
-    follow = session.plan_fallback(removed)
+    follow = session.plan_fallback(removed, cpu_limit=FALLBACK_CAP_S)
     if follow is None or not (follow.solved or follow.unsolvable):
         return None
     result.remember(follow)

@@ -73,12 +73,12 @@ class PlanningSession:
     def plan_many(self, removal_sets: Sequence[AbstractSet[int]]) -> list[PlanResult]:
         return self.oracle.solve_many(removal_sets, cpu_limit=self._primary_cpu())
 
-    def plan_fallback(self, removed: AbstractSet[int]) -> PlanResult | None:
-        """One call of the fallback planner (no cap of the primary's), the session's planner left as
-        it is: a plan where the primary only bounded the cost. None without a fallback."""
+    def plan_fallback(self, removed: AbstractSet[int], cpu_limit: float | None = None) -> PlanResult | None:
+        """One call of the fallback planner (not the primary's cap; `cpu_limit` CPU seconds if given), the
+        session's planner left as it is: a plan where the primary only bounded the cost. None without a fallback."""
         if not self.fallback:
             return None
-        return self.oracle.solve(removed, planner=self.fallback)
+        return self.oracle.solve(removed, planner=self.fallback, cpu_limit=cpu_limit)
 
     def _primary_cpu(self) -> float | None:
         """The primary's own CPU cap while the primary still plans and a fallback is there to take over."""
