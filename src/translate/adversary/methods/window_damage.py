@@ -279,7 +279,10 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
     (data-network p03 k=1: the three best by h^FF all re-planned at 78, the base cost; bruteforce
     found 100). A candidate that a known plan avoids cannot cost more than that plan, so one whose
     known bound is no dearer than `base` and than the dearest re-plan so far is skipped without a call
-    (it could not raise the cost, nor win); every re-plan adds a plan. The calls go out `jobs` at a
+    (it could not raise the cost, nor win); every re-plan adds a plan. Only where the prediction is
+    optimal: a satisficing agent need not find the known plan (floortile p03-4-3-2 k=1, the paper's agent:
+    with such skips, every re-plan made was cheaper than its plan and nothing was removed; without,
+    82 -> 84). The calls go out `jobs` at a
     time, so a plan found by one re-plan already skips candidates of the same block (with one job,
     hiking ptesting-1-2-3 k=1 re-planned 8 of its 11 candidates in blocks of 3 sent at once)."""
     model = context.model
@@ -289,11 +292,12 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
     pool = list(ranked)
     in_block = 0  # re-plans since the last look at whether one raised the cost
     jobs = max(1, session.oracle.jobs)
+    sound = session.oracle.planner.optimal  # a known plan bounds an optimal re-plan, not a satisficing one
     while pool and not context.budget.expired():
         batch: list[Candidate] = []
         while pool and len(batch) < min(jobs, verify - in_block):
             candidate = pool.pop(0)
-            if base.cost is not None and cheapest_avoiding(known, removed | model.units[candidate.unit].operators) \
+            if sound and base.cost is not None and cheapest_avoiding(known, removed | model.units[candidate.unit].operators) \
                     <= max(base.cost, _value(picked)):
                 figures["skipped_by_plan"] += 1
                 continue
