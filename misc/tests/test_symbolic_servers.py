@@ -120,7 +120,9 @@ def test_a_server_that_dies_in_a_question_gives_its_exit_code_and_last_words():
     assert again.exit_code == 3
 
 
-def test_a_cpu_limit_ends_the_question_as_a_timeout_and_the_next_one_is_answered():
+def test_a_cpu_limit_ends_the_question_as_a_timeout_and_the_same_server_answers_the_next(started):
+    """The searches stop themselves at the question's CPU deadline: FD's out-of-time answer, and the server
+    stays up for the next question (SIGXCPU, a second later, is a backstop)."""
     root = benchmarks_root()
     problem = None if root is None else root / "floortile-opt14-strips" / "p01-6-5-2.pddl"
     if problem is None or not problem.is_file():
@@ -128,15 +130,17 @@ def test_a_cpu_limit_ends_the_question_as_a_timeout_and_the_next_one_is_answered
     task = translate(problem.parent / "domain.pddl", problem)
     oracle = Oracle(task, from_text(SYMBOLIC), Budget(120), jobs=1)
     try:
-        started = time.monotonic()
+        started_at = time.monotonic()
         result = oracle.solve(cpu_limit=1)
-        assert result.status == TIMEOUT and time.monotonic() - started < 20
-        assert not oracle._servers._live
+        assert result.status == TIMEOUT and time.monotonic() - started_at < 20
+        assert len(oracle._servers._idle) == 1  # it answered and waits
+        assert oracle.solve(frozenset([0]), cpu_limit=1).status == TIMEOUT
         stopped = threading.Event()
         stopped.set()
-        assert oracle.solve(frozenset([0]), cancel=stopped).status == SKIPPED
+        assert oracle.solve(frozenset([1]), cancel=stopped).status == SKIPPED
     finally:
         oracle.close()
+    assert len([cmd for cmd in started if "--serve" in cmd]) == 1
     assert not processes.LIVE.processes
 
 

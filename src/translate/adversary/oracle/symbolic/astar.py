@@ -17,7 +17,7 @@ from typing import Any, AbstractSet, Callable
 
 from .distances import Layers
 from .encoding import Encoding, Relation
-from .search import NODE_LIMIT, NodeLimit, Outcome, union
+from .search import NODE_LIMIT, NodeLimit, Outcome, check_cpu, union
 
 
 class AStar:
@@ -81,6 +81,7 @@ class AStar:
                 states &= ~layer
 
     def _check_nodes(self) -> None:
+        check_cpu()
         now = time.perf_counter()
         if now >= self._next_check:
             self._next_check = now + 1.0

@@ -19,7 +19,7 @@ from .astar import AStar
 from .distances import BACKWARD_S, DistanceStore, Layers, exhaust
 from .encoding import Encoding, out_of_memory
 from .sas_text import Task, Unsupported, read
-from .search import Search
+from .search import OutOfTime, Search
 
 T = TypeVar("T")
 
@@ -52,7 +52,10 @@ class Questions:
         def report(lower: float) -> None:
             self.log(f"[t={time.monotonic() - start:.3f}s] f = {lower:g}")
 
-        outcome = _or_out_of_memory(lambda: self._search(removed, bound, report).run())
+        try:
+            outcome = _or_out_of_memory(lambda: self._search(removed, bound, report).run())
+        except OutOfTime:  # the distances, if they were being computed, are looked for again next time
+            return Answer(code("SEARCH_OUT_OF_TIME"), "Time limit reached. Abort search.")
         if isinstance(outcome, Answer):
             return outcome
         if outcome.cost == math.inf:

@@ -31,6 +31,27 @@ class NodeLimit(MemoryError):
     """The BDDs grew beyond the node limit."""
 
 
+class OutOfTime(Exception):
+    """The question's CPU seconds are spent (set_cpu_deadline)."""
+
+
+_cpu_deadline = math.inf  # process CPU seconds at which the question being answered stops
+
+
+def set_cpu_deadline(deadline: float | None) -> None:
+    """The current question stops when the process's CPU seconds pass `deadline` (None: never). The searches
+    look at it between BDD operations and raise OutOfTime, so a server answers "out of time" and stays up for
+    the next question, where RLIMIT_CPU's SIGXCPU ended the process and the next question paid a new one's start."""
+    global _cpu_deadline
+    _cpu_deadline = math.inf if deadline is None else deadline
+
+
+def check_cpu() -> None:
+    """OutOfTime once the current question's CPU seconds are spent."""
+    if time.process_time() > _cpu_deadline:
+        raise OutOfTime
+
+
 @dataclass
 class Frontier:
     """One direction: open layers by cost, and the closed ones as sub-layers (zero-cost steps)."""
@@ -132,6 +153,7 @@ class Search:
         return images
 
     def _check_nodes(self) -> None:
+        check_cpu()
         now = time.perf_counter()
         if now >= self._next_check:  # counting live nodes collects garbage first: not after every step
             self._next_check = now + CHECK_EVERY_S

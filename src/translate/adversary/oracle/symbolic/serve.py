@@ -10,7 +10,8 @@ The protocol, over stdin and stdout, one line each:
 - in: {"removed": [I, ...], "bound": B or null, "plan_file": P, "cpu_limit": S or null}; out: the
   search's "f = N" lines as they come, then {"code": C, "message": "...", "error": "...", "cpu": S},
   C being FD's exit code and S this process's CPU seconds so far.
-A question's CPU limit is this process's RLIMIT_CPU (SIGXCPU at the limit ends it, as it ends a call of its
+A question's CPU limit is a deadline the searches look at (the answer is FD's out-of-time code, and the
+process goes on), with RLIMIT_CPU a second later as a backstop (SIGXCPU ends it, as it ends a call of its
 own). After running out of memory the process answers and ends, so the next question gets a fresh BDD manager.
 """
 
@@ -24,6 +25,8 @@ from pathlib import Path
 from typing import TextIO
 
 from ....errors import code
+
+RLIMIT_MARGIN_S = 1  # RLIMIT_CPU's backstop after a question's own CPU deadline
 
 
 def serve(stdin: TextIO, stdout: TextIO, layers_dir: Path | None) -> int:
@@ -56,11 +59,20 @@ def serve(stdin: TextIO, stdout: TextIO, layers_dir: Path | None) -> int:
 
 
 def _limit_cpu(seconds: float | None) -> None:
-    """At most `seconds` more CPU for this process (None: no limit beyond the hard one)."""
+    """At most `seconds` more CPU for this question, in whole seconds of the process's CPU as RLIMIT_CPU counts
+    them (None: no limit beyond the hard one). The searches stop themselves there (search.set_cpu_deadline)
+    and the server goes on; RLIMIT_CPU, a second later, ends the process should one BDD operation run past
+    it. Rounding up as RLIMIT_CPU does keeps the caps as they were: floortile p03-4-3-2's first question
+    (the whole task's distances) takes the symbolic search about 2.5 CPU s in a race capped at 2, and
+    timed out at an exact 2 s deadline."""
+    from .search import set_cpu_deadline  # here, not above: dd is imported once there is a task
     _, hard = resource.getrlimit(resource.RLIMIT_CPU)
     soft = hard
+    deadline = None
     if seconds is not None:
-        soft = math.ceil(time.process_time() + max(1.0, seconds))
+        deadline = math.ceil(time.process_time() + max(1.0, seconds))
+        soft = deadline + RLIMIT_MARGIN_S
         if hard != resource.RLIM_INFINITY:
             soft = min(soft, hard)
+    set_cpu_deadline(deadline)
     resource.setrlimit(resource.RLIMIT_CPU, (soft, hard))
