@@ -2,7 +2,8 @@
 
 An attack asks one task many questions; a symbolic call of its own spends most of a cheap question
 starting (0.73 s on floortile p01-4-3-2, of which its A* took 0.09 s). An oracle keeps a few servers
-(one per question asked at once) that read the whole task once. A question that runs out of time, is
+(one per question asked at once) that read the whole task once. A question that runs out of its CPU cap
+is answered "out of time" by the server, which stays up (symbolic/serve.py); one that runs out of time, is
 stopped or fails ends its server; the next question starts another, which reads the stored distances.
 """
 
@@ -151,7 +152,7 @@ class SymbolicServers:
             log.append(line.rstrip("\n"))
 
     def _died(self, server: _Server, log: list[str], start: float) -> BinaryRun:
-        """The server ended in a question (a CPU limit's SIGXCPU, a crash): its exit code and last words."""
+        """The server ended in a question (SIGXCPU, the backstop past a CPU cap; a crash): its exit code and last words."""
         server.process.wait()
         error = ""
         with contextlib.suppress(OSError, ValueError):
