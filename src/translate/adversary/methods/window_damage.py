@@ -348,14 +348,17 @@ def _settled(context: AttackContext, session: PlanningSession, result: AttackRes
     return None
 
 
-def _value(picked: tuple | None) -> float:
-    """What the dearest re-plan so far is worth (-inf: none yet): the bar a skipped candidate cannot pass."""
-    if picked is None:
-        return -math.inf
-    answer = picked[1]
+def _worth(answer: PlanResult) -> float | None:
+    """What a re-plan shows the removal costs the agent at least: inf if unsolvable, the plan's cost, A*'s
+    bound where it was cut off; None if it shows nothing."""
     if answer.unsolvable:
         return math.inf
-    value = answer.cost if answer.solved else answer.lower_bound
+    return answer.cost if answer.solved else answer.lower_bound
+
+
+def _value(picked: tuple | None) -> float:
+    """What the dearest re-plan so far is worth (-inf: none yet): the bar a skipped candidate cannot pass."""
+    value = None if picked is None else _worth(picked[1])
     return -math.inf if value is None else value
 
 
@@ -367,9 +370,9 @@ def _learn(known: list[tuple[float, frozenset[int]]], answer: PlanResult | None)
 
 def _raises(answer: PlanResult, cost: float | None) -> bool:
     """Whether a re-plan shows the removal dearer than `cost`: unsolvable, a dearer plan, or a higher bound."""
-    if answer.unsolvable or cost is None:
+    if cost is None:
         return True
-    value = answer.cost if answer.solved else answer.lower_bound
+    value = _worth(answer)
     return value is not None and value > cost
 
 
@@ -387,7 +390,7 @@ def _dearest(trial: list[Candidate], answers: list[PlanResult],
     for candidate, answer in zip(trial, answers):
         if answer.unsolvable and keep_solvable:
             continue
-        value = math.inf if answer.unsolvable else answer.cost if answer.solved else answer.lower_bound
+        value = _worth(answer)
         if value is None:
             continue
         if best is None or value > best[0] or (value == best[0] and best[2].solved and not answer.solved):
