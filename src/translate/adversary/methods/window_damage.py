@@ -16,7 +16,8 @@ every one:
    at that unit's operator (the paper's table as prior), then by plan step;
 4. re-plan without each of the best `verify=` candidates (in parallel), and the next `verify`, until
    a re-plan is dearer than the predicted plan (a candidate that a plan found avoids, as cheap as the
-   predicted plan and the dearest re-plan so far, is skipped: it can neither raise the cost nor win);
+   predicted plan and the dearest re-plan so far, is skipped: it can neither raise the cost nor win;
+   against a satisficing prediction the blocks go on while one beats the dearest re-plan before it);
    remove the one whose re-plan is dearest; repeat from 2 on that plan until the budget is spent.
    With verify=0, or when no re-plan answers in time, the best-ranked goes without one, and the next
    is ranked on the same plan.
@@ -284,7 +285,11 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
     with such skips, every re-plan made was cheaper than its plan and nothing was removed; without,
     82 -> 84). The calls go out `jobs` at a
     time, so a plan found by one re-plan already skips candidates of the same block (with one job,
-    hiking ptesting-1-2-3 k=1 re-planned 8 of its 11 candidates in blocks of 3 sent at once)."""
+    hiking ptesting-1-2-3 k=1 re-planned 8 of its 11 candidates in blocks of 3 sent at once).
+
+    A satisficing prediction's re-plan costs follow the ranking loosely (barman, the paper's agent: 61-91,
+    unrelated to h^FF), so there the blocks go on while one finds a removal dearer than every block before
+    it (barman p435-3 k=1: the first block's dearest gave 71, the second block's 81; bruteforce 79)."""
     model = context.model
     trial: list[Candidate] = []
     answers: list[PlanResult] = []
@@ -293,6 +298,7 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
     in_block = 0  # re-plans since the last look at whether one raised the cost
     jobs = max(1, session.oracle.jobs)
     sound = session.oracle.planner.optimal  # a known plan bounds an optimal re-plan, not a satisficing one
+    bar = -math.inf  # the dearest re-plan's worth before this block
     while pool and not context.budget.expired():
         batch: list[Candidate] = []
         while pool and len(batch) < min(jobs, verify - in_block):
@@ -316,8 +322,9 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
         picked = _dearest(trial, answers, model.keep_solvable)
         in_block += len(batch)
         if in_block >= verify:
-            if picked is not None and _raises(picked[1], base.cost):
+            if picked is not None and _raises(picked[1], base.cost) and (sound or _value(picked) <= bar):
                 break
+            bar = _value(picked)
             in_block = 0
     return trial, answers, picked
 
