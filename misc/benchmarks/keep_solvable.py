@@ -1,12 +1,13 @@
 #! /usr/bin/env python3
 """keep=solvable on the paper domains: how much costlier can an attack make a task that stays solvable?
 
-  .venv/bin/python misc/benchmarks/keep_solvable.py [--domains D ...] [--per-domain 3] [--max-k 4]
+  .venv/bin/python misc/benchmarks/keep_solvable.py [--domains D ...] [--per-domain 3] [--max-k 4 | --k K ...]
       [--agent-limit 60] [--attack-limit 60] [--agents paper optimal] --tsv OUT.tsv [--md OUT.md]
 
 For each domain, up to --per-domain instances (those the shared baseline sweep lists as solved by
 the paper's agent, fastest first, or the smallest when it lists none; round by round: the first of
-every domain, then the second, ...), each budget k = 1..K and each method (window, bruteforce,
+every domain, then the second, ...; a Stackelberg suite's tasks, stackelberg-aaai18/FAMILY, are measured
+on the follower's task, the leader's actions being the units), each budget k = 1..K and each method (window, bruteforce,
 random-plan, exact, window-printed = Algorithm 2 as printed, and any --variant; all with keep=solvable
 and jobs=1), one attack on the in-memory task with a fresh --attack-limit
 budget (not reused across k: with keep=solvable the first j removals of k=4 need not be what k=j
@@ -41,6 +42,8 @@ from tasks import (AGENT, PAPER_DOMAINS, add_variants, domain_file, smallest_pro
                    solved_instances, translate_task)
 
 from adversarial_translate.adversary import attack as run  # noqa: E402
+from adversarial_translate.adversary import stackelberg  # noqa: E402
+from adversarial_translate.adversary.core.surface import split_name  # noqa: E402
 from adversarial_translate.adversary.core.budget import Budget  # noqa: E402
 from adversarial_translate.adversary.core.domain import read_domain  # noqa: E402
 from adversarial_translate.adversary.oracle.fd_search import Oracle, PlanResult  # noqa: E402
@@ -77,21 +80,36 @@ def agent_aware(method: str) -> bool:
     return "method=window" in METHODS[method]
 
 
+def leader_operators(task) -> frozenset[int]:
+    """A Stackelberg task's leader actions (fix_*): not the agent's; the attack takes them all out of the
+    agent's task (its units are the follower actions each one disables), so every agent run goes without them."""
+    if not stackelberg.is_stackelberg(task):
+        return frozenset()
+    return frozenset(i for i, op in enumerate(task.operators)
+                     if split_name(op.name)[0].startswith(stackelberg.LEADER_PREFIX))
+
+
 def attack_once(task, domain, method: str, k: int, limit: float,
                 agent_search: tuple[str, ...] = AGENT) -> tuple[frozenset[int], dict]:
     """Attack a copy of `task` with `method` and budget `k` under keep=solvable, the agent's search
-    `agent_search` known to it: removed indices, report."""
-    attacked = copy.copy(task)
-    attacked.operators = list(task.operators)
+    `agent_search` known to it: removed indices (a Stackelberg task's leader actions among them), report."""
+    leaders = leader_operators(task)
+    if leaders:  # the attack makes the agent's task of it in place, variables and all
+        attacked = copy.deepcopy(task)
+    else:
+        attacked = copy.copy(task)
+        attacked.operators = list(task.operators)
     spec = run.parse(f"k={k},{METHODS[method]},keep=solvable,seed=0")
     with contextlib.redirect_stdout(io.StringIO()):
         report = run.attack(attacked, spec, Budget(limit), log=lambda line: None,
                             agent_search=list(agent_search), domain=domain)
-    kept = {id(op) for op in attacked.operators}
-    removed = frozenset(i for i, op in enumerate(task.operators) if id(op) not in kept)
-    if len(removed) != len(report["removed"]):
+    kept = {op.name for op in attacked.operators} if leaders else {id(op) for op in attacked.operators}
+    removed = frozenset(i for i, op in enumerate(task.operators)
+                        if (op.name if leaders else id(op)) not in kept)
+    follower = removed - leaders
+    if len(follower) != len(report["removed"]):
         raise RuntimeError(f"{method} k={k}: report names {len(report['removed'])} removals, "
-                           f"the task lost {len(removed)} operators")
+                           f"the task lost {len(follower)} operators")
     return removed, report
 
 
@@ -123,7 +141,8 @@ class Bench:
                 writer.writerow([fmt(row.get(key)) for key in FIELDS])
 
     def todo(self, domain: str, problem: Path) -> list[tuple[str, int]]:
-        return [(m, k) for m in self.args.methods for k in range(1, self.args.max_k + 1)
+        budgets = self.args.k or range(1, self.args.max_k + 1)
+        return [(m, k) for m in self.args.methods for k in budgets
                 if (domain, problem.name, m, str(k)) not in self.done]
 
     def instance(self, domain: str, problem: Path) -> None:
@@ -136,7 +155,8 @@ class Bench:
         oracles = {name: Oracle(task, AGENTS[name](), Budget(None), jobs=1, call_time_cap=self.args.agent_limit)
                    for name in self.args.agents}
         try:
-            base = {name: oracle.solve() for name, oracle in oracles.items()}
+            leaders = leader_operators(task)
+            base = {name: oracle.solve(leaders) for name, oracle in oracles.items()}
             print(f"{domain} {problem.name}: {len(task.operators)} operators; base "
                   + ", ".join(f"{n} {r.cost if r.solved else r.status} ({r.time_s:.1f}s)" for n, r in base.items()),
                   file=sys.stderr, flush=True)
@@ -210,7 +230,7 @@ class Bench:
         row = {"domain": domain, "problem": problem.name, "method": method, "k": k, "agent": name,
                "base_status": b.status, "base_cost": b.cost, "status": result.status, "cost": result.cost,
                "outcome": outcome(b.cost, result) if b.solved else "no-base", "solvable": solvable,
-               "removed": len(removed), "removed_ops": " ".join(report["removed"]), "witness_cost": witness,
+               "removed": len(report["removed"]), "removed_ops": " ".join(report["removed"]), "witness_cost": witness,
                "attack_s": round(attack_s, 2), "timed_out": report.get("timed_out"),
                "exact_proved": report.get("proved") if exact else None,
                "exact_optimum": report.get("optimum") if exact else None,
@@ -226,6 +246,8 @@ def main() -> None:
     parser.add_argument("--domains", nargs="+", default=list(PAPER_DOMAINS))
     parser.add_argument("--per-domain", type=int, default=3)
     parser.add_argument("--max-k", type=int, default=4)
+    parser.add_argument("--k", type=int, nargs="+", default=None, metavar="K",
+                        help="these budgets instead of 1..--max-k (transport's roads cost their length)")
     parser.add_argument("--agent-limit", type=float, default=60.0, help="seconds per agent run")
     parser.add_argument("--attack-limit", type=float, default=60.0, help="seconds per attack")
     parser.add_argument("--methods", nargs="+", default=list(METHODS), choices=list(METHODS))
