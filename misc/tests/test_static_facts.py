@@ -7,6 +7,7 @@ the other methods must keep the contract (within the budget and the surface, kee
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 import subprocess
@@ -179,3 +180,17 @@ def test_robustness_curve_over_fact_units(tmp_path):
     points = json.loads((tmp_path / "frontier.json").read_text())["frontier"]
     assert [(p["budget"], p["optimum"]) for p in points] == [(0, 3), (1, 4), (2, 5), (3, None)]
     assert points[-1]["removed"] == ["(connected a b)", "(connected a c)", "(connected a d)"]
+
+
+@pytest.mark.parametrize("method", ["bruteforce", "random-plan"])
+def test_a_budget_no_unit_fits_asks_no_planner(roads, method):
+    """Every road costs at least 1 here: with k=0 nothing can go, so the method plans nothing (transport's
+    roads cost their length, and bruteforce spent 16 s planning for k=3 where no road was affordable)."""
+    from adversarial_translate.adversary.attack import attack, parse
+    from adversarial_translate.adversary.core.budget import Budget
+    from conftest import check_report
+
+    spec = parse(f"k=0,method={method},units-file={ROAD_UNITS}")
+    report = check_report(attack(copy.deepcopy(roads), spec, Budget(None), log=lambda line: None, pddl=ROADS))
+    assert report["removed"] == [] and report.get("planner_calls", 0) == 0
+    assert any("no unit fits the budget 0" in note for note in report["notes"])

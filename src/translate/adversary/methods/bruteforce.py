@@ -22,6 +22,10 @@ class BruteforceMethod(PlanningMethod):
     summary = "re-plan without each plan operator, remove the most damaging; greedy for k > 1"
     units = True
 
+    def figures_without_plans(self) -> dict:
+        """The scan's counts, all 0 (summed over the greedy steps as they come)."""
+        return {"candidates": dict.fromkeys(("planner_calls", "skipped_by_relaxation", "skipped_by_bound", "unknown"), 0)}
+
     def attack_with(self, context: AttackContext, session: PlanningSession) -> AttackResult:
         if not context.model.is_plain:
             return greedy_units(context, session)
@@ -31,7 +35,7 @@ class BruteforceMethod(PlanningMethod):
         base = session.plan()
         result.base_cost = base.cost
         relaxed = None if unsupported_features(context.task) else RelaxedTask(context.task)
-        totals = dict.fromkeys(("planner_calls", "skipped_by_relaxation", "skipped_by_bound", "unknown"), 0)
+        totals = self.figures_without_plans()["candidates"]
 
         def report(scan: Scan) -> None:
             progress.maybe(lambda: (

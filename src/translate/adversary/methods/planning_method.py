@@ -12,9 +12,15 @@ class PlanningMethod(Method):
     keys = PLANNING_KEYS
 
     def attack(self, context: AttackContext) -> AttackResult:
+        model = context.model
         session = PlanningSession.for_attack(context)
         try:
-            result = self.attack_with(context, session)
+            if model.affordable(range(len(model.units))):
+                result = self.attack_with(context, session)
+            else:  # transport's roads cost their length: k=3 buys none, and no plan is needed to say so
+                result = AttackResult()
+                result.notes.append(f"no unit fits the budget {model.budget}: nothing to remove, no plan needed")
+                result.extra.update(self.figures_without_plans())
             result.extra.update(session.report())
             return result
         finally:
@@ -22,3 +28,7 @@ class PlanningMethod(Method):
 
     def attack_with(self, context: AttackContext, session: PlanningSession) -> AttackResult:
         raise NotImplementedError
+
+    def figures_without_plans(self) -> dict:
+        """The method's own report figures when it made no planner call."""
+        return {}
