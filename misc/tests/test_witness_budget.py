@@ -44,3 +44,29 @@ def test_exact_out_of_time_keeps_its_removals_and_a_witness(data_network):
     finally:
         oracle.close()
     assert len(task.operators) == len(data_network.operators) - len(report["removed"])
+
+
+def test_once_a_removal_is_undone_a_known_plan_that_fits_is_the_witness(monkeypatch):
+    """Two units removed; the witness planner answers nothing (its budget is gone: "skipped"); the
+    method's first re-plan avoids the first unit only. Undoing the second leaves that plan fitting, so
+    the first removal stays (nomystery-tc8 prob29 k=2: both were undone, and the attack did nothing)."""
+    from types import SimpleNamespace
+
+    from adversarial_translate.adversary import witness
+    from adversarial_translate.adversary.core.method import AttackResult, Removal
+    from adversarial_translate.adversary.core.removal import RemovalModel, Unit
+    from adversarial_translate.adversary.oracle.fd_search import PlanResult
+
+    asked = []
+    stub = SimpleNamespace(solve=lambda removed: asked.append(removed) or PlanResult("skipped"), close=lambda: None)
+    monkeypatch.setattr(witness, "witness_oracle", lambda context, budget=None: stub)
+    model = RemovalModel([Unit("road a", frozenset({0, 1})), Unit("road b", frozenset({2}))], 2, keep_solvable=True)
+    operators = [SimpleNamespace(name=f"(drive {i})") for i in range(4)]
+    context = SimpleNamespace(model=model, task=SimpleNamespace(operators=operators))
+    result = AttackResult(removals=[Removal(0, "(drive 0)"), Removal(1, "(drive 1)"), Removal(2, "(drive 2)")],
+                          units=[0, 1], plans=[((2, 3), 7.0)])
+    keys = witness.keep_solvable(context, result, Budget(None))
+    assert keys == {"witness_cost": 7.0, "witness": ["(drive 2)", "(drive 3)"]}
+    assert result.units == [0] and [r.index for r in result.removals] == [0, 1]
+    assert asked == [frozenset({0, 1, 2})]  # one question, then the known plan
+    assert any("undid road b" in note for note in result.notes)

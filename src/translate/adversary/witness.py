@@ -4,7 +4,7 @@ Every unit-aware method avoids removals that cut the goal off, by the delete rel
 planner; this is the last word: a satisficing planner looks for a plan of the attacked task, and when
 it finds none, the method's last removal is undone until it does. So "solvable" is what is
 checked, not "solved by the agent". A plan the method's own planner found that avoids every
-removal is such a plan already, and is taken without a search. The method runs without the last
+removal is such a plan already, and is taken without a search, also once removals are undone. The method runs without the last
 share of the time budget (`witness_reserve`), and the witness search has at least that share even
 when the method overran its own (parallel planner calls charge their CPU time together): with no
 time left, every check would be skipped, read as "no plan", and every removal undone.
@@ -80,32 +80,42 @@ def relaxed_check(context: AttackContext) -> RelaxedTask | None:
 
 def keep_solvable(context: AttackContext, result: AttackResult, budget: Budget | None = None) -> dict[str, Any]:
     """Find a witness plan of the attacked task within `budget` (default: the attack's), undoing
-    removals until there is one; report keys. A plan the method found that fits is taken as it is."""
+    removals until there is one; report keys. A plan the method found that fits is taken as it is, also
+    once removals are undone (nomystery-tc8 prob29 k=2: the witness search timed out on the second
+    removal and, with no time left, every later check was skipped and both were undone, where the first
+    one's re-plan was a plan of the task without it)."""
     names = [op.name for op in context.task.operators]
-    known = known_witness(result)
-    if known is not None:
-        return {"witness_cost": known[1], "witness": [names[op] for op in known[0]]}
-    oracle = witness_oracle(context, budget)
-    undone, statuses = [], []
-    try:
-        while True:
-            answer = oracle.solve(frozenset(result.indices))
-            if answer.status == SOLVED or not result.removals:
-                break
-            statuses.append(answer.status)
-            undone.append(_undo_last(context, result))
-    finally:
-        oracle.close()
+    witness = known_witness(result)
+    undone, statuses, status = [], [], SOLVED
+    if witness is None:
+        oracle = witness_oracle(context, budget)
+        try:
+            while True:
+                answer = oracle.solve(frozenset(result.indices))
+                status = answer.status
+                if status == SOLVED:
+                    witness = tuple(answer.plan), answer.cost
+                    break
+                if not result.removals:
+                    break
+                statuses.append(status)
+                undone.append(_undo_last(context, result))
+                witness = known_witness(result)
+                if witness is not None:
+                    status = SOLVED
+                    break
+        finally:
+            oracle.close()
     if undone:
         result.notes.append(f"keep=solvable: {WITNESS_PLANNER} found no plan after the removals "
                             f"({', '.join(sorted(set(statuses)))}); undid {', '.join(undone)}")
-        result.attacked_unsolvable = False if answer.status == SOLVED else result.attacked_unsolvable
+        result.attacked_unsolvable = False if status == SOLVED else result.attacked_unsolvable
         if "optimum" in result.extra:  # exact's figures were about the removals undone
             result.extra.update(optimum=None, proved=False)
-    if answer.status != SOLVED:
-        result.notes.append(f"keep=solvable: no witness plan found ({answer.status})")
+    if witness is None:
+        result.notes.append(f"keep=solvable: no witness plan found ({status})")
         return {"witness_cost": None, "witness": None}
-    return {"witness_cost": answer.cost, "witness": [names[op] for op in answer.plan]}
+    return {"witness_cost": witness[1], "witness": [names[op] for op in witness[0]]}
 
 
 def _undo_last(context: AttackContext, result: AttackResult) -> str:
