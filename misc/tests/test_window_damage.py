@@ -176,15 +176,24 @@ def test_the_primary_cap_hands_over_to_the_fallback():
 
 
 def test_when_no_re_plan_answers_the_estimate_decides(monkeypatch):
+    """keep=any: the best-ranked goes without a re-plan. keep=solvable: only with a plan of the fallback
+    without it (which the next round re-plans from), and with none the rest of the budget is kept."""
     from adversarial_translate.adversary.oracle.fd_search import TIMEOUT, PlanResult
     from adversarial_translate.adversary.oracle.session import PlanningSession
 
     monkeypatch.setattr(PlanningSession, "plan_many", lambda self, sets: [PlanResult(TIMEOUT) for _ in sets])
     task = translate(DOMAIN, DETOURS)
-    report, cost = attacked_optimum(task, "k=2,method=window,select=damage,cut=none,keep=solvable")
+    report, cost = attacked_optimum(task, "k=2,method=window,select=damage,cut=none,keep=any")
     assert report["damage"]["unverified"] == 2 and len(report["removed"]) == 2
     assert all(removal["predicted_cost"] is None for removal in report["removals"])
-    assert math.isfinite(cost)
+    report, cost = attacked_optimum(task, "k=2,method=window,select=damage,cut=none,keep=solvable")
+    assert report["damage"]["unverified"] == 2 and len(report["removed"]) == 2
+    assert all(removal["predicted_cost"] is not None for removal in report["removals"])  # the fallback's plans
+    assert math.isfinite(cost) and report["removals"][-1]["predicted_cost"] >= cost
+    monkeypatch.setattr(PlanningSession, "plan_fallback", lambda self, removed, cpu_limit=None: PlanResult(TIMEOUT))
+    report, cost = attacked_optimum(task, "k=2,method=window,select=damage,cut=none,keep=solvable")
+    assert report["removed"] == [] and cost == report["base_cost"]
+    assert any("the rest of the budget is kept" in note for note in report["notes"])
 
 
 def test_an_unsolvable_candidate_is_not_the_estimates_pick_when_the_others_give_no_answer(monkeypatch):

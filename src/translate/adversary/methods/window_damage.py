@@ -20,7 +20,8 @@ every one:
    against a satisficing prediction the blocks go on while one beats the dearest re-plan before it);
    remove the one whose re-plan is dearest; repeat from 2 on that plan until the budget is spent.
    With verify=0, or when no re-plan answers in time, the best-ranked goes without one, and the next
-   is ranked on the same plan.
+   is ranked on the same plan; under keep=solvable, where no re-plan answers, only with a plan of the
+   fallback (4 CPU s) without it, the next round's plan, and with none the rest of the budget is kept.
 """
 
 from __future__ import annotations
@@ -119,7 +120,18 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                     figures["no_rise"] += 1
                     pick = ranked[0]
                     outcomes.append(None)
-                elif picked is None:  # no allowed re-plan answered in time: the estimate decides, as with verify=0
+                elif picked is None and model.keep_solvable:  # no allowed re-plan answered in time
+                    follow = _checked(session, result, removed | model.units[allowed[0].unit].operators, figures)
+                    if follow is None:
+                        result.notes.append(f"window (select=damage): no re-plan after {len(chosen)} removal(s) "
+                                            "answered in time, nor the fallback for the best-ranked; the rest of "
+                                            "the budget is kept")
+                        break
+                    figures["unverified"] += 1
+                    pick, base = allowed[0], follow
+                    outcomes.append(follow)
+                    _learn(known, follow)
+                elif picked is None:  # the estimate decides, as with verify=0
                     figures["unverified"] += 1
                     pick = allowed[0]
                     outcomes.append(None)
@@ -414,6 +426,16 @@ def _plan_beyond_bound(session: PlanningSession, result: AttackResult, removed: 
         return None
     result.remember(follow)
     return follow
+
+
+def _checked(session: PlanningSession, result: AttackResult, removed: frozenset[int], figures: dict) -> PlanResult | None:
+    """Under keep=solvable, the fallback's plan without `removed` where no re-plan answered, or None: the
+    estimate alone may pick a removal that leaves no plan (nomystery-tc8 prob29 k=2, the paper's agent:
+    its re-plan timed out, the witness search then spent the rest of the 60 s on the pair, and the
+    removal was undone)."""
+    figures["planner_calls"] += 1
+    follow = _plan_beyond_bound(session, result, removed)
+    return follow if follow is not None and follow.solved else None
 
 
 def _cheaper(answer: PlanResult, base: PlanResult) -> bool:
