@@ -187,9 +187,10 @@ def test_when_no_re_plan_answers_the_estimate_decides(monkeypatch):
     assert report["damage"]["unverified"] == 2 and len(report["removed"]) == 2
     assert all(removal["predicted_cost"] is None for removal in report["removals"])
     report, cost = attacked_optimum(task, "k=2,method=window,select=damage,cut=none,keep=solvable")
-    assert report["damage"]["unverified"] == 2 and len(report["removed"]) == 2
-    assert all(removal["predicted_cost"] is not None for removal in report["removals"])  # the fallback's plans
-    assert math.isfinite(cost) and report["removals"][-1]["predicted_cost"] >= cost
+    figures = report["damage"]
+    assert figures["unverified"] == 2 and len(report["removed"]) == 2
+    assert math.isfinite(cost) and report["witness_cost"] >= cost  # the last fallback plan: a plan without both
+    assert not any("undid" in note for note in report["notes"])
     monkeypatch.setattr(PlanningSession, "plan_fallback", lambda self, removed, cpu_limit=None: PlanResult(TIMEOUT))
     report, cost = attacked_optimum(task, "k=2,method=window,select=damage,cut=none,keep=solvable")
     assert report["removed"] == [] and cost == report["base_cost"]

@@ -128,8 +128,8 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                                             "the budget is kept")
                         break
                     figures["unverified"] += 1
-                    pick, base = allowed[0], follow
-                    outcomes.append(follow)
+                    pick, base = allowed[0], follow  # chosen by the estimate; the fallback's plan is not a re-plan's cost
+                    outcomes.append(None)
                     _learn(known, follow)
                 elif picked is None:  # the estimate decides, as with verify=0
                     figures["unverified"] += 1
