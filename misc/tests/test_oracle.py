@@ -81,3 +81,20 @@ def test_only_an_optimal_search_reports_a_lower_bound():
         assert not answer.solved and answer.lower_bound is None
     finally:
         oracle.close()
+
+
+def test_a_wall_clock_cap_gives_the_call_a_cpu_backstop_for_when_the_parent_dies(translated, monkeypatch):
+    """A call with only a wall-clock cap gets RLIMIT_CPU a margin past it: a one-threaded search never
+    reaches that first, but a call outliving a killed parent (no signal handler to end it) stops there."""
+    from adversarial_translate.adversary.oracle import fd_search, processes
+
+    seen = []
+    monkeypatch.setattr(processes, "limit_cpu", lambda process, seconds: seen.append(seconds))
+    oracle = make_oracle(translated("p02.pddl"), jobs=1)
+    try:
+        assert oracle.solve(time_limit=30).status == SOLVED
+        assert oracle.solve(frozenset([0]), time_limit=30, cpu_limit=3).status == SOLVED
+        oracle.solve(frozenset([1]))  # no cap at all: no backstop
+    finally:
+        oracle.close()
+    assert seen[:2] == [30 + fd_search.ORPHAN_MARGIN_S, 3] and len(seen) == 2

@@ -37,6 +37,10 @@ SOLVED, UNSOLVABLE, BOUND, GAVE_UP, TIMEOUT, MEMORY, UNSUPPORTED, SKIPPED, ERROR
 STATUSES = (SOLVED, UNSOLVABLE, BOUND, GAVE_UP, TIMEOUT, MEMORY, UNSUPPORTED, SKIPPED, ERROR)
 DEFINITIVE = (SOLVED, UNSOLVABLE, BOUND)
 MAX_ARGUMENT_CHARS = 100_000  # a longer removal set goes to the symbolic search in a file
+# CPU seconds past a wall-clock cap at which a call's RLIMIT_CPU ends it: never first for a one-threaded search,
+# but an orphan's end when its parent died without ending it (a benchmark script killed by SIGTERM left a
+# lama-first witness search with a 60 s cap running for 43 CPU minutes, at 13 GB)
+ORPHAN_MARGIN_S = 5.0
 # FD's search exit codes (by name in its returncodes module) -> our status
 _STATUS_BY_CODE_NAME = {"SUCCESS": SOLVED, "SEARCH_PLAN_FOUND_AND_OUT_OF_MEMORY": SOLVED,
                         "SEARCH_PLAN_FOUND_AND_OUT_OF_TIME": SOLVED,
@@ -218,6 +222,8 @@ class Oracle:
         must write all of stdin in one call, since a retry after its timeout sends no more input."""
         text = self.text.render(frozenset(removed), initial)
         start = time.monotonic()
+        if cpu_limit is None and limit is not None:  # a backstop the search cannot reach within `limit`
+            cpu_limit = limit + ORPHAN_MARGIN_S
         process = LIVE.start([*(command or [str(self.binary)]), *args], cpu_limit)
         if process is None:
             return BinaryRun(None, "", "", 0.0, stopped=True)
