@@ -23,7 +23,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from tasks import PAPER_DOMAINS, REPO, domain_file, smallest_problems
+from tasks import PAPER_DOMAINS, REPO, domain_file, end_calls_on_signals, smallest_problems
 
 
 def run(repo: Path, problem: Path, k: int, limit: float) -> dict:
@@ -56,6 +56,7 @@ def main() -> int:
     parser.add_argument("--time-limit", type=float, default=120.0, help="seconds per attack (FD's translate limit)")
     parser.add_argument("--tsv", type=Path)
     args = parser.parse_args()
+    end_calls_on_signals()
     repos = [repo.resolve() for repo in args.repo]
     rows = []
     for domain in PAPER_DOMAINS:

@@ -38,8 +38,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from keep_solvable_summary import FIELDS, read_rows, summary  # noqa: E402
-from tasks import (AGENT, PAPER_DOMAINS, add_variants, domain_file, smallest_problems,  # noqa: E402
-                   solved_instances, translate_task)
+from tasks import (AGENT, PAPER_DOMAINS, add_variants, domain_file, end_calls_on_signals,  # noqa: E402
+                   smallest_problems, solved_instances, translate_task)
 
 from adversarial_translate.adversary import attack as run  # noqa: E402
 from adversarial_translate.adversary import stackelberg  # noqa: E402
@@ -260,6 +260,7 @@ def main() -> None:
     parser.add_argument("--tsv", type=Path, required=True, help="rows (appended; a rerun resumes)")
     parser.add_argument("--md", type=Path, default=None, help="Markdown summary")
     args = parser.parse_args()
+    end_calls_on_signals()
     add_variants(parser, args.variant, METHODS, args.methods)
     start = time.monotonic()
     bench = Bench(args)

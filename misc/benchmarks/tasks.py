@@ -2,14 +2,31 @@
 
 from __future__ import annotations
 
+import signal
 from pathlib import Path
 
+from adversarial_translate.adversary.oracle.processes import stop_all_calls
 from adversarial_translate.benchmarks import REPO, domain_file, suite_problems  # noqa: F401 (scripts import them from here)
 from adversarial_translate.benchmarks import benchmarks_root as find_benchmarks
 
 PAPER_DOMAINS = ("barman-opt14-strips", "floortile-opt14-strips", "hiking-opt14-strips",
                  "tetris-opt14-strips", "airport", "openstacks-opt14-strips",
                  "data-network-opt18-strips")
+
+
+def end_calls_on_signals() -> None:
+    """SIGINT, SIGTERM or SIGHUP ends every planner call the script started, then the script (SIGINT as
+    KeyboardInterrupt, the others exit 128 + N), so that stopping a long in-process run leaves no FD search
+    behind (one SIGTERMed keep_solvable.py left a lama-first witness search running 43 CPU minutes at 13 GB)."""
+
+    def end(signum, frame) -> None:
+        stop_all_calls()
+        if signum == signal.SIGINT:
+            raise KeyboardInterrupt
+        raise SystemExit(128 + signum)
+
+    for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(signum, end)
 
 
 def benchmarks_root() -> Path:

@@ -26,8 +26,8 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from tasks import (AGENT, PAPER_DOMAINS, add_variants, domain_file, smallest_problems, solved_instances,  # noqa: E402
-                   translate_task)
+from tasks import (AGENT, PAPER_DOMAINS, add_variants, domain_file, end_calls_on_signals,  # noqa: E402
+                   smallest_problems, solved_instances, translate_task)
 
 from adversarial_translate.adversary import attack as run  # noqa: E402
 from adversarial_translate.adversary.core.budget import Budget  # noqa: E402
@@ -134,6 +134,7 @@ def main() -> None:
                         help="one more attack, e.g. window-none=k=4,cut=none")
     parser.add_argument("--tsv", type=Path, default=None)
     args = parser.parse_args()
+    end_calls_on_signals()
     add_variants(parser, args.variant, METHODS, args.methods)
     all_rows, summary = [], []
     for domain in args.domains:

@@ -41,3 +41,27 @@ def test_attacks_on_a_stackelberg_task_leave_it_as_translated_and_remove_every_l
         assert [op.name for op in task.operators] == names
     finally:
         oracle.close()
+
+
+
+def test_the_scripts_signal_handlers_end_every_planner_call_first(monkeypatch):
+    """keep_solvable.py, window_strength.py and exact_speed.py install these: the calls end, then the
+    script (an FD search that prints nothing for a while outlives a parent killed without them)."""
+    import signal
+
+    import tasks
+
+    ended = []
+    monkeypatch.setattr(tasks, "stop_all_calls", lambda: ended.append(True))
+    saved = {signum: signal.getsignal(signum) for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
+    try:
+        tasks.end_calls_on_signals()
+        with pytest.raises(SystemExit) as stopped:
+            signal.getsignal(signal.SIGTERM)(signal.SIGTERM, None)
+        assert stopped.value.code == 128 + signal.SIGTERM and ended == [True]
+        with pytest.raises(KeyboardInterrupt):
+            signal.getsignal(signal.SIGINT)(signal.SIGINT, None)
+        assert ended == [True, True]
+    finally:
+        for signum, handler in saved.items():
+            signal.signal(signum, handler)
