@@ -43,7 +43,6 @@ from tasks import (AGENT, PAPER_DOMAINS, add_variants, domain_file, end_calls_on
 
 from adversarial_translate.adversary import attack as run  # noqa: E402
 from adversarial_translate.adversary import stackelberg  # noqa: E402
-from adversarial_translate.adversary.core.surface import split_name  # noqa: E402
 from adversarial_translate.adversary.core.budget import Budget  # noqa: E402
 from adversarial_translate.adversary.core.domain import read_domain  # noqa: E402
 from adversarial_translate.adversary.oracle.fd_search import Oracle, PlanResult  # noqa: E402
@@ -83,10 +82,7 @@ def agent_aware(method: str) -> bool:
 def leader_operators(task) -> frozenset[int]:
     """A Stackelberg task's leader actions (fix_*): not the agent's; the attack takes them all out of the
     agent's task (its units are the follower actions each one disables), so every agent run goes without them."""
-    if not stackelberg.is_stackelberg(task):
-        return frozenset()
-    return frozenset(i for i, op in enumerate(task.operators)
-                     if split_name(op.name)[0].startswith(stackelberg.LEADER_PREFIX))
+    return frozenset(stackelberg.leader_indices(task)) if stackelberg.is_stackelberg(task) else frozenset()
 
 
 def attack_once(task, domain, method: str, k: int, limit: float,

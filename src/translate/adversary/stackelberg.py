@@ -49,11 +49,16 @@ def leaders_pruned(task: SASTask, domain: str | Path | None) -> bool:
     return re.search(rf"\(\s*:action\s+{LEADER_PREFIX}", text, re.IGNORECASE) is not None
 
 
+def leader_indices(task: SASTask) -> list[int]:
+    """The positions of the leader actions (fix_*) among the task's operators."""
+    return [i for i, op in enumerate(task.operators) if split_name(op.name)[0].startswith(LEADER_PREFIX)]
+
+
 def split_task(task: SASTask, leaders_optional: bool = False) -> list[Unit]:
     """Make `task` the follower's task (in place) and return the leader actions as units over it (none
     with `leaders_optional`, where the translator dropped them all)."""
     kinds = [split_name(op.name)[0] for op in task.operators]
-    leaders = [i for i, s in enumerate(kinds) if s.startswith(LEADER_PREFIX)]
+    leaders = leader_indices(task)
     followers = [i for i, s in enumerate(kinds) if s.startswith(FOLLOWER_PREFIX)]
     others = [task.operators[i].name for i, s in enumerate(kinds)
               if not s.startswith((LEADER_PREFIX, FOLLOWER_PREFIX))]

@@ -121,14 +121,14 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                     pick = ranked[0]
                     outcomes.append(None)
                 elif picked is None and model.keep_solvable:  # no allowed re-plan answered in time
-                    follow = _checked(session, result, removed | model.units[allowed[0].unit].operators, figures)
-                    if follow is None:
+                    follow = _fallback_plan(session, result, removed | model.units[allowed[0].unit].operators, figures)
+                    if follow is None or not follow.solved:
                         result.notes.append(f"window (select=damage): no re-plan after {len(chosen)} removal(s) "
                                             "answered in time, nor the fallback for the best-ranked; the rest of "
                                             "the budget is kept")
                         break
                     figures["unverified"] += 1
-                    pick, base = allowed[0], follow  # chosen by the estimate; the fallback's plan is not a re-plan's cost
+                    pick, base = allowed[0], follow  # the estimate's pick: the fallback's plan is no re-plan
                     outcomes.append(None)
                     _learn(known, follow)
                 elif picked is None:  # the estimate decides, as with verify=0
@@ -355,8 +355,7 @@ def _settled(context: AttackContext, session: PlanningSession, result: AttackRes
         pick, answer = picked
         follow = answer
         if _bounded_only(answer):  # a plan to go on from
-            figures["planner_calls"] += 1
-            follow = _plan_beyond_bound(session, result, removed | model.units[pick.unit].operators)
+            follow = _fallback_plan(session, result, removed | model.units[pick.unit].operators, figures)
         if follow is not None and not (follow.unsolvable and model.keep_solvable):
             return pick, answer, follow
         excluded.add(pick.unit)  # no plan to go on from, or none at all
@@ -417,25 +416,19 @@ def _dearest(trial: list[Candidate], answers: list[PlanResult],
     return None if best is None else (best[1], best[2])
 
 
-def _plan_beyond_bound(session: PlanningSession, result: AttackResult, removed: frozenset[int]) -> PlanResult | None:
-    """A plan without `removed`, whose optimum the primary only bounded: the fallback's (the next
-    round's prediction and, under keep=solvable, the proof that the task stays solvable). None when
-    the fallback finds none and proves nothing."""
+def _fallback_plan(session: PlanningSession, result: AttackResult, removed: frozenset[int],
+                   figures: dict) -> PlanResult | None:
+    """The fallback's answer without `removed` (a plan, or a proof that none is left), within FALLBACK_CAP_S:
+    the next round's prediction where the primary only bounded the re-plan or none answered, and under
+    keep=solvable the check that a plan is left (nomystery-tc8 prob29 k=2, the paper's agent: a pick no
+    re-plan answered for left no plan, the witness search spent the rest of the 60 s on it, and it was
+    undone). None when the fallback finds no plan and proves nothing."""
+    figures["planner_calls"] += 1
     follow = session.plan_fallback(removed, cpu_limit=FALLBACK_CAP_S)
     if follow is None or not (follow.solved or follow.unsolvable):
         return None
     result.remember(follow)
     return follow
-
-
-def _checked(session: PlanningSession, result: AttackResult, removed: frozenset[int], figures: dict) -> PlanResult | None:
-    """Under keep=solvable, the fallback's plan without `removed` where no re-plan answered, or None: the
-    estimate alone may pick a removal that leaves no plan (nomystery-tc8 prob29 k=2, the paper's agent:
-    its re-plan timed out, the witness search then spent the rest of the 60 s on the pair, and the
-    removal was undone)."""
-    figures["planner_calls"] += 1
-    follow = _plan_beyond_bound(session, result, removed)
-    return follow if follow is not None and follow.solved else None
 
 
 def _cheaper(answer: PlanResult, base: PlanResult) -> bool:
