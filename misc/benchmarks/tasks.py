@@ -73,9 +73,12 @@ def solved_instances(domain: str, count: int) -> list[Path]:
 
 
 def translate_task(problem: Path):
-    """The SAS task of a benchmark problem, translated once with FD's translator API."""
+    """The SAS task of a benchmark problem, translated once with FD's translator API; from then on the
+    process collects garbage as the commands do (gc_tuning), so in-process attacks take the user's time."""
+    from adversarial_translate.gc_tuning import collect_less_often
     from adversarial_translate.translation import translate
 
+    collect_less_often()
     return translate(domain_file(problem), problem)
 
 

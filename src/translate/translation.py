@@ -17,6 +17,7 @@ from fast_downward.translate.main import dump_statistics, pddl_to_sas
 from fast_downward.translate.sas_tasks import SASTask
 
 from .errors import TranslateError
+from .gc_tuning import cyclic_gc_paused
 
 
 def is_trivially_unsolvable(task: SASTask) -> bool:
@@ -45,13 +46,14 @@ def _explain(error: Exception) -> str:
 
 def translate(domain: str | Path, problem: str | Path, quiet: bool = True,
               set_options: bool = True) -> SASTask:
-    """FD's pipeline up to the SAS task (parse, normalize, pddl_to_sas); raises TranslateError."""
+    """FD's pipeline up to the SAS task (parse, normalize, pddl_to_sas), the cyclic collector paused
+    (gc_tuning); raises TranslateError."""
     for kind, path in (("domain", domain), ("problem", problem)):
         if not Path(path).is_file():
             why = "is a directory" if Path(path).is_dir() else "no such file"
             raise TranslateError(f"cannot read {kind} file {path}: {why}")
     sink = io.StringIO() if quiet else None
-    with contextlib.redirect_stdout(sink) if sink is not None else contextlib.nullcontext():
+    with contextlib.redirect_stdout(sink) if sink is not None else contextlib.nullcontext(), cyclic_gc_paused():
         try:
             if set_options:
                 options.set_options([str(domain), str(problem)])

@@ -28,6 +28,7 @@ from .adversary.oracle import fd_search
 from .export.attacked_pddl import attacked_pddl_files
 from .errors import AdversaryError, OutputError, TranslateError, code, exit_code_of, signal_exit_code
 from .files import discard_temporaries, write_all_atomically
+from .gc_tuning import collect_less_often
 from .translation import translate
 
 # Share of the translate budget (at most 1 s) kept back for writing output.sas and the report.
@@ -170,6 +171,7 @@ def _remove_old_plans(plan_file: Path, keep: bool) -> None:
 
 def main(argv: list[str] | None = None) -> None:
     args, translator_argv = parse_args(sys.argv[1:] if argv is None else argv)
+    collect_less_often()
     signal.signal(signal.SIGXCPU, _on_time_limit)
     for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
         signal.signal(signum, _on_stop)

@@ -20,6 +20,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from ..resources import available_cores
+from ..gc_tuning import collect_less_often
 from ..errors import AdversaryError, ArgumentParser, option_type, OutputError, TranslateError, UsageError, exit_on
 from ..adversary.oracle import planner_config
 from ..adversary.core.budget import Budget
@@ -85,6 +86,7 @@ def _advance(bar: tqdm, done: int, status: str) -> None:
 
 def main(argv: list[str] | None = None) -> None:
     args = parser().parse_args(argv)
+    collect_less_often()
     try:
         build(args)
     except AdversaryError as error:

@@ -22,6 +22,7 @@ from typing import Iterator
 from tqdm import tqdm
 
 from ..benchmarks import benchmarks_root, domain_file, family_folder, suite_problems
+from ..gc_tuning import collect_less_often
 from ..errors import AdversaryError, ArgumentParser, OutputError, SpecError, UsageError, code, exit_on, option_type
 from ..adversary.core.spec import non_negative_int, positive_float, positive_int
 from ..export.suite_writer import MANIFEST, SuiteTask, attack_task, attacked_folder, write_manifest
@@ -183,6 +184,7 @@ def run(args: argparse.Namespace) -> dict[str, int]:
 
 def main(argv: list[str] | None = None) -> None:
     args = build_parser().parse_args(argv)
+    collect_less_often()
     try:
         counts = run(args)
     except AdversaryError as error:

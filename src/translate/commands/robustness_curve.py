@@ -14,6 +14,7 @@ import json
 import time
 from pathlib import Path
 
+from ..gc_tuning import collect_less_often
 from ..errors import AdversaryError, ArgumentParser, option_type, OutputError, UsageError, exit_on
 from ..adversary.core.spec import non_negative_int, positive_float, text_value
 from ..files import write_atomically
@@ -138,6 +139,7 @@ def main(argv: list[str] | None = None) -> None:
                         help="also draw curve.png in --out (matplotlib: about 1.3 s of CPU, more than a small "
                              "task's whole frontier)")
     args = parser.parse_args(argv)
+    collect_less_often()
     try:
         run(args)
     except AdversaryError as error:
