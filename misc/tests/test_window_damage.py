@@ -41,9 +41,10 @@ def test_verifying_every_candidate_is_bruteforces_first_step(problem, keep):
 
 
 def test_a_re_plan_per_removal_when_each_first_one_raises_the_cost():
+    """(Without alternatives, whose groups take re-plans of their own: test_window_alternatives.py.)"""
     task = translate(DOMAIN, DETOURS)
     report, cost = attacked_optimum(
-        task, "k=2,method=window,select=damage,cut=none,verify=1,planner=astar(lmcut()),keep=solvable")
+        task, "k=2,method=window,select=damage,cut=none,verify=1,planner=astar(lmcut()),keep=solvable,alternatives=off")
     figures = report["damage"]
     assert len(report["removed"]) == 2 and figures["rounds"] == 2
     assert figures["planner_calls"] == 1 + 2 * 1  # the first plan, then one re-plan per removal
@@ -296,7 +297,7 @@ def test_threat_auto_predicts_with_a_satisficing_agents_own_search(monkeypatch):
     """threat=auto: a satisficing agent's own search predicts its plans (capped at AGENT_CAP_S CPU
     seconds a call, then lama-first); an optimal agent's plans are the race's; threat=blackbox never
     asks the agent; an agent that does not answer the unattacked task within the cap leaves it to the race."""
-    from adversarial_translate.adversary.methods import window_damage
+    from adversarial_translate.adversary.methods import window_prediction
     from adversarial_translate.adversary.oracle.session import PlanningSession
 
     caps = []
@@ -317,8 +318,8 @@ def test_threat_auto_predicts_with_a_satisficing_agents_own_search(monkeypatch):
                                      Budget(None), log=lambda line: None, agent_search=agent))
         assert report["damage"]["planner"]["planner_primary"] == primary, (agent, keys)
         assert report["threat"] == threat and report["removed"], (agent, keys)
-        assert caps[-1] == (window_damage.AGENT_CAP_S if primary == "agent" else 2.0)
-    monkeypatch.setattr(window_damage, "AGENT_CAP_S", 0.001)
+        assert caps[-1] == (window_prediction.AGENT_CAP_S if primary == "agent" else 2.0)
+    monkeypatch.setattr(window_prediction, "AGENT_CAP_S", 0.001)
     slow = ["--search", "eager_greedy([blind()])"]
     lines = []
     report = check_report(attack(translate(DOMAIN, AIR_CARGO / "p06.pddl"),

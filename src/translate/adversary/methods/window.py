@@ -66,6 +66,9 @@ class WindowMethod(Method):
             "damage under keep=solvable, a surface, units or a Stackelberg task, else rank (first with damage=none)"),
         Key("verify", non_negative_int, DEFAULT_VERIFY,
             "select=damage: candidates re-planned at a time, best-ranked first, until one raises the cost (0: none, the estimate decides)"),
+        Key("alternatives", choice("on", "off"), "on",
+            "select=damage with budget for two or more: also try a removal together with what the agent falls back "
+            "on without it (one re-plan each), taken when that adds more cost per budget unit than one removal"),
         Key("cut", choice("landmark", "none"), "landmark",
             "landmark: when the delete relaxation has a landmark of at most k operators, remove it "
             "(certified unsolvable, no table needed); none: the window search alone"),

@@ -5,10 +5,8 @@ most of those matches end in operators the agent cannot do without (forbidden) o
 at no cost, and the attack removes nothing (floortile, openstacks). This selection aims where the
 agent goes instead, and asks the planner only about a few candidates, where bruteforce asks about
 every one:
-1. predict the agent's plan: the agent's own search under threat=agent-heuristic, and under
-   threat=auto when the agent's search is satisficing and answers the unattacked task within 4 CPU
-   seconds; else the planner keys (by default the exact methods' race of lmcut, ipdb and blind,
-   each call at most 2 CPU seconds, then lama-first);
+1. predict the agent's plan (window_prediction): the agent's own search where it is known and
+   satisficing, else the planner keys (by default the exact methods' race);
 2. every affordable unit that breaks that plan is a candidate; h^FF without it (C++, milliseconds),
    from the initial state and from the state where the plan first needs it, estimates its damage;
    an infinite estimate is a relaxed dead end (passed over under keep=solvable, else it is a cut);
@@ -18,7 +16,9 @@ every one:
    a re-plan is dearer than the predicted plan (a candidate that a plan found avoids, as cheap as the
    predicted plan and the dearest re-plan so far, is skipped: it can neither raise the cost nor win;
    against a satisficing prediction the blocks go on while one beats the dearest re-plan before it);
-   remove the one whose re-plan is dearest; repeat from 2 on that plan until the budget is spent.
+   remove the one whose re-plan is dearest, or with budget for two or more, a group of alternatives
+   (window_alternatives) if it adds more per budget unit; repeat from 2 on that plan until the budget
+   is spent.
    With verify=0, or when no re-plan answers in time, the best-ranked goes without one, and the next
    is ranked on the same plan; under keep=solvable, where no re-plan answers, only with a plan of the
    fallback (4 CPU s) without it, the next round's plan, and with none the rest of the budget is kept.
@@ -30,9 +30,7 @@ import math
 from dataclasses import dataclass
 
 from ..core.method import AttackContext, AttackResult, removals_of_units
-from ..oracle import planner_config
-from ..oracle.fd_search import DEFINITIVE, UNSOLVABLE, PlanResult
-from ..oracle.planner_config import PlannerConfig
+from ..oracle.fd_search import UNSOLVABLE, PlanResult
 from ..oracle.session import PlanningSession
 from ..relaxed.most_damaging import cheapest_avoiding
 from ..relaxed.reachability import RelaxedTask, unsupported_features
@@ -41,15 +39,14 @@ from ..windows.plan_windows import matches_along
 from ..windows.table import WindowTable
 from ..windows.task_search import trace
 from ..windows.task_view import TaskView
+from .window_alternatives import Group, best_group, gain_of
+from .window_prediction import AGENT, PRIMARY_CAP_S, prediction_session
 
 DEFAULT_VERIFY = 3
-PRIMARY_CAP_S = 2.0  # CPU seconds per call for the optimal prediction before lama-first takes over (as in table builds)
-AGENT_CAP_S = 4.0  # CPU seconds per call for the agent's own search under threat=auto before lama-first takes over
 # CPU seconds for the fallback's plan where the primary only bounded the dearest re-plan's cost: such a
 # removal can leave no plan at all, and lama-first took 22 s to prove floortile p03-4-3-2's second one
 # unsolvable (the symbolic search had bounded it at 76 within its 2 s); one it cuts off is passed over
 FALLBACK_CAP_S = 2 * PRIMARY_CAP_S
-AGENT = "agent"  # the name of the planner that is the agent's own search
 
 
 @dataclass
@@ -72,10 +69,11 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     result.extra["threat"] = "agent-heuristic" if session.primary.name == AGENT else "blackbox"
     figures = {"rounds": 0, "candidates": 0, "relaxed_dead_ends": 0, "planner_calls": 1, "table_ranked": 0,
                "unverified": 0, "bounded": 0, "skipped_by_plan": 0, "no_rise": 0,
-               "lowered": 0}
+               "lowered": 0, "alternatives_tried": 0, "alternatives_calls": 0, "alternatives_taken": 0}
     chosen: list[int] = []
     excluded: set[int] = set()  # units whose removal now leaves no plan (keep=solvable)
     outcomes: list[PlanResult | None] = []  # the re-plan after each removal (None: not re-planned)
+    grouped: dict[int, int] = {}  # units removed with their alternatives: the group's size
     known: list[tuple[float, frozenset[int]]] = []  # (cost, operators) of every plan found: upper bounds
     spent = 0
     try:
@@ -141,6 +139,20 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                                         f"cheaper than the predicted plan ({base.cost:g}); the rest of the budget is kept")
                     break
                 else:
+                    group = _group_instead(context, session, result, removed, base, ranked, trial, answers, picked,
+                                           verify, {*chosen, *excluded}, spent, figures, known, excluded,
+                                           lambda *args: _ranked(context, table, view, estimate, *args, figures))
+                    if group is not None:  # its members go together, the last one's outcome the group's re-plan
+                        chosen += group.units
+                        spent += model.cost_of(group.units)
+                        outcomes += [None] * (len(group.units) - 1) + [group.answer]
+                        grouped.update(dict.fromkeys(group.units, len(group.units)))
+                        _learn(known, group.answer)
+                        base = group.answer
+                        names = " + ".join(model.units[u].name for u in group.units)
+                        context.log(f"Adversary window (damage) removals {len(chosen) - len(group.units) + 1}-"
+                                    f"{len(chosen)}: {names} (alternatives) -> {_after_text(group.answer, pick=None)}")
+                        continue
                     settled = _settled(context, session, result, removed, base, trial, answers, picked, excluded,
                                        figures)
                     if settled is None:  # no plan to go on from among the answers in hand: look further
@@ -164,8 +176,10 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     if not model.is_plain:
         result.units = list(chosen)
     for unit, outcome in zip(chosen, outcomes):
+        reason = (f"one of {grouped[unit]} alternatives, removed together (a re-plan without all of them)"
+                  if unit in grouped else _reason(outcome))
         result.removals += removals_of_units(
-            context, [unit], f"window (select=damage): {_reason(outcome)}", predicted_cost=outcome and outcome.cost,
+            context, [unit], f"window (select=damage): {reason}", predicted_cost=outcome and outcome.cost,
             makes_unsolvable=bool(outcome and outcome.unsolvable))
     result.extra["damage"] = figures
 
@@ -185,67 +199,6 @@ def relaxed_cut_unit(context: AttackContext, estimate: RelaxedEstimate, view: Ta
         if math.isinf(estimate.h_ff(view.init, model.units[unit].operators)):
             return unit
     return None
-
-
-def prediction_threat(options: dict) -> str:
-    """Whose search predicts the agent's plan when asked for one (threat=agent-heuristic or blackbox);
-    threat=auto decides with the agent's first answer (_agent_first)."""
-    return "agent-heuristic" if options.get("threat") == "agent-heuristic" else "blackbox"
-
-
-def _agent_first(context: AttackContext) -> PlanningSession | None:
-    """threat=auto, a satisficing agent search known and no planner keys: the agent's own session, if
-    it answers the unattacked task within AGENT_CAP_S CPU seconds (its answer stays in the cache).
-
-    Against a satisficing agent an optimal prediction aims at the wrong plan: under keep=solvable with
-    the paper's agent (lazy greedy, h^FF and h^cea), its own predictions raised barman p435-1 k=1 from
-    63 to 81 where the optimal race's reached 62, and data-network p03 to 131-138 where it reached
-    101-133. Where the agent is slow (floortile: no plan in 8 s) the race predicts instead, as before.
-    An optimal agent's plans are what the race predicts already."""
-    options = context.spec.options
-    args = tuple(context.agent_search)
-    if options.get("threat", "auto") != "auto" or "--search" not in args:
-        return None
-    if options.get("planner") or options.get("planner-alias") or options.get("planner-time"):
-        return None
-    if planner_config.is_optimal(args):
-        return None
-    _, fallback = planner_config.from_options(options)  # fallback=none: the agent uncapped
-    session = PlanningSession(context.task, PlannerConfig(AGENT, args, optimal=False), fallback, context.budget,
-                              jobs=options.get("jobs"), log=context.log, primary_cap=AGENT_CAP_S)
-    first = session.oracle.solve(frozenset(), cpu_limit=AGENT_CAP_S)  # cached: session.plan() reuses it
-    if first.status in DEFINITIVE:
-        return session
-    session.close()
-    context.log(f"Adversary threat=auto: the agent's search gave no answer within {AGENT_CAP_S:g} CPU s "
-                "on the unattacked task; the planner keys predict its plans")
-    return None
-
-
-def prediction_session(context: AttackContext) -> PlanningSession:
-    """The planner that predicts the agent's plan: the agent's own search under threat=agent-heuristic
-    (uncapped); else the planner keys, falling back to lama-first, the primary with at most
-    PRIMARY_CAP_S of CPU per call unless planner-time= says otherwise. Without planner keys the exact
-    methods' portfolio races on the first plan (on tetris p03-4 blind answers in a tenth of lmcut's
-    time, and its re-plans finish where lmcut's are cut off). An optimal plan is the better guess (on
-    tetris, lama-first's plans cost three times the optimum and breaking them costs the agent nothing);
-    where the optimal search is slow (barman), the cap keeps the attack fast."""
-    agent = _agent_first(context)
-    if agent is not None:
-        return agent
-    options = context.spec.options
-    primary, fallback = planner_config.from_options(options)
-    cap = options.get("planner-time")
-    primary_cap = None if cap else PRIMARY_CAP_S
-    if not (cap or options.get("planner") or options.get("planner-alias")):
-        primary = planner_config.optimal_planner(planner_config.AUTO)  # lmcut, ipdb and blind race once
-    if prediction_threat(options) == "agent-heuristic" and "--search" in context.agent_search:
-        args = tuple(context.agent_search)
-        primary = PlannerConfig(AGENT, args, optimal=planner_config.is_optimal(args))
-        fallback = fallback or planner_config.from_text(planner_config.DEFAULT_FALLBACK)
-        primary_cap = None  # the agent's own plans are the prediction: no cap takes them away
-    return PlanningSession(context.task, primary, fallback, context.budget, jobs=options.get("jobs"),
-                           call_time_cap=cap, log=context.log, primary_cap=primary_cap)
 
 
 def _ranked(context: AttackContext, table: WindowTable, view: TaskView, estimate: RelaxedEstimate,
@@ -339,6 +292,41 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
             bar = _value(picked)
             in_block = 0
     return trial, answers, picked
+
+
+def _group_instead(context: AttackContext, session: PlanningSession, result: AttackResult, removed: frozenset[int],
+                   base: PlanResult, ranked: list[Candidate], trial: list[Candidate], answers: list[PlanResult],
+                   picked: tuple, verify: int, taken: set[int], spent: int, figures: dict,
+                   known: list[tuple[float, frozenset[int]]], excluded: set[int], rank) -> Group | None:
+    """A group of alternatives (window_alternatives) grown from the first `verify` ranked candidates, when it
+    adds more cost per budget unit than the dearest single re-plan; else None.
+
+    A pair that would spend the rest of the budget is weighed against the round greedy removal would play
+    after the single pick instead (tetris p02-4 k=2, optimal: the pair re-planned at 19, the single
+    at 12 and the single and the next round's pick at 22, the optimum): `rank(plan, removed, skip, spent)`
+    ranks that round, its re-plans hit the session's cache when it is played."""
+    model = context.model
+    if context.spec.options.get("alternatives", "on") == "off" or model.budget - spent < 2 or not base.plan:
+        return None
+    replans = {c.unit: a for c, a in zip(trial, answers)}
+    starts = [(c.unit, replans.get(c.unit)) for c in ranked if c.unit not in taken][:verify]
+    group = best_group(context, session, result, removed, base, starts, taken, spent, figures) if starts else None
+    single, answer = picked
+    if group is None or group.gain <= gain_of(answer, base.cost, model.costs[single.unit]):
+        return None
+    if not (group.answer.solved or (group.answer.unsolvable and not model.keep_solvable)):
+        return None
+    left = model.budget - spent - model.costs[single.unit]
+    if len(group.units) == 2 and model.cost_of(group.units) == model.budget - spent and answer.solved and answer.plan:
+        after = removed | model.units[single.unit].operators
+        following = rank(list(answer.plan), after, {*taken, single.unit}, spent + model.costs[single.unit])
+        if following and left > 0:
+            trial2, answers2, picked2 = _verified(context, session, result, after, answer, following, verify, known,
+                                                  excluded, figures)
+            if picked2 is not None and _value(picked2) >= _worth(group.answer):
+                return None
+    figures["alternatives_taken"] += 1
+    return group
 
 
 def _settled(context: AttackContext, session: PlanningSession, result: AttackResult, removed: frozenset[int],
@@ -452,7 +440,7 @@ def _reason(outcome: PlanResult | None) -> str:
     return "dearest re-plan of the best-ranked"
 
 
-def _after_text(outcome: PlanResult | None, pick: Candidate) -> str:
+def _after_text(outcome: PlanResult | None, pick: Candidate | None) -> str:
     """What a removal did, for the log line."""
     if outcome is None:
         return f"h^FF +{pick.damage:g}"

@@ -1,0 +1,71 @@
+"""select=damage's alternatives (methods/window_alternatives.py): interchangeable operators are removed
+together where one at a time raises nothing, and a pair that would spend the rest of the budget gives
+way to the greedy round it would replace when that round does better."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import pytest
+
+from adversarial_translate.adversary.core.budget import Budget
+from adversarial_translate.adversary.methods import window_damage as wd
+from adversarial_translate.adversary.methods.window_alternatives import Group
+from adversarial_translate.adversary.oracle.fd_search import SOLVED, PlanResult
+from conftest import REPO, translate
+from test_window_damage import attacked_optimum
+
+TASKS = REPO / "misc" / "tests" / "tasks"
+WINDOW = "k=2,method=window,planner=astar(lmcut()),keep=solvable"
+
+
+def test_two_interchangeable_bridges_go_together_where_greedy_removal_finds_one_detour():
+    """bridges.pddl: optimum 2; the best single removal (b-c) costs 3, either bridge alone nothing, both 5.
+    Exact's k=2 optimum is the pair; bruteforce and window without alternatives reach 3."""
+    task = translate(TASKS / "bridges-domain.pddl", TASKS / "bridges.pddl")
+    exact, exact_cost = attacked_optimum(task, "k=2,method=exact,keep=solvable")
+    _, brute_cost = attacked_optimum(task, "k=2,method=bruteforce,keep=solvable")
+    report, cost = attacked_optimum(task, WINDOW)
+    _, without = attacked_optimum(task, WINDOW + ",alternatives=off")
+    assert (exact_cost, brute_cost, without) == (5, 3, 3)
+    assert cost == exact_cost and sorted(report["removed"]) == sorted(exact["removed"])
+    assert report["damage"]["alternatives_taken"] == 1
+    assert all("alternatives, removed together" in removal["reason"] for removal in report["removals"])
+    assert report["witness_cost"] == 5
+
+
+def test_with_budget_for_one_removal_no_group_is_grown():
+    task = translate(TASKS / "bridges-domain.pddl", TASKS / "bridges.pddl")
+    report, cost = attacked_optimum(task, WINDOW.replace("k=2", "k=1"))
+    assert cost == 3 and report["damage"]["alternatives_tried"] == 0 and report["damage"]["alternatives_calls"] == 0
+
+
+@pytest.mark.parametrize("next_round,taken", [(22, False), (18, True)])
+def test_a_pair_spending_the_rest_of_the_budget_gives_way_to_a_better_greedy_round(monkeypatch, next_round, taken):
+    """Plan cost 10, budget 2: the pair re-plans at 19 (4.5 per unit), the best single at 12 (2). The round
+    greedy removal would play after the single is re-planned: at 22 the single goes (tetris p02-4 k=2,
+    an optimal agent), at 18 the pair."""
+    pair = Group([5, 6], PlanResult(SOLVED, 19, (7,)))
+    pair.gain = 4.5
+    monkeypatch.setattr(wd, "best_group", lambda *args: pair)
+    units = [SimpleNamespace(operators=frozenset([op])) for op in range(8)]
+    model = SimpleNamespace(units=units, costs=[1] * 8, budget=2, keep_solvable=True,
+                            cost_of=lambda us: len(set(us)))
+    context = SimpleNamespace(model=model, budget=Budget(None), spec=SimpleNamespace(options={}))
+    asked = []
+
+    def plan_many(sets):
+        asked.extend(sorted(s) for s in sets)
+        return [PlanResult(SOLVED, next_round if 1 in s else 11, (7,)) for s in sets]
+
+    session = SimpleNamespace(plan_many=plan_many, oracle=SimpleNamespace(jobs=1, planner=SimpleNamespace(optimal=True)))
+    result = SimpleNamespace(remember=lambda answer: None)
+    single = wd.Candidate(1, 0, 0, 0, 0)
+    picked = (single, PlanResult(SOLVED, 12, (1, 2)))
+    following = [wd.Candidate(1, 0, 0, 0, 1), wd.Candidate(0, 0, 0, -1, 2)]
+    base = PlanResult(SOLVED, 10, (0, 3))
+    figures = {"planner_calls": 0, "skipped_by_plan": 0, "alternatives_taken": 0}
+    group = wd._group_instead(context, session, result, frozenset(), base, [single], [single], [picked[1]], picked,
+                              3, set(), 0, figures, [], set(), lambda *args: following)
+    assert (group is pair) is taken
+    assert asked[0] == [0, 1]  # the next round starts from the single's removal

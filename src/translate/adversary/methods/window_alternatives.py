@@ -1,0 +1,111 @@
+"""select=damage's alternatives: a removal the agent shrugs off, taken together with what it falls back on.
+
+One of several interchangeable operators is worth nothing to a greedy removal: without it the agent
+takes another at the same cost. The exact optimum takes them all (data-network p02 k=4, an optimal
+agent: both loads of data-0-1 onto server1 and two sends, 73 -> 115, where greedy removal reached 85;
+hiking ptesting-1-2-3 k=4: the four drive_passenger actions from place1 to place0). A re-plan shows
+the fallback: the units its plan meets that the plan it re-plans does not, of the removed unit's
+action schema. A group starts at a candidate whose re-plan did not raise the cost, takes in its
+fallback and re-plans again, until the cost rises, no fallback is left or the budget is spent: one
+re-plan per member, the groups of a round advancing side by side (in parallel with jobs=). The group
+that adds the most cost per budget unit competes with the round's single removal (window_damage).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from ..core.method import AttackContext, AttackResult
+from ..core.surface import split_name
+from ..oracle.fd_search import PlanResult
+from ..oracle.session import PlanningSession
+
+
+@dataclass
+class Group:
+    """Units removed together, the re-plan without all of them, and the cost it adds per budget unit."""
+
+    units: list[int]
+    answer: PlanResult
+    schemas: frozenset[str] = field(default_factory=frozenset)
+    gain: float = -math.inf
+
+
+def gain_of(answer: PlanResult, base_cost: float, spent: int) -> float:
+    """The cost a re-plan adds over `base_cost` per unit of budget `spent` (inf: unsolvable)."""
+    if answer.unsolvable:
+        return math.inf
+    value = answer.cost if answer.solved else answer.lower_bound
+    return -math.inf if value is None else (value - base_cost) / max(spent, 1)
+
+
+def unit_schemas(context: AttackContext, unit: int) -> frozenset[str]:
+    """The action schemas of a unit's operators."""
+    return frozenset(split_name(context.task.operators[op].name)[0] for op in context.model.units[unit].operators)
+
+
+def fallbacks(context: AttackContext, group: Group, base_plan: list[int], taken: set[int], left: int) -> list[int]:
+    """The units the group's re-plan meets and `base_plan` does not, of the group's schemas, affordable with
+    `left`, not in `taken` or the group: what the agent used instead; those sharing the most arguments
+    with the group's first member first (data-network: the other load of the same data onto the same
+    server, numbers aside), then in plan order."""
+    model = context.model
+    before = model.units_meeting(base_plan)
+    first = [split_name(context.task.operators[op].name)[1] for op in model.units[group.units[0]].operators]
+    found: dict[int, int] = {}
+    for op in group.answer.plan or ():
+        for unit in model.by_operator.get(op, ()):
+            if unit in before or unit in taken or unit in group.units or unit in found or model.costs[unit] > left:
+                continue
+            if unit_schemas(context, unit) & group.schemas:
+                args = split_name(context.task.operators[op].name)[1]
+                found[unit] = max(sum(a == b for a, b in zip(args, other)) for other in first)
+    return sorted(found, key=lambda unit: -found[unit])  # stable: plan order among equals
+
+
+def best_group(context: AttackContext, session: PlanningSession, result: AttackResult, removed: frozenset[int],
+               base: PlanResult, starts: list[tuple[int, PlanResult | None]], taken: set[int], spent: int,
+               figures: dict) -> Group | None:
+    """The group of two or more units with the highest gain per budget unit among those grown from `starts`
+    (candidates and their re-plans, None: not re-planned yet), or None where none raised the cost. A
+    group grows while its re-plan costs no more than the plan, has a fallback and the budget allows;
+    under keep=solvable one whose re-plan leaves no plan stops growing without its last member."""
+    model = context.model
+    missing = [unit for unit, answer in starts if answer is None]
+    if missing:
+        replies = iter(session.plan_many([removed | model.units[unit].operators for unit in missing]))
+        figures["planner_calls"] += len(missing)
+        figures["alternatives_calls"] += len(missing)
+        starts = [(unit, answer if answer is not None else next(replies)) for unit, answer in starts]
+        for unit, answer in starts:
+            if unit in missing:
+                result.remember(answer)
+    growing = [Group([unit], answer, unit_schemas(context, unit)) for unit, answer in starts
+               if answer.solved and answer.plan]
+    done: list[Group] = []
+    while growing and not context.budget.expired():
+        steps = []
+        for group in growing:
+            left = model.budget - spent - model.cost_of(group.units)
+            found = fallbacks(context, group, base.plan, taken, left)
+            if found:
+                steps.append((group, found[0]))
+        if not steps:
+            break
+        replies = session.plan_many([removed | model.operators_of([*group.units, unit]) for group, unit in steps])
+        figures["planner_calls"] += len(steps)
+        figures["alternatives_calls"] += len(steps)
+        growing = []
+        for (group, unit), reply in zip(steps, replies):
+            result.remember(reply)
+            if reply.unsolvable and model.keep_solvable:
+                continue
+            grown = Group([*group.units, unit], reply, group.schemas)
+            grown.gain = gain_of(reply, base.cost, model.cost_of(grown.units))
+            if grown.gain > 0:  # the cost rose: a group (growing it further would cost a re-plan a member)
+                done.append(grown)
+            elif reply.solved and reply.plan:
+                growing.append(grown)
+    figures["alternatives_tried"] += len(starts)
+    return max(done, key=lambda g: g.gain, default=None)
