@@ -69,3 +69,16 @@ def test_a_pair_spending_the_rest_of_the_budget_gives_way_to_a_better_greedy_rou
                               3, set(), 0, figures, [], set(), lambda *args: following)
     assert (group is pair) is taken
     assert asked[0] == [0, 1]  # the next round starts from the single's removal
+
+
+@pytest.mark.parametrize("remaining,pace,expected", [(None, 50.0, False), (38.0, 22.0, True), (45.0, 22.0, False),
+                                                     (100.0, 40.0, True)])
+def test_groups_wait_where_the_time_left_is_short_of_the_rounds_still_to_come(remaining, pace, expected):
+    """Budget 2 after this round's removal: groups need a round's time and the last removal one more
+    (floortile p03-4-3-2 k=2, the paper's agent: a 22 s round, 38 s left); with units of cost 2, budget 6
+    leaves two more removals after this round's, so 100 s is short of three 40 s rounds."""
+    elapsed = 10.0 + pace
+    clock = SimpleNamespace(remaining=lambda: remaining, elapsed=lambda: elapsed)
+    costs, budget = ([1] * 4, 2) if pace != 40.0 else ([2] * 4, 6)
+    context = SimpleNamespace(budget=clock, model=SimpleNamespace(budget=budget, costs=costs))
+    assert wd._no_time_for_groups(context, 10.0, 0) is expected

@@ -97,6 +97,7 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                     else "the adversary's plan is empty; nothing to remove"))
                 break
             removed = model.operators_of(chosen)
+            round_start = context.budget.elapsed()
             ranked = _ranked(context, table, view, estimate, base.plan, removed, {*chosen, *excluded}, spent,
                              figures)
             if not ranked:
@@ -139,9 +140,10 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                                         f"cheaper than the predicted plan ({base.cost:g}); the rest of the budget is kept")
                     break
                 else:
-                    group = _group_instead(context, session, result, removed, base, ranked, trial, answers, picked,
-                                           verify, {*chosen, *excluded}, spent, figures, known, excluded,
-                                           lambda *args: _ranked(context, table, view, estimate, *args, figures))
+                    group = None if _no_time_for_groups(context, round_start, spent) else _group_instead(
+                        context, session, result, removed, base, ranked, trial, answers, picked, verify,
+                        {*chosen, *excluded}, spent, figures, known, excluded,
+                        lambda *args: _ranked(context, table, view, estimate, *args, figures))
                     if group is not None:  # its members go together, the last one's outcome the group's re-plan
                         chosen += group.units
                         spent += model.cost_of(group.units)
@@ -292,6 +294,20 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
             bar = _value(picked)
             in_block = 0
     return trial, answers, picked
+
+
+def _no_time_for_groups(context: AttackContext, round_start: float, spent: int) -> bool:
+    """Whether the time left is short of a round's worth for the groups and one for each removal the budget
+    still allows after this round's (at this round's pace so far): there the next rounds come first
+    (floortile p03-4-3-2 k=2, the paper's agent, 60 s: its first round took 22 s, the groups used up the
+    rest, and the second removal was never made: 84 where greedy removal reached 86)."""
+    remaining = context.budget.remaining()
+    if remaining is None:
+        return False
+    model = context.model
+    later = (model.budget - spent) // max(1, min(model.costs, default=1)) - 1  # removals after this round's
+    pace = context.budget.elapsed() - round_start
+    return remaining < pace * (1 + max(0, later))
 
 
 def _group_instead(context: AttackContext, session: PlanningSession, result: AttackResult, removed: frozenset[int],
