@@ -43,8 +43,8 @@ def test_with_budget_for_one_removal_no_group_is_grown():
 @pytest.mark.parametrize("next_round,taken", [(22, False), (18, True)])
 def test_a_pair_spending_the_rest_of_the_budget_gives_way_to_a_better_greedy_round(monkeypatch, next_round, taken):
     """Plan cost 10, budget 2: the pair re-plans at 19 (4.5 per unit), the best single at 12 (2). The round
-    greedy removal would play after the single is re-planned: at 22 the single goes (tetris p02-4 k=2,
-    an optimal agent), at 18 the pair."""
+    greedy removal would play after the single (its removal, its re-plan's plan, the budget left) gives
+    22: the single goes (tetris p02-4 k=2, an optimal agent); at 18 the pair."""
     pair = Group([5, 6], PlanResult(SOLVED, 19, (7,)))
     pair.gain = 4.5
     monkeypatch.setattr(wd, "best_group", lambda *args: pair)
@@ -52,23 +52,20 @@ def test_a_pair_spending_the_rest_of_the_budget_gives_way_to_a_better_greedy_rou
     model = SimpleNamespace(units=units, costs=[1] * 8, budget=2, keep_solvable=True,
                             cost_of=lambda us: len(set(us)))
     context = SimpleNamespace(model=model, budget=Budget(None), spec=SimpleNamespace(options={}))
-    asked = []
-
-    def plan_many(sets):
-        asked.extend(sorted(s) for s in sets)
-        return [PlanResult(SOLVED, next_round if 1 in s else 11, (7,)) for s in sets]
-
-    session = SimpleNamespace(plan_many=plan_many, oracle=SimpleNamespace(jobs=1, planner=SimpleNamespace(optimal=True)))
-    result = SimpleNamespace(remember=lambda answer: None)
     single = wd.Candidate(1, 0, 0, 0, 0)
     picked = (single, PlanResult(SOLVED, 12, (1, 2)))
-    following = [wd.Candidate(1, 0, 0, 0, 1), wd.Candidate(0, 0, 0, -1, 2)]
+    asked = []
+
+    def next_pick(after, answer, skip, spent):
+        asked.append((after, answer, skip, spent))
+        return wd.Candidate(1, 0, 0, 0, 1), PlanResult(SOLVED, next_round, (7,))
+
     base = PlanResult(SOLVED, 10, (0, 3))
     figures = {"planner_calls": 0, "skipped_by_plan": 0, "alternatives_taken": 0}
-    group = wd._group_instead(context, session, result, frozenset(), base, [single], [single], [picked[1]], picked,
-                              3, set(), 0, figures, [], set(), lambda *args: following)
+    group = wd._group_instead(context, None, None, frozenset(), base, [single], [single], [picked[1]], picked,
+                              3, set(), 0, figures, next_pick)
     assert (group is pair) is taken
-    assert asked[0] == [0, 1]  # the next round starts from the single's removal
+    assert asked == [(frozenset([0]), picked[1], {0}, 1)]
 
 
 @pytest.mark.parametrize("remaining,pace,expected", [(None, 50.0, False), (38.0, 22.0, True), (45.0, 22.0, False),

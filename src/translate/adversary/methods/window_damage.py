@@ -76,6 +76,14 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     grouped: dict[int, int] = {}  # units removed with their alternatives: the group's size
     known: list[tuple[float, frozenset[int]]] = []  # (cost, operators) of every plan found: upper bounds
     spent = 0
+
+    def next_pick(after: frozenset[int], answer: PlanResult, skip: set[int], spent_after: int) -> tuple | None:
+        """The pick of the round greedy removal would play from `answer`'s plan without `after`."""
+        following = _ranked(context, table, view, estimate, list(answer.plan), after, skip, spent_after, figures)
+        if not following:
+            return None
+        return _verified(context, session, result, after, answer, following, verify, known, excluded, figures)[2]
+
     try:
         cut = None if model.keep_solvable else relaxed_cut_unit(context, estimate, view)
         if cut is not None:  # it breaks every plan, so it ranks first on any predicted one: no plan needed
@@ -142,8 +150,7 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                 else:
                     group = None if _no_time_for_groups(context, round_start, spent) else _group_instead(
                         context, session, result, removed, base, ranked, trial, answers, picked, verify,
-                        {*chosen, *excluded}, spent, figures, known, excluded,
-                        lambda *args: _ranked(context, table, view, estimate, *args, figures))
+                        {*chosen, *excluded}, spent, figures, next_pick)
                     if group is not None:  # its members go together, the last one's outcome the group's re-plan
                         chosen += group.units
                         spent += model.cost_of(group.units)
@@ -312,15 +319,14 @@ def _no_time_for_groups(context: AttackContext, round_start: float, spent: int) 
 
 def _group_instead(context: AttackContext, session: PlanningSession, result: AttackResult, removed: frozenset[int],
                    base: PlanResult, ranked: list[Candidate], trial: list[Candidate], answers: list[PlanResult],
-                   picked: tuple, verify: int, taken: set[int], spent: int, figures: dict,
-                   known: list[tuple[float, frozenset[int]]], excluded: set[int], rank) -> Group | None:
+                   picked: tuple, verify: int, taken: set[int], spent: int, figures: dict, next_pick) -> Group | None:
     """A group of alternatives (window_alternatives) grown from the first `verify` ranked candidates, when it
     adds more cost per budget unit than the dearest single re-plan; else None.
 
     A pair that would spend the rest of the budget is weighed against the round greedy removal would play
     after the single pick instead (tetris p02-4 k=2, optimal: the pair re-planned at 19, the single
-    at 12 and the single and the next round's pick at 22, the optimum): `rank(plan, removed, skip, spent)`
-    ranks that round, its re-plans hit the session's cache when it is played."""
+    at 12 and the single and the next round's pick at 22, the optimum): `next_pick(removed, plan result,
+    skip, spent)` plays that round's re-plans, which hit the session's cache when the round is played."""
     model = context.model
     if context.spec.options.get("alternatives", "on") == "off" or model.budget - spent < 2 or not base.plan:
         return None
@@ -333,14 +339,12 @@ def _group_instead(context: AttackContext, session: PlanningSession, result: Att
     if not (group.answer.solved or (group.answer.unsolvable and not model.keep_solvable)):
         return None
     left = model.budget - spent - model.costs[single.unit]
-    if len(group.units) == 2 and model.cost_of(group.units) == model.budget - spent and answer.solved and answer.plan:
-        after = removed | model.units[single.unit].operators
-        following = rank(list(answer.plan), after, {*taken, single.unit}, spent + model.costs[single.unit])
-        if following and left > 0:
-            trial2, answers2, picked2 = _verified(context, session, result, after, answer, following, verify, known,
-                                                  excluded, figures)
-            if picked2 is not None and _value(picked2) >= _worth(group.answer):
-                return None
+    if len(group.units) == 2 and model.cost_of(group.units) == model.budget - spent and left > 0 \
+            and answer.solved and answer.plan:
+        greedy = next_pick(removed | model.units[single.unit].operators, answer, {*taken, single.unit},
+                           spent + model.costs[single.unit])
+        if greedy and _value(greedy) >= _worth(group.answer):
+            return None
     figures["alternatives_taken"] += 1
     return group
 
