@@ -386,10 +386,10 @@ def test_a_bounded_pick_without_a_plan_gives_way_to_the_next_dearest_answer_in_h
 @pytest.mark.parametrize("optimal", [True, False])
 def test_a_satisficing_prediction_goes_on_re_planning_while_a_block_finds_a_dearer_removal(optimal):
     """Blocks of verify=3 re-plans of a plan costing 70 (two jobs): 75, 80 and 78 raise the cost; 90, 60
-    and 65 raise it further; 66, 70 and 71 do not. An optimal prediction stops at the first block that
-    raises the cost (its ranking follows the re-plan costs); a satisficing one goes on while a block
-    beats the dearest before it (the paper's agent on barman p435-3, k=1: the first block's dearest gave
-    71, the second block's 81)."""
+    and 65 raise it further; 66, 70 and 71 do not. An optimal prediction plays one block after the first
+    that raises the cost (data-network p01 k=1: 107 in the first, 109, the optimum, in the next); a
+    satisficing one goes on while a block beats the dearest before it (the paper's agent on barman
+    p435-3, k=1: the first block's dearest gave 71, the second block's 81)."""
     from types import SimpleNamespace
 
     from adversarial_translate.adversary.methods import window_damage as wd
@@ -412,5 +412,5 @@ def test_a_satisficing_prediction_goes_on_re_planning_while_a_block_finds_a_dear
     base = PlanResult(SOLVED, 70, tuple(range(len(costs))))
     figures = {"planner_calls": 0, "skipped_by_plan": 0}
     trial, answers, picked = wd._verified(context, session, result, frozenset(), base, ranked, 3, [], set(), figures)
-    assert asked == ([0, 1, 2] if optimal else list(range(9)))
-    assert picked[1].cost == (80 if optimal else 90)
+    assert asked == (list(range(6)) if optimal else list(range(9)))
+    assert picked[1].cost == 90

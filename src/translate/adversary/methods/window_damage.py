@@ -15,7 +15,8 @@ every one:
 4. re-plan without each of the best `verify=` candidates (in parallel), and the next `verify`, until
    a re-plan is dearer than the predicted plan (a candidate that a plan found avoids, as cheap as the
    predicted plan and the dearest re-plan so far, is skipped: it can neither raise the cost nor win;
-   against a satisficing prediction the blocks go on while one beats the dearest re-plan before it);
+   against a satisficing prediction the blocks go on while one beats the dearest re-plan before it,
+   against an optimal one for one block more);
    remove the one whose re-plan is dearest, or with budget for two or more, a group of alternatives
    (window_alternatives) if it adds more per budget unit; repeat from 2 on that plan until the budget
    is spent.
@@ -263,7 +264,9 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
 
     A satisficing prediction's re-plan costs follow the ranking loosely (barman, the paper's agent: 61-91,
     unrelated to h^FF), so there the blocks go on while one finds a removal dearer than every block before
-    it (barman p435-3 k=1: the first block's dearest gave 71, the second block's 81; bruteforce 79)."""
+    it (barman p435-3 k=1: the first block's dearest gave 71, the second block's 81; bruteforce 79). An
+    optimal prediction's follow it more closely, and it plays one block after the first that raises the
+    cost (data-network p01 k=1, the optimal agent: 107 in the first block, 109, the optimum, in the next)."""
     model = context.model
     trial: list[Candidate] = []
     answers: list[PlanResult] = []
@@ -273,6 +276,7 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
     jobs = max(1, session.oracle.jobs)
     sound = session.oracle.planner.optimal  # a known plan bounds an optimal re-plan, not a satisficing one
     bar = -math.inf  # the dearest re-plan's worth before this block
+    one_more = False  # an optimal prediction's block after the first that raised the cost: played
     while pool and not context.budget.expired():
         batch: list[Candidate] = []
         while pool and len(batch) < min(jobs, verify - in_block):
@@ -296,8 +300,10 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
         picked = _dearest(trial, answers, model.keep_solvable)
         in_block += len(batch)
         if in_block >= verify:
-            if picked is not None and _raises(picked[1], base.cost) and (sound or _value(picked) <= bar):
+            raised = picked is not None and _raises(picked[1], base.cost)
+            if raised and ((sound and one_more) or (not sound and _value(picked) <= bar)):
                 break
+            one_more = one_more or (raised and sound)
             bar = _value(picked)
             in_block = 0
     return trial, answers, picked
