@@ -32,12 +32,31 @@ class Group:
     gain: float = -math.inf
 
 
-def gain_of(answer: PlanResult, base_cost: float, spent: int) -> float:
-    """The cost a re-plan adds over `base_cost` per unit of budget `spent` (inf: unsolvable)."""
+def worth(answer: PlanResult) -> float | None:
+    """What a re-plan shows the removal costs the agent at least: inf if unsolvable, the plan's cost, A*'s
+    bound where it was cut off; None if it shows nothing."""
     if answer.unsolvable:
         return math.inf
-    value = answer.cost if answer.solved else answer.lower_bound
+    return answer.cost if answer.solved else answer.lower_bound
+
+
+def gain_of(answer: PlanResult, base_cost: float, spent: int) -> float:
+    """The cost a re-plan adds over `base_cost` per unit of budget `spent` (inf: unsolvable)."""
+    value = worth(answer)
     return -math.inf if value is None else (value - base_cost) / max(spent, 1)
+
+
+def _replans(session: PlanningSession, result: AttackResult, removal_sets: list[frozenset[int]],
+             figures: dict) -> list[PlanResult]:
+    """Re-plans for the groups (in parallel), counted and kept as possible witnesses."""
+    if not removal_sets:
+        return []
+    replies = session.plan_many(removal_sets)
+    figures["planner_calls"] += len(replies)
+    figures["alternatives_calls"] += len(replies)
+    for reply in replies:
+        result.remember(reply)
+    return replies
 
 
 def unit_schemas(context: AttackContext, unit: int) -> frozenset[str]:
@@ -73,14 +92,8 @@ def best_group(context: AttackContext, session: PlanningSession, result: AttackR
     under keep=solvable one whose re-plan leaves no plan stops growing without its last member."""
     model = context.model
     missing = [unit for unit, answer in starts if answer is None]
-    if missing:
-        replies = iter(session.plan_many([removed | model.units[unit].operators for unit in missing]))
-        figures["planner_calls"] += len(missing)
-        figures["alternatives_calls"] += len(missing)
-        starts = [(unit, answer if answer is not None else next(replies)) for unit, answer in starts]
-        for unit, answer in starts:
-            if unit in missing:
-                result.remember(answer)
+    replies = iter(_replans(session, result, [removed | model.units[unit].operators for unit in missing], figures))
+    starts = [(unit, answer if answer is not None else next(replies)) for unit, answer in starts]
     growing = [Group([unit], answer, unit_schemas(context, unit)) for unit, answer in starts
                if answer.solved and answer.plan]
     done: list[Group] = []
@@ -93,12 +106,10 @@ def best_group(context: AttackContext, session: PlanningSession, result: AttackR
                 steps.append((group, found[0]))
         if not steps:
             break
-        replies = session.plan_many([removed | model.operators_of([*group.units, unit]) for group, unit in steps])
-        figures["planner_calls"] += len(steps)
-        figures["alternatives_calls"] += len(steps)
+        sets = [removed | model.operators_of([*group.units, unit]) for group, unit in steps]
+        replies = _replans(session, result, sets, figures)
         growing = []
         for (group, unit), reply in zip(steps, replies):
-            result.remember(reply)
             if reply.unsolvable and model.keep_solvable:
                 continue
             grown = Group([*group.units, unit], reply, group.schemas)

@@ -40,7 +40,7 @@ from ..windows.plan_windows import matches_along
 from ..windows.table import WindowTable
 from ..windows.task_search import trace
 from ..windows.task_view import TaskView
-from .window_alternatives import Group, best_group, gain_of
+from .window_alternatives import Group, best_group, gain_of, worth
 from .window_prediction import AGENT, PRIMARY_CAP_S, prediction_session
 
 DEFAULT_VERIFY = 3
@@ -349,7 +349,7 @@ def _group_instead(context: AttackContext, session: PlanningSession, result: Att
             and answer.solved and answer.plan:
         greedy = next_pick(removed | model.units[single.unit].operators, answer, {*taken, single.unit},
                            spent + model.costs[single.unit])
-        if greedy and _value(greedy) >= _worth(group.answer):
+        if greedy and _value(greedy) >= worth(group.answer):
             return None
     figures["alternatives_taken"] += 1
     return group
@@ -380,17 +380,9 @@ def _settled(context: AttackContext, session: PlanningSession, result: AttackRes
     return None
 
 
-def _worth(answer: PlanResult) -> float | None:
-    """What a re-plan shows the removal costs the agent at least: inf if unsolvable, the plan's cost, A*'s
-    bound where it was cut off; None if it shows nothing."""
-    if answer.unsolvable:
-        return math.inf
-    return answer.cost if answer.solved else answer.lower_bound
-
-
 def _value(picked: tuple | None) -> float:
     """What the dearest re-plan so far is worth (-inf: none yet): the bar a skipped candidate cannot pass."""
-    value = None if picked is None else _worth(picked[1])
+    value = None if picked is None else worth(picked[1])
     return -math.inf if value is None else value
 
 
@@ -404,7 +396,7 @@ def _raises(answer: PlanResult, cost: float | None) -> bool:
     """Whether a re-plan shows the removal dearer than `cost`: unsolvable, a dearer plan, or a higher bound."""
     if cost is None:
         return True
-    value = _worth(answer)
+    value = worth(answer)
     return value is not None and value > cost
 
 
@@ -422,7 +414,7 @@ def _dearest(trial: list[Candidate], answers: list[PlanResult],
     for candidate, answer in zip(trial, answers):
         if answer.unsolvable and keep_solvable:
             continue
-        value = _worth(answer)
+        value = worth(answer)
         if value is None:
             continue
         if best is None or value > best[0] or (value == best[0] and best[2].solved and not answer.solved):
