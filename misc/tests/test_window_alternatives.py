@@ -19,19 +19,48 @@ TASKS = REPO / "misc" / "tests" / "tasks"
 WINDOW = "k=2,method=window,planner=astar(lmcut()),keep=solvable"
 
 
-def test_two_interchangeable_bridges_go_together_where_greedy_removal_finds_one_detour():
-    """bridges.pddl: optimum 2; the best single removal (b-c) costs 3, either bridge alone nothing, both 5.
-    Exact's k=2 optimum is the pair; bruteforce and window without alternatives reach 3."""
-    task = translate(TASKS / "bridges-domain.pddl", TASKS / "bridges.pddl")
+def k2_attacks(problem: str) -> tuple[dict, float, float, dict, float, float]:
+    """Exact's, bruteforce's, window's and window's without alternatives k=2 keep=solvable attacks on a task of
+    the bridges domain: (exact's report, its cost, bruteforce's cost, window's report, its cost, the cost
+    without alternatives)."""
+    task = translate(TASKS / "bridges-domain.pddl", TASKS / problem)
     exact, exact_cost = attacked_optimum(task, "k=2,method=exact,keep=solvable")
     _, brute_cost = attacked_optimum(task, "k=2,method=bruteforce,keep=solvable")
     report, cost = attacked_optimum(task, WINDOW)
     _, without = attacked_optimum(task, WINDOW + ",alternatives=off")
+    return exact, exact_cost, brute_cost, report, cost, without
+
+
+def test_two_interchangeable_bridges_go_together_where_greedy_removal_finds_one_detour():
+    """bridges.pddl: optimum 2; the best single removal (b-c) costs 3, either bridge alone nothing, both 5.
+    Exact's k=2 optimum is the pair; bruteforce and window without alternatives reach 3."""
+    exact, exact_cost, brute_cost, report, cost, without = k2_attacks("bridges.pddl")
     assert (exact_cost, brute_cost, without) == (5, 3, 3)
     assert cost == exact_cost and sorted(report["removed"]) == sorted(exact["removed"])
     assert report["damage"]["alternatives_taken"] == 1
     assert all("alternatives, removed together" in removal["reason"] for removal in report["removals"])
     assert report["witness_cost"] == 5
+
+
+def test_where_no_single_removal_raises_the_cost_every_candidate_starts_a_group():
+    """bridges-late.pddl: optimum 5, no single removal nor pair of walks raises it; the bridges come after
+    the best three candidates (walks), and removing both costs 8, exact's (and bruteforce's) k=2 optimum (hiking
+    ptesting-1-2-3 k=4, the optimal agent: the four drive_tent actions from place0 to place1)."""
+    _, exact_cost, brute_cost, report, cost, without = k2_attacks("bridges-late.pddl")
+    assert (exact_cost, brute_cost, without) == (8, 8, 5)
+    assert cost == 8 and sorted(report["removed"]) == ["(cross a b b1)", "(cross a b b2)"]
+    assert report["damage"]["alternatives_tried"] > 3
+
+
+def test_a_fallback_whose_removal_leaves_no_plan_is_passed_over_for_one_of_another_schema():
+    """bridges-fallback.pddl: optimum 3; the dearest single (c-g) costs 5 and greedy then reaches 6. Without
+    b1 (or b3) the agent crosses b2 and walks x-v-c; both bridges leave no plan, so the group passes b2
+    over for a walk of that detour: 8, exact's k=2 optimum (data-network p01 k=2, the optimal agent: a
+    send, then a load at another memory level, 105 -> 137)."""
+    _, exact_cost, brute_cost, report, cost, without = k2_attacks("bridges-fallback.pddl")
+    assert (exact_cost, brute_cost, without) == (8, 6, 6)
+    assert cost == 8 and report["damage"]["alternatives_taken"] == 1 and report["witness_cost"] == 8
+    assert [name.split()[0] for name in sorted(report["removed"])] == ["(cross", "(walk"]
 
 
 def test_with_budget_for_one_removal_no_group_is_grown():

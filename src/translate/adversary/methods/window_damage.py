@@ -326,8 +326,10 @@ def _no_time_for_groups(context: AttackContext, round_start: float, spent: int) 
 def _group_instead(context: AttackContext, session: PlanningSession, result: AttackResult, removed: frozenset[int],
                    base: PlanResult, ranked: list[Candidate], trial: list[Candidate], answers: list[PlanResult],
                    picked: tuple, verify: int, taken: set[int], spent: int, figures: dict, next_pick) -> Group | None:
-    """A group of alternatives (window_alternatives) grown from the first `verify` ranked candidates, when it
-    adds more cost per budget unit than the dearest single re-plan; else None.
+    """A group of alternatives (window_alternatives) grown from the first `verify` ranked candidates (from all,
+    where the dearest single re-plan does not raise the cost: hiking ptesting-1-2-3 k=4, the optimal agent,
+    the four interchangeable drive_tent actions ranked fifth and later), when it adds more cost per budget
+    unit than the dearest single re-plan; else None.
 
     A pair that would spend the rest of the budget is weighed against the round greedy removal would play
     after the single pick instead (tetris p02-4 k=2, optimal: the pair re-planned at 19, the single
@@ -337,9 +339,11 @@ def _group_instead(context: AttackContext, session: PlanningSession, result: Att
     if context.spec.options.get("alternatives", "on") == "off" or model.budget - spent < 2 or not base.plan:
         return None
     replans = {c.unit: a for c, a in zip(trial, answers)}
-    starts = [(c.unit, replans.get(c.unit)) for c in ranked if c.unit not in taken][:verify]
-    group = best_group(context, session, result, removed, base, starts, taken, spent, figures) if starts else None
     single, answer = picked
+    starts = [(c.unit, replans.get(c.unit)) for c in ranked if c.unit not in taken]
+    if _raises(answer, base.cost):  # else no single removal helps, and every candidate may start a group
+        starts = starts[:verify]
+    group = best_group(context, session, result, removed, base, starts, taken, spent, figures) if starts else None
     if group is None or group.gain <= gain_of(answer, base.cost, model.costs[single.unit]):
         return None
     if not (group.answer.solved or (group.answer.unsolvable and not model.keep_solvable)):
