@@ -20,14 +20,14 @@ WINDOW = "k=2,method=window,planner=astar(lmcut()),keep=solvable"
 
 
 def k2_attacks(problem: str) -> tuple[dict, float, float, dict, float, float]:
-    """Exact's, bruteforce's, window's and window's without alternatives k=2 keep=solvable attacks on a task of
+    """Exact's, bruteforce's, window's and window's without alternatives (nor swaps) k=2 keep=solvable attacks on a task of
     the bridges domain: (exact's report, its cost, bruteforce's cost, window's report, its cost, the cost
     without alternatives)."""
     task = translate(TASKS / "bridges-domain.pddl", TASKS / problem)
     exact, exact_cost = attacked_optimum(task, "k=2,method=exact,keep=solvable")
     _, brute_cost = attacked_optimum(task, "k=2,method=bruteforce,keep=solvable")
     report, cost = attacked_optimum(task, WINDOW)
-    _, without = attacked_optimum(task, WINDOW + ",alternatives=off")
+    _, without = attacked_optimum(task, WINDOW + ",alternatives=off,swap=off")
     return exact, exact_cost, brute_cost, report, cost, without
 
 

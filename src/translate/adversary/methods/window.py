@@ -69,6 +69,9 @@ class WindowMethod(Method):
         Key("alternatives", choice("on", "off"), "on",
             "select=damage with budget for two or more: also try a removal together with what the agent falls back "
             "on without it (one re-plan each), taken when that adds more cost per budget unit than one removal"),
+        Key("swap", choice("on", "off"), "on",
+            "select=damage against an optimal prediction: at the end, swap one removal for a unit of the agent's "
+            "final plan while that raises the cost (a known plan avoiding the swapped set bounds most without a call)"),
         Key("cut", choice("landmark", "none"), "landmark",
             "landmark: when the delete relaxation has a landmark of at most k operators, remove it "
             "(certified unsolvable, no table needed); none: the window search alone"),

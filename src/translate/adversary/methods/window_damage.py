@@ -22,7 +22,9 @@ every one:
    is spent.
    With verify=0, or when no re-plan answers in time, the best-ranked goes without one, and the next
    is ranked on the same plan; under keep=solvable, where no re-plan answers, only with a plan of the
-   fallback (4 CPU s) without it, the next round's plan, and with none the rest of the budget is kept.
+   fallback (4 CPU s) without it, the next round's plan, and with none the rest of the budget is kept;
+5. against an optimal prediction, swap one removal for a unit of the final plan while that raises the
+   cost (window_swaps).
 """
 
 from __future__ import annotations
@@ -42,6 +44,7 @@ from ..windows.task_search import trace
 from ..windows.task_view import TaskView
 from .window_alternatives import Group, best_group, gain_of, worth
 from .window_prediction import AGENT, PRIMARY_CAP_S, prediction_session
+from .window_swaps import improve, swaps
 
 DEFAULT_VERIFY = 3
 # CPU seconds for the fallback's plan where the primary only bounded the dearest re-plan's cost: such a
@@ -70,11 +73,13 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     result.extra["threat"] = "agent-heuristic" if session.primary.name == AGENT else "blackbox"
     figures = {"rounds": 0, "candidates": 0, "relaxed_dead_ends": 0, "planner_calls": 1, "table_ranked": 0,
                "unverified": 0, "bounded": 0, "skipped_by_plan": 0, "no_rise": 0,
-               "lowered": 0, "alternatives_tried": 0, "alternatives_calls": 0, "alternatives_taken": 0}
+               "lowered": 0, "alternatives_tried": 0, "alternatives_calls": 0, "alternatives_taken": 0,
+               "swaps": 0, "swap_calls": 0, "swaps_bounded": 0, "swaps_cut_off": 0}
     chosen: list[int] = []
     excluded: set[int] = set()  # units whose removal now leaves no plan (keep=solvable)
     outcomes: list[PlanResult | None] = []  # the re-plan after each removal (None: not re-planned)
     grouped: dict[int, int] = {}  # units removed with their alternatives: the group's size
+    swapped: set[int] = set()  # units swapped in at the end (window_swaps)
     known: list[tuple[float, frozenset[int]]] = []  # (cost, operators) of every plan found: upper bounds
     spent = 0
 
@@ -177,6 +182,11 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
             figures["table_ranked"] += pick.count > 0
             after = _after_text(outcomes[-1], pick)
             context.log(f"Adversary window (damage) removal {len(chosen)}: {model.units[pick.unit].name} -> {after}")
+        if swaps(context, session) and verify > 0 and outcomes and outcomes[-1] is base and base.solved:
+            # base is the re-plan without every removal (not an estimate's pick, nor a fallback's plan)
+            for position, answer in improve(context, session, result, chosen, base, known, figures, verify):
+                outcomes[position] = base = answer
+                swapped.add(chosen[position])
         if base.unsolvable and chosen:
             result.attacked_unsolvable = True
     finally:
@@ -186,7 +196,8 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
     if not model.is_plain:
         result.units = list(chosen)
     for unit, outcome in zip(chosen, outcomes):
-        reason = (f"one of {grouped[unit]} alternatives, removed together (a re-plan without all of them)"
+        reason = ("swapped in at the end: " + _reason(outcome) if unit in swapped else
+                  f"one of {grouped[unit]} alternatives, removed together (a re-plan without all of them)"
                   if unit in grouped else _reason(outcome))
         result.removals += removals_of_units(
             context, [unit], f"window (select=damage): {reason}", predicted_cost=outcome and outcome.cost,
