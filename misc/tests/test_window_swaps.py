@@ -34,7 +34,7 @@ def context(options=None, keep_solvable=True):
     model = SimpleNamespace(units=units, costs=[1] * 10, budget=2, keep_solvable=keep_solvable,
                             cost_of=lambda us: len(set(us)),
                             operators_of=lambda us: frozenset(us),
-                            units_meeting=lambda ops: frozenset(ops))
+                            by_operator={u: (u,) for u in range(10)})
     return SimpleNamespace(model=model, budget=Budget(None), spec=SimpleNamespace(options=options or {}),
                            log=lambda line: None)
 

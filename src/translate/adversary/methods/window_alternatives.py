@@ -56,17 +56,23 @@ def gain_of(answer: PlanResult, base_cost: float, spent: int) -> float:
     return -math.inf if value is None else (value - base_cost) / max(spent, 1)
 
 
-def _replans(session: PlanningSession, result: AttackResult, removal_sets: list[frozenset[int]],
-             figures: dict) -> list[PlanResult]:
-    """Re-plans for the groups (in parallel), counted and kept as possible witnesses."""
+def replans(session: PlanningSession, result: AttackResult, removal_sets: list[frozenset[int]],
+            figures: dict, counter: str = "alternatives_calls") -> list[PlanResult]:
+    """Re-plans (in parallel), counted in `planner_calls` and `counter`, and kept as possible witnesses."""
     if not removal_sets:
         return []
     replies = session.plan_many(removal_sets)
     figures["planner_calls"] += len(replies)
-    figures["alternatives_calls"] += len(replies)
+    figures[counter] += len(replies)
     for reply in replies:
         result.remember(reply)
     return replies
+
+
+def learn(known: list[tuple[float, frozenset[int]]], answer: PlanResult | None) -> None:
+    """Keep a found plan as an upper bound for every removal set it avoids."""
+    if answer is not None and answer.solved and answer.plan is not None:
+        known.append((answer.cost, frozenset(answer.plan)))
 
 
 def unit_schemas(context: AttackContext, unit: int) -> frozenset[str]:
@@ -104,7 +110,7 @@ def best_group(context: AttackContext, session: PlanningSession, result: AttackR
     PASSES times in a row), else stops growing without its last member."""
     model = context.model
     missing = [unit for unit, answer in starts if answer is None]
-    replies = iter(_replans(session, result, [removed | model.units[unit].operators for unit in missing], figures))
+    replies = iter(replans(session, result, [removed | model.units[unit].operators for unit in missing], figures))
     starts = [(unit, answer if answer is not None else next(replies)) for unit, answer in starts]
     growing = [Group([unit], answer, unit_schemas(context, unit)) for unit, answer in starts
                if answer.solved and answer.plan]
@@ -119,7 +125,7 @@ def best_group(context: AttackContext, session: PlanningSession, result: AttackR
         if not steps:
             break
         sets = [removed | model.operators_of([*group.units, unit]) for group, unit in steps]
-        replies = _replans(session, result, sets, figures)
+        replies = replans(session, result, sets, figures)
         growing = []
         for (group, unit), reply in zip(steps, replies):
             if reply.unsolvable and model.keep_solvable:

@@ -42,7 +42,7 @@ from ..windows.plan_windows import matches_along
 from ..windows.table import WindowTable
 from ..windows.task_search import trace
 from ..windows.task_view import TaskView
-from .window_alternatives import Group, best_group, gain_of, worth
+from .window_alternatives import Group, best_group, gain_of, learn, worth
 from .window_prediction import AGENT, PRIMARY_CAP_S, prediction_session
 from .window_swaps import improve, swaps
 
@@ -100,7 +100,7 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
         base = PlanResult(UNSOLVABLE) if cut is not None else session.plan()
         result.base_cost = base.cost
         result.remember(base)
-        _learn(known, base)
+        learn(known, base)
         while cut is None and not context.budget.expired():
             if base.unsolvable:
                 result.attacked_unsolvable = True
@@ -143,7 +143,7 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                     figures["unverified"] += 1
                     pick, base = allowed[0], follow  # the estimate's pick: the fallback's plan is no re-plan
                     outcomes.append(None)
-                    _learn(known, follow)
+                    learn(known, follow)
                 elif picked is None:  # the estimate decides, as with verify=0
                     figures["unverified"] += 1
                     pick = allowed[0]
@@ -162,7 +162,7 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                         spent += model.cost_of(group.units)
                         outcomes += [None] * (len(group.units) - 1) + [group.answer]
                         grouped.update(dict.fromkeys(group.units, len(group.units)))
-                        _learn(known, group.answer)
+                        learn(known, group.answer)
                         base = group.answer
                         names = " + ".join(model.units[u].name for u in group.units)
                         context.log(f"Adversary window (damage) removals {len(chosen) - len(group.units) + 1}-"
@@ -174,7 +174,7 @@ def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, re
                         continue
                     pick, answer, follow = settled
                     figures["bounded"] += _bounded_only(answer)
-                    _learn(known, follow)
+                    learn(known, follow)
                     outcomes.append(answer)
                     base = follow
             chosen.append(pick.unit)
@@ -303,7 +303,7 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
         figures["planner_calls"] += len(batch)
         for candidate, reply in zip(batch, replies):
             result.remember(reply)
-            _learn(known, reply)
+            learn(known, reply)
             if reply.unsolvable and model.keep_solvable:
                 excluded.add(candidate.unit)  # and every superset of the removals: forbidden for good
         trial += batch
@@ -399,12 +399,6 @@ def _value(picked: tuple | None) -> float:
     """What the dearest re-plan so far is worth (-inf: none yet): the bar a skipped candidate cannot pass."""
     value = None if picked is None else worth(picked[1])
     return -math.inf if value is None else value
-
-
-def _learn(known: list[tuple[float, frozenset[int]]], answer: PlanResult | None) -> None:
-    """Keep a found plan as an upper bound for every removal set it avoids."""
-    if answer is not None and answer.solved and answer.plan is not None:
-        known.append((answer.cost, frozenset(answer.plan)))
 
 
 def _raises(answer: PlanResult, cost: float | None) -> bool:

@@ -1,16 +1,16 @@
 """select=damage's last step: one removal swapped for another, where the set then costs the agent more.
 
-Greedy removal keeps each round's dearest re-plan, and the optimum can be a set that no chain of
-dearest re-plans reaches. Two optimal-agent examples: on tetris p03-4 k=4 greedy reaches 31 and the
-optimum is 33; on hiking ptesting-2-2-3 k=2 greedy reaches 12 and the optimum is 13 (two walks, each
-with the other couple's tent). A dearer set must break the final plan, because a plan that avoids it
-still costs the same. So a swap replaces one member with a unit of that plan, and the first swap that
-raises the cost is kept; the passes repeat until none does, or until `verify=` re-plans have run out
-of their time (data-network p02 k=2: blind search, which won the planner race, timed out on two
-swaps, 4 s where the whole attack had taken 0.7 s; on hiking ptesting-2-2-3, lmcut timed out on one,
-and the swap that reaches 13 came later). This runs only against an optimal prediction. There a known plan that avoids the swapped set bounds its cost, so most swaps need no
-planner call. A satisficing agent's costs do not rise steadily as operators go, so the step is not
-used for it.
+Greedy removal keeps each round's dearest re-plan, and the optimum can be a set that no chain of dearest
+re-plans reaches. Two optimal-agent examples: on tetris p03-4 k=4 greedy reaches 31 and the optimum is
+33; on hiking ptesting-2-2-3 k=2 greedy reaches 12 and the optimum is 13 (two walks, each with the other
+couple's tent). A dearer set must break the final plan, because a plan that avoids it still costs the
+same. So a swap replaces one member with a unit of that plan, and the first swap that raises the cost is
+kept; the passes repeat until none does, or until `verify=` re-plans have run out of their time
+(data-network p02 k=2: blind search, which won the planner race, timed out on two swaps, 4 s where the whole
+attack had taken 0.7 s; on hiking ptesting-2-2-3, lmcut timed out on one, and the swap that reaches 13
+came later). This runs only against an optimal prediction. There a known plan that avoids the swapped
+set bounds its cost, so most swaps need no planner call. A satisficing agent's costs do not rise
+steadily as operators go, so the step is not used for it.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from ..core.method import AttackContext, AttackResult
 from ..oracle.fd_search import PlanResult
 from ..oracle.session import PlanningSession
 from ..relaxed.most_damaging import cheapest_avoiding
-from .window_alternatives import worth
+from .window_alternatives import learn, replans, worth
 
 
 def swaps(context: AttackContext, session: PlanningSession) -> bool:
@@ -44,13 +44,9 @@ def improve(context: AttackContext, session: PlanningSession, result: AttackResu
             block = list(islice(trials, jobs))
             if not block:
                 break
-            replies = session.plan_many([removal for _, _, removal in block])
-            figures["planner_calls"] += len(replies)
-            figures["swap_calls"] += len(replies)
+            replies = replans(session, result, [removal for _, _, removal in block], figures, "swap_calls")
             for reply in replies:
-                result.remember(reply)
-                if reply.solved and reply.plan is not None:
-                    known.append((reply.cost, frozenset(reply.plan)))
+                learn(known, reply)
             better = [(worth(reply), position, unit, reply) for (position, unit, _), reply in zip(block, replies)
                       if _dearer(reply, final, model.keep_solvable)]
             if better:
@@ -76,7 +72,7 @@ def _trials(context: AttackContext, chosen: list[int], final: PlanResult,
             known: list[tuple[float, frozenset[int]]], figures: dict):
     """(position, unit, removal set) for each swap not bounded by a known plan, in plan order."""
     model = context.model
-    on_plan = sorted(model.units_meeting(final.plan), key=lambda u: _first_step(model, final.plan, u))
+    on_plan = list(dict.fromkeys(unit for op in final.plan for unit in model.by_operator.get(op, ())))
     for position, member in enumerate(chosen):
         rest = chosen[:position] + chosen[position + 1:]
         left = model.budget - model.cost_of(rest)
@@ -88,11 +84,6 @@ def _trials(context: AttackContext, chosen: list[int], final: PlanResult,
                 figures["swaps_bounded"] += 1
                 continue
             yield position, unit, removal
-
-
-def _first_step(model, plan: list[int], unit: int) -> int:
-    ops = model.units[unit].operators
-    return next(step for step, op in enumerate(plan) if op in ops)
 
 
 def _dearer(reply: PlanResult, final: PlanResult, keep_solvable: bool) -> bool:
