@@ -182,7 +182,7 @@ def test_when_no_re_plan_answers_the_estimate_decides(monkeypatch):
     from adversarial_translate.adversary.oracle.fd_search import TIMEOUT, PlanResult
     from adversarial_translate.adversary.oracle.session import PlanningSession
 
-    monkeypatch.setattr(PlanningSession, "plan_many", lambda self, sets: [PlanResult(TIMEOUT) for _ in sets])
+    monkeypatch.setattr(PlanningSession, "plan_many", lambda self, sets, h2=False: [PlanResult(TIMEOUT) for _ in sets])
     task = translate(DOMAIN, DETOURS)
     report, cost = attacked_optimum(task, "k=2,method=window,select=damage,cut=none,keep=any")
     assert report["damage"]["unverified"] == 2 and len(report["removed"]) == 2
@@ -206,7 +206,7 @@ def test_an_unsolvable_candidate_is_not_the_estimates_pick_when_the_others_give_
 
     calls = []
 
-    def forbidden_first(self, sets):
+    def forbidden_first(self, sets, h2=False):
         calls.append(list(sets))
         return [PlanResult(UNSOLVABLE if len(calls) == 1 and i == 0 else TIMEOUT) for i in range(len(sets))]
 
@@ -225,7 +225,7 @@ def test_under_keep_solvable_units_that_leave_no_plan_are_passed_over(monkeypatc
 
     real, calls = PlanningSession.plan_many, []
 
-    def first_unsolvable(self, sets):
+    def first_unsolvable(self, sets, h2=False):
         calls.append(len(sets))
         return [PlanResult(UNSOLVABLE) for _ in sets] if len(calls) == 1 else real(self, sets)
 
@@ -262,7 +262,7 @@ def test_a_removal_chosen_by_its_bound_leaves_a_solvable_task_and_says_so(monkey
     real = PlanningSession.plan_many
     first_trial: list = []
 
-    def cut_off_first(self, sets):
+    def cut_off_first(self, sets, h2=False):
         answers = real(self, sets)
         if not first_trial:
             first_trial.extend(sets)
@@ -286,7 +286,7 @@ def test_an_unsolvable_re_plan_is_not_counted_as_bounded(monkeypatch):
 
     real = PlanningSession.plan_many
     monkeypatch.setattr(PlanningSession, "plan_many",
-                        lambda self, sets: [PlanResult(UNSOLVABLE), *real(self, sets[1:])])
+                        lambda self, sets, h2=False: [PlanResult(UNSOLVABLE), *real(self, sets[1:])])
     task = translate(DOMAIN, DETOURS)
     report = check_report(attack(copy.deepcopy(task), parse("k=1,method=window,select=damage,cut=none,jobs=1"),
                                  Budget(None), log=lambda line: None))
@@ -338,7 +338,7 @@ def test_a_round_whose_re_plans_are_all_cheaper_keeps_the_budget(monkeypatch):
 
     real = PlanningSession.plan_many
     monkeypatch.setattr(PlanningSession, "plan_many",
-                        lambda self, sets: [replace(r, cost=1.0) if r.solved else r for r in real(self, sets)])
+                        lambda self, sets, h2=False: [replace(r, cost=1.0) if r.solved else r for r in real(self, sets)])
     task = translate(DOMAIN, DETOURS)
     report, cost = attacked_optimum(
         task, "k=2,method=window,select=damage,cut=none,verify=1,planner=astar(lmcut()),keep=solvable")
@@ -401,7 +401,7 @@ def test_a_satisficing_prediction_goes_on_re_planning_while_a_block_finds_a_dear
                               budget=Budget(None))
     asked = []
 
-    def plan_many(sets):
+    def plan_many(sets, h2=False):
         asked.extend(next(iter(s)) for s in sets)
         return [PlanResult(SOLVED, costs[next(iter(s))], tuple(range(len(costs)))) for s in sets]  # avoids none
 

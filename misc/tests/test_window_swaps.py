@@ -22,7 +22,7 @@ class Planner:
         self.costs, self.asked = costs, []
         self.oracle = SimpleNamespace(jobs=1, planner=SimpleNamespace(optimal=optimal))
 
-    def plan_many(self, sets):
+    def plan_many(self, sets, h2=False):
         self.asked += list(sets)
         return [self.costs.get(frozenset(s), PlanResult(SOLVED, 10, tuple(sorted({0, 3, 4, 9} - set(s)))))
                 for s in sets]

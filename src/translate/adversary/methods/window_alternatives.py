@@ -24,6 +24,7 @@ from ..core.method import AttackContext, AttackResult
 from ..core.surface import split_name
 from ..oracle.fd_search import PlanResult
 from ..oracle.session import PlanningSession
+from ..relaxed.dead_ends import H2_PROOF
 
 
 # Fallbacks a group may pass over because its re-plan without them had no plan (keep=solvable)
@@ -57,13 +58,16 @@ def gain_of(answer: PlanResult, base_cost: float, spent: int) -> float:
 
 
 def replans(session: PlanningSession, result: AttackResult, removal_sets: list[frozenset[int]],
-            figures: dict, counter: str = "alternatives_calls") -> list[PlanResult]:
-    """Re-plans (in parallel), counted in `planner_calls` and `counter`, and kept as possible witnesses."""
+            figures: dict, counter: str | None = "alternatives_calls") -> list[PlanResult]:
+    """Re-plans (in parallel), those that searched counted in `planner_calls` and `counter`, and kept as
+    possible witnesses. A set h^2 proves dead needs no search (oracle/session.py)."""
     if not removal_sets:
         return []
-    replies = session.plan_many(removal_sets)
-    figures["planner_calls"] += len(replies)
-    figures[counter] += len(replies)
+    replies = session.plan_many(removal_sets, h2=True)
+    searched = sum(reply.message != H2_PROOF for reply in replies)
+    figures["planner_calls"] += searched
+    if counter:
+        figures[counter] += searched
     for reply in replies:
         result.remember(reply)
     return replies

@@ -42,7 +42,7 @@ from ..windows.plan_windows import matches_along
 from ..windows.table import WindowTable
 from ..windows.task_search import trace
 from ..windows.task_view import TaskView
-from .window_alternatives import Group, best_group, gain_of, learn, worth
+from .window_alternatives import Group, best_group, gain_of, learn, replans, worth
 from .window_prediction import AGENT, PRIMARY_CAP_S, prediction_session
 from .window_swaps import improve, swaps
 
@@ -299,10 +299,8 @@ def _verified(context: AttackContext, session: PlanningSession, result: AttackRe
             batch.append(candidate)
         if not batch:
             break
-        replies = session.plan_many([removed | model.units[c.unit].operators for c in batch])
-        figures["planner_calls"] += len(batch)
+        replies = replans(session, result, [removed | model.units[c.unit].operators for c in batch], figures, None)
         for candidate, reply in zip(batch, replies):
-            result.remember(reply)
             learn(known, reply)
             if reply.unsolvable and model.keep_solvable:
                 excluded.add(candidate.unit)  # and every superset of the removals: forbidden for good

@@ -6,9 +6,10 @@ re-plans reaches. Two optimal-agent examples: on tetris p03-4 k=4 greedy reaches
 couple's tent). A dearer set must break the final plan, because a plan that avoids it still costs the
 same. So a swap replaces one member with a unit of that plan, and the first swap that raises the cost is
 kept; the passes repeat until none does, or until `verify=` re-plans have run out of their time
-(data-network p02 k=2: blind search, which won the planner race, timed out on two swaps, 4 s where the whole
-attack had taken 0.7 s; on hiking ptesting-2-2-3, lmcut timed out on one, and the swap that reaches 13
-came later). This runs only against an optimal prediction. There a known plan that avoids the swapped
+(on hiking ptesting-2-2-3, lmcut timed out on one, and the swap that reaches 13 came later). A swap
+that leaves no plan is mostly proved so by h^2 without a search (data-network p02 k=2: blind search,
+which won the planner race, had spent its 2 s cap on two such swaps, 4 s where the whole attack had
+taken 0.7 s). This runs only against an optimal prediction. There a known plan that avoids the swapped
 set bounds its cost, so most swaps need no planner call. A satisficing agent's costs do not rise
 steadily as operators go, so the step is not used for it.
 """

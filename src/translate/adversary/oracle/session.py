@@ -14,8 +14,9 @@ from fast_downward.translate.sas_tasks import SASTask
 from ..core.budget import Budget
 from ..core.method import AttackContext
 from ..core.spec import Key, positive_float, positive_int
+from ..relaxed.dead_ends import H2_PROOF, DeadEnds
 from . import planner_config
-from .fd_search import DEFINITIVE, Oracle, PlanResult
+from .fd_search import DEFINITIVE, TIMEOUT, UNSOLVABLE, Oracle, PlanResult
 from .planner_config import PlannerConfig
 from .portfolio import race
 
@@ -40,6 +41,8 @@ class PlanningSession:
         self.oracle = Oracle(task, primary, budget, jobs=jobs, call_time_cap=call_time_cap)
         self.fallback_used = False
         self.fallback_reason = ""
+        self._dead_ends: DeadEnds | None = None  # built when plan_many(h2=True) first asks
+        self.h2_dead_ends = 0  # re-plans answered by h^2 instead of a search
 
     @classmethod
     def for_attack(cls, context: AttackContext) -> PlanningSession:
@@ -70,8 +73,30 @@ class PlanningSession:
             result = self.oracle.solve(removed)
         return result
 
-    def plan_many(self, removal_sets: Sequence[AbstractSet[int]]) -> list[PlanResult]:
-        return self.oracle.solve_many(removal_sets, cpu_limit=self._primary_cpu())
+    def plan_many(self, removal_sets: Sequence[AbstractSet[int]], h2: bool = False) -> list[PlanResult]:
+        """Re-plans in parallel, in input order. With `h2`, a set that h^2 proves to leave no plan is
+        answered unsolvable without a search: asked first on small tasks, after the search ran out of
+        time on larger ones. An exhausted optimal search proves the same only after a full state space:
+        on data-network p02 (k=2, keep=solvable) blind A* spent its 2 s cap on two such sets."""
+        if not h2:
+            return self.oracle.solve_many(removal_sets, cpu_limit=self._primary_cpu())
+        dead = self._dead_end_check()
+        first = [dead.ask_first and dead.is_dead(removed) for removed in removal_sets]
+        searched = iter(self.oracle.solve_many([removed for removed, known in zip(removal_sets, first) if not known],
+                                               cpu_limit=self._primary_cpu()))
+        replies = []
+        for removed, known in zip(removal_sets, first):
+            reply = None if known else next(searched)
+            if known or (reply.status == TIMEOUT and dead.available and not dead.ask_first and dead.is_dead(removed)):
+                self.h2_dead_ends += 1
+                reply = PlanResult(UNSOLVABLE, message=H2_PROOF)
+            replies.append(reply)
+        return replies
+
+    def _dead_end_check(self) -> DeadEnds:
+        if self._dead_ends is None:
+            self._dead_ends = DeadEnds(self.oracle.task)
+        return self._dead_ends
 
     def plan_fallback(self, removed: AbstractSet[int], cpu_limit: float | None = None) -> PlanResult | None:
         """One call of the fallback planner (not the primary's cap; `cpu_limit` CPU seconds if given), the
@@ -91,5 +116,6 @@ class PlanningSession:
         return {"planner": self.oracle.planner.name, "planner_primary": self.primary.name,
                 "planner_fallback_used": self.fallback_used, "planner_fallback_reason": self.fallback_reason,
                 "planner_calls": stats.calls, "planner_cache_hits": stats.cache_hits,
+                "planner_h2_dead_ends": self.h2_dead_ends,
                 "planner_seconds": round(stats.seconds, 3), "planner_results": dict(stats.by_status)}
 

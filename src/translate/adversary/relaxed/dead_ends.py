@@ -20,6 +20,7 @@ from fast_downward.translate.sas_tasks import SASTask
 from .h2 import H2Reachability, h2_native
 
 MAX_FACTS, MAX_WORK, ASK_FIRST_WORK = 10_000, 500_000_000, 20_000_000
+H2_PROOF = "h^2 dead end"  # the message of an unsolvable answer h^2 proved without a search
 
 
 class DeadEnds:

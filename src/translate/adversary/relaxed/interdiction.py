@@ -25,7 +25,7 @@ from typing import Any, Callable, Iterable
 
 from ..core.progress_log import ProgressLog
 from .hitting_sets import hitting_sets
-from .dead_ends import DeadEnds
+from .dead_ends import H2_PROOF, DeadEnds
 from ..oracle.fd_search import SOLVED, TIMEOUT, UNSOLVABLE, Oracle, PlanResult, parallel_map
 from ..oracle.portfolio import race, race_again
 from .reachability import RelaxedTask, goal_holds_initially
@@ -49,7 +49,7 @@ class Outcome:
 
 PROBE_TIME_FACTOR, PROBE_TIME_MIN_S = 2.0, 0.2
 QUICK_SEARCH_S = 1.0  # a search still running after this long first asks h^2 for a dead end
-H_MAX, H_2 = "h^max infinite", "h^2 dead end"  # unsolvability proved without a search
+H_MAX, H_2 = "h^max infinite", H2_PROOF  # unsolvability proved without a search
 PROBE_CANDIDATES = 50  # candidate removal sets refuted together by one probe (see _probe)
 
 
