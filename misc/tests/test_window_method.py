@@ -103,7 +103,7 @@ def one_window_table(tmp_path):
 
 def test_fill_completes_fewer_matches(fast_downward, tmp_path):
     path = one_window_table(tmp_path)
-    run = attack(fast_downward, f"k=3,cut=none,table={path},fill=random-plan,jobs=1", DOMAIN, AIR_CARGO / "p02.pddl")
+    run = attack(fast_downward, f"k=3,cut=none,select=rank,table={path},fill=random-plan,jobs=1", DOMAIN, AIR_CARGO / "p02.pddl")
     report = run.report()
     assert run.returncode == 0 and len(report["removed"]) == 3
     assert report["fill"]["removed"] == 3 - report["matches"]
@@ -287,9 +287,10 @@ def _in_process(task, domain_file, spec, agent=()):
 
 
 @pytest.mark.parametrize("where", ["air-cargo/p06", "hiking/ptesting-2-4-4"])
-def test_rank_is_the_default_and_hurts_at_least_as_much_as_the_first_match(where):
+def test_rank_hurts_at_least_as_much_as_the_first_match(where):
     """k=1: select=rank's search meets the first match too, and keeps the candidate raising h^FF most; on
-    hiking ptesting-2-4-4 that is strictly more than select=first's first match (20 vs 18)."""
+    hiking ptesting-2-4-4 that is strictly more than select=first's first match (20 vs 18). (select=auto
+    plays rank first: test_window_rank_check.py.)"""
     from conftest import translate
 
     if where.startswith("hiking"):
@@ -301,7 +302,7 @@ def test_rank_is_the_default_and_hurts_at_least_as_much_as_the_first_match(where
     else:
         domain, task = DOMAIN, translate(DOMAIN, AIR_CARGO / "p06.pddl")
     agent = ("--evaluator", "hff=ff()", "--search", "lazy_greedy([hff], preferred=[hff])")
-    ranked = _in_process(task, domain, "k=1,cut=none,fill=none", agent)
+    ranked = _in_process(task, domain, "k=1,cut=none,fill=none,select=rank", agent)
     first = _in_process(task, domain, "k=1,cut=none,fill=none,select=first", agent)
     assert ranked["table"].startswith("shipped:")
     assert ranked["select"] == "rank" and first["select"] == "first"

@@ -9,7 +9,8 @@ space is exhausted (then the attacked task is unsolvable), when the removals cut
 delete relaxation (keep=any; unsolvable too) or when time or expansions run out. That is
 select=first; the default, select=rank (window_rank), lets the same search only collect the matches
 and removes the k that raise h^FF most. Fewer than k matches leave the rest of the budget to fill=
-(by default select=damage).
+(by default select=damage); where the removals leave the predicted plan's cost as it was, select=damage
+attacks instead (window_rank_check).
 """
 
 from __future__ import annotations
@@ -39,6 +40,7 @@ from ..relaxed.cut import certified_cut
 from ..relaxed.reachability import RelaxedTask, unsupported_features
 from .fill import FILL_KEY, complete
 from .window_damage import DEFAULT_VERIFY, damage_ranked
+from .window_rank_check import damage_instead, rank_fell_short
 
 DEFAULT_SEARCH, DEFAULT_H = "astar", "add"
 DEFAULT_EXPANSIONS = 200_000
@@ -63,7 +65,8 @@ class WindowMethod(Method):
             "first: every match during the search, in order (Algorithm 2); plan: matches on the adversary's own plan "
             "first (stronger on some domains, slower: it searches to the goal); damage: units breaking the "
             "planner's plan, ranked by relaxed damage and table count, the best verify= re-planned; auto: "
-            "damage under keep=solvable, a surface, units or a Stackelberg task, else rank (first with damage=none)"),
+            "damage under keep=solvable, a surface, units or a Stackelberg task, else rank, checked by re-planning "
+            "the predicted plan without its removals (damage instead where that cost no more; first with damage=none)"),
         Key("verify", non_negative_int, DEFAULT_VERIFY,
             "select=damage: candidates re-planned at a time, best-ranked first, until one raises the cost (0: none, the estimate decides)"),
         Key("alternatives", choice("on", "off"), "on",
@@ -120,6 +123,7 @@ class WindowMethod(Method):
             return result
         result.extra["cut"] = "none"
         select = context.spec.options.get("select", "auto")
+        checked = select == "auto"  # rank's removals checked by a re-plan (window_rank_check)
         if select == "auto":
             # damage=none asks for Algorithm 2 as printed: matches removed as the search meets them
             printed = context.spec.options.get("damage") == "none"
@@ -141,7 +145,9 @@ class WindowMethod(Method):
         if select == "rank":
             self._ranked(context, table, algorithm, heuristic, result, view)
             result.extra["matches"] = result.extra["search_matches"]
-            return complete(context, result, auto="damage")
+            result = complete(context, result, auto="damage")
+            session = rank_fell_short(context, result) if checked else None
+            return result if session is None else complete(context, damage_instead(context, table, view, result, session))
         if select == "plan":
             self._plan_guided(context, table, algorithm, heuristic, result, view)
         if not self._full(context, result) and result.attacked_unsolvable is None:
