@@ -13,16 +13,19 @@ def test_rank_removals_that_raise_the_predicted_cost_are_kept():
     """p02 k=2: rank's two removals raise the optimal cost from 6 to 8; the check says so and rank stays."""
     task = translate(DOMAIN, AIR_CARGO / "p02.pddl")
     report, cost = attacked_optimum(task, f"k=2,cut=none,{LMCUT}")
-    assert report["select"] == "rank" and report["rank_check"] == {"planner": "astar(lmcut())", "base": 6, "attacked": 8}
+    assert report["select"] == "rank" and report["rank_check"] == {"planner": "astar(lmcut())", "base": 6, "attacked": 8,
+                                                                   "planned_attacked": True}
     assert cost == 8 and report["base_cost"] == 6
 
 
 def test_where_rank_leaves_the_cost_as_it_was_damage_attacks_instead():
-    """p06 k=1: rank's match leaves the optimal plan at 17; select=damage, played instead, reaches 18, as
-    select=damage does alone, and select=rank alone stays at 17."""
+    """p06 k=1: rank's match leaves the optimal plan at 17 (the unattacked optimal plan avoids it, so no
+    re-plan is needed to know); select=damage, played instead, reaches 18, as select=damage does alone,
+    and select=rank alone stays at 17."""
     task = translate(DOMAIN, AIR_CARGO / "p06.pddl")
     report, cost = attacked_optimum(task, f"k=1,cut=none,{LMCUT}")
     assert report["select"] == "damage" and report["rank_check"]["attacked"] == report["rank_check"]["base"] == 17
+    assert report["rank_check"]["planned_attacked"] is False
     assert any("select=damage attacked instead" in note for note in report["notes"])
     assert report["removals"][0]["reason"].startswith("window (select=damage)")
     _, damage = attacked_optimum(task, f"k=1,cut=none,select=damage,{LMCUT}")

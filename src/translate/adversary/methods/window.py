@@ -146,8 +146,9 @@ class WindowMethod(Method):
             self._ranked(context, table, algorithm, heuristic, result, view)
             result.extra["matches"] = result.extra["search_matches"]
             result = complete(context, result, auto="damage")
-            session = rank_fell_short(context, result) if checked else None
-            return result if session is None else complete(context, damage_instead(context, table, view, result, session))
+            if checked and rank_fell_short(context, result):
+                return complete(context, damage_instead(context, table, view, result))
+            return result
         if select == "plan":
             self._plan_guided(context, table, algorithm, heuristic, result, view)
         if not self._full(context, result) and result.attacked_unsolvable is None:

@@ -65,12 +65,11 @@ class Candidate:
 
 
 def damage_ranked(context: AttackContext, table: WindowTable, view: TaskView, result: AttackResult,
-                  verify: int, session: PlanningSession | None = None) -> None:
-    """The selection above; fills `result` (units, removals, extra["damage"]). `session`: the prediction's
-    session when the caller has one (window_rank_check), closed here like one made here."""
+                  verify: int) -> None:
+    """The selection above; fills `result` (units, removals, extra["damage"])."""
     model = context.model
     estimate = RelaxedEstimate(view)
-    session = session or prediction_session(context)
+    session = prediction_session(context)
     result.extra["threat"] = "agent-heuristic" if session.primary.name == AGENT else "blackbox"
     figures = {"rounds": 0, "candidates": 0, "relaxed_dead_ends": 0, "planner_calls": 1, "table_ranked": 0,
                "unverified": 0, "bounded": 0, "skipped_by_plan": 0, "no_rise": 0,

@@ -6,49 +6,65 @@ and lowered 2-2-4 (27 -> 23), where select=damage makes all three unsolvable at 
 every task at every k, by more than damage (k=1: +16.7 against +5.8, 6 tasks). So rank goes first, and
 the prediction (window_prediction: the agent's own search where it is satisficing and answers fast, else
 the optimal race) plans with and without its removals; where the attacked plan costs no more, select=damage
-attacks instead, on the same prediction session.
+attacks instead. An optimal plan that avoids the removals answers the second question without a call.
+The check has CHECK_S seconds, so that rank stays fast where the prediction is slow; damage then has
+the attack's budget (it plans the unattacked task again, in that time a small cost).
 """
 
 from __future__ import annotations
 
+from dataclasses import replace
+
+from ..core.budget import Budget
 from ..core.method import AttackContext, AttackResult
 from ..oracle.fd_search import PlanResult
-from ..oracle.session import PlanningSession
 from ..windows.table import WindowTable
 from ..windows.task_view import TaskView
 from .window_damage import DEFAULT_VERIFY, damage_ranked
 from .window_prediction import prediction_session
 
+# Seconds the check may take: where the prediction is slower, rank stays unchecked (without an agent search
+# barman's and floortile's optimal predictions took 4-57 s with damage after them, where rank takes 0.1-0.6 s).
+CHECK_S = 0.5
 
-def rank_fell_short(context: AttackContext, result: AttackResult) -> PlanningSession | None:
-    """The prediction session when rank's removals did not raise the predicted plan's cost (for
-    select=damage to go on with), else None; the check's figures go to `result.extra["rank_check"]`."""
+
+def rank_fell_short(context: AttackContext, result: AttackResult) -> bool:
+    """Whether rank's removals left the predicted plan's cost as it was (select=damage should attack
+    instead), asked within CHECK_S seconds; the figures go to `result.extra["rank_check"]`."""
     if not result.removals or result.attacked_unsolvable or context.budget.expired():
-        return None
-    session = prediction_session(context)
-    base = session.plan()
-    after = session.plan(frozenset(result.indices)) if base.solved else None
+        return False
+    remaining = context.budget.remaining()
+    session = prediction_session(replace(context, budget=Budget(CHECK_S if remaining is None else min(CHECK_S, remaining))))
+    try:
+        base = session.plan()
+        removed = frozenset(result.indices)
+        calls = session.oracle.stats.calls
+        if base.solved and session.oracle.planner.optimal and not removed & set(base.plan):
+            after = base  # an optimal plan that avoids the removals stays optimal: the cost did not rise
+        else:
+            after = session.plan(removed) if base.solved else None
+        result.extra["rank_check"] = {"planner": session.oracle.planner.name, "base": _shown(base),
+                                      "attacked": _shown(after) if after is not None else "not planned",
+                                      "planned_attacked": session.oracle.stats.calls > calls}
+    finally:
+        session.close()
     if result.base_cost is None:
         result.base_cost = base.cost
-    result.extra["rank_check"] = {"planner": session.oracle.planner.name, "base": _shown(base),
-                                  "attacked": _shown(after) if after is not None else "not planned"}
     if after is not None and after.solved and base.cost is not None and after.cost <= base.cost:
         context.log(f"Adversary window (rank): the predicted plan costs {after.cost:g} after its removals, "
                     f"{base.cost:g} before; select=damage instead")
-        return session
-    session.close()
-    return None
+        return True
+    return False
 
 
-def damage_instead(context: AttackContext, table: WindowTable, view: TaskView, rank: AttackResult,
-                   session: PlanningSession) -> AttackResult:
-    """select=damage's attack on the prediction `session` (closed after), in place of `rank`'s result,
-    whose notes and search figures it keeps (not its fill's)."""
+def damage_instead(context: AttackContext, table: WindowTable, view: TaskView, rank: AttackResult) -> AttackResult:
+    """select=damage's attack in place of `rank`'s result, whose notes and search figures it keeps (not
+    its fill's)."""
     instead = AttackResult(notes=rank.notes + ["select=auto: select=rank's removals did not raise the predicted "
                                                "plan's cost; select=damage attacked instead"],
                            extra={**{key: value for key, value in rank.extra.items() if key != "fill"},
                                   "select": "damage"})
-    damage_ranked(context, table, view, instead, context.spec.options.get("verify", DEFAULT_VERIFY), session)
+    damage_ranked(context, table, view, instead, context.spec.options.get("verify", DEFAULT_VERIFY))
     instead.extra["matches"] = instead.extra["damage"]["table_ranked"]
     return instead
 
