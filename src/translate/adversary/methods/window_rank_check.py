@@ -18,32 +18,39 @@ from dataclasses import replace
 from ..core.budget import Budget
 from ..core.method import AttackContext, AttackResult
 from ..oracle.fd_search import PlanResult
+from ..oracle.planner_config import PlannerConfig
+from ..oracle.session import PlanningSession
 from ..windows.table import WindowTable
 from ..windows.task_view import TaskView
 from .window_damage import DEFAULT_VERIFY, damage_ranked
 from .window_prediction import prediction_session
 
-# Seconds the check may take: where the prediction is slower, rank stays unchecked (without an agent search
-# barman's and floortile's optimal predictions took 4-57 s with damage after them, where rank takes 0.1-0.6 s).
+# Seconds each of the check's plans may take (a call's wall-clock cap, with FD's 0.5 s of grace and RLIMIT_CPU's
+# whole seconds: about 1 s where it runs out); where the prediction is slower, rank stays unchecked. Without an
+# agent search, barman's and floortile's optimal races took 4-57 s with damage after them, where rank takes
+# 0.1-0.6 s; with this cap, 1.1-1.7 s.
 CHECK_S = 0.5
 
 
 def rank_fell_short(context: AttackContext, result: AttackResult) -> bool:
     """Whether rank's removals left the predicted plan's cost as it was (select=damage should attack
-    instead), asked within CHECK_S seconds; the figures go to `result.extra["rank_check"]`."""
+    instead), each plan asked within CHECK_S seconds; the figures go to `result.extra["rank_check"]`."""
     if not result.removals or result.attacked_unsolvable or context.budget.expired():
         return False
     remaining = context.budget.remaining()
-    session = prediction_session(replace(context, budget=Budget(CHECK_S if remaining is None else min(CHECK_S, remaining))))
+    check_budget = Budget(CHECK_S if remaining is None else min(CHECK_S, remaining))  # also the agent's first plan
+    session = prediction_session(replace(context, budget=check_budget))
+    planner = session.oracle.planner
+    planner = planner.portfolio[0] if planner.portfolio else planner  # of the optimal race, lmcut alone
     try:
-        base = session.plan()
+        base = _plan(session, frozenset(), planner)
         removed = frozenset(result.indices)
         calls = session.oracle.stats.calls
-        if base.solved and session.oracle.planner.optimal and not removed & set(base.plan):
+        if base.solved and planner.optimal and not removed & set(base.plan):
             after = base  # an optimal plan that avoids the removals stays optimal: the cost did not rise
         else:
-            after = session.plan(removed) if base.solved else None
-        result.extra["rank_check"] = {"planner": session.oracle.planner.name, "base": _shown(base),
+            after = _plan(session, removed, planner) if base.solved else None
+        result.extra["rank_check"] = {"planner": planner.name, "base": _shown(base),
                                       "attacked": _shown(after) if after is not None else "not planned",
                                       "planned_attacked": session.oracle.stats.calls > calls}
     finally:
@@ -67,6 +74,11 @@ def damage_instead(context: AttackContext, table: WindowTable, view: TaskView, r
     damage_ranked(context, table, view, instead, context.spec.options.get("verify", DEFAULT_VERIFY))
     instead.extra["matches"] = instead.extra["damage"]["table_ranked"]
     return instead
+
+
+def _plan(session: PlanningSession, removed: frozenset[int], planner: PlannerConfig) -> PlanResult:
+    """One plan within CHECK_S seconds (a race of searches or the fallback would take longer)."""
+    return session.oracle.solve(removed, time_limit=CHECK_S, cpu_limit=CHECK_S, planner=planner)
 
 
 def _shown(answer: PlanResult) -> float | str:
