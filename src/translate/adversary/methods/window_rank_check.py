@@ -28,7 +28,7 @@ from .window_prediction import prediction_session
 # Seconds each of the check's plans may take (a call's wall-clock cap, with FD's 0.5 s of grace and RLIMIT_CPU's
 # whole seconds: about 1 s where it runs out); where the prediction is slower, rank stays unchecked. Without an
 # agent search, barman's and floortile's optimal races took 4-57 s with damage after them, where rank takes
-# 0.1-0.6 s; with this cap, 1.1-1.7 s.
+# 0.1-0.6 s; with this cap, 1.1-1.8 s.
 CHECK_S = 0.5
 
 
