@@ -98,3 +98,30 @@ def test_a_wall_clock_cap_gives_the_call_a_cpu_backstop_for_when_the_parent_dies
     finally:
         oracle.close()
     assert seen[:2] == [30 + fd_search.ORPHAN_MARGIN_S, 3] and len(seen) == 2
+
+
+def test_with_search_option_adds_to_the_outermost_call_of_the_last_search():
+    from adversarial_translate.adversary.oracle.planner_config import with_search_option
+
+    assert with_search_option(("--search", "astar(lmcut())"), "bound=7") == ("--search", "astar(lmcut(), bound=7)")
+    assert with_search_option(("--evaluator", "h=ff()", "--search", "lazy_greedy([h], preferred=[h])"),
+                              "max_time=0.5")[-1] == "lazy_greedy([h], preferred=[h], max_time=0.5)"
+    assert with_search_option(("--search", "eager_greedy()"), "max_time=1") == ("--search", "eager_greedy(max_time=1)")
+
+
+def test_a_time_capped_search_stops_itself_and_says_it_gave_up():
+    """FD's max_time ends blind A* on p06 (no answer in a CPU second) with SEARCH_UNSOLVED_INCOMPLETE: gave-up,
+    never unsolvable; an alias (lama-first) is capped as well, our own symbolic search is not."""
+    from adversarial_translate.adversary.oracle.fd_search import GAVE_UP
+    from adversarial_translate.adversary.oracle.planner_config import PlannerConfig, time_capped
+    from conftest import AIR_CARGO, DOMAIN, translate
+
+    capped = time_capped(from_text("astar(blind())"), 0.2)
+    assert capped.search_args == ("--search", "astar(blind(), max_time=0.2)") and capped.optimal
+    oracle = Oracle(translate(DOMAIN, AIR_CARGO / "p06.pddl"), capped, Budget(None), jobs=1)
+    try:
+        assert oracle.solve(time_limit=5).status == GAVE_UP
+    finally:
+        oracle.close()
+    assert "max_time=0.2" in time_capped(from_text("lama-first"), 0.2).search_args[-1]
+    assert time_capped(PlannerConfig("own", ("--search", "x()"), command=("own-binary",)), 0.2) is None

@@ -40,7 +40,7 @@ from ..relaxed.cut import certified_cut
 from ..relaxed.reachability import RelaxedTask, unsupported_features
 from .fill import FILL_KEY, complete
 from .window_damage import DEFAULT_VERIFY, damage_ranked
-from .window_rank_check import damage_instead, rank_fell_short
+from .window_rank_check import CHECK_S, RankCheck, damage_instead
 
 DEFAULT_SEARCH, DEFAULT_H = "astar", "add"
 DEFAULT_EXPANSIONS = 200_000
@@ -67,6 +67,9 @@ class WindowMethod(Method):
             "planner's plan, ranked by relaxed damage and table count, the best verify= re-planned; auto: "
             "damage under keep=solvable, a surface, units or a Stackelberg task, else rank, checked by re-planning "
             "the predicted plan without its removals (damage instead where that cost no more; first with damage=none)"),
+        Key("check-time", positive_float, CHECK_S,
+            "select=auto on a plain task: search seconds (FD's max_time) for each of the two plans that check "
+            "rank's removals, the first planned beside rank's search; where it runs out, rank stands unchecked"),
         Key("verify", non_negative_int, DEFAULT_VERIFY,
             "select=damage: candidates re-planned at a time, best-ranked first, until one raises the cost (0: none, the estimate decides)"),
         Key("alternatives", choice("on", "off"), "on",
@@ -143,12 +146,16 @@ class WindowMethod(Method):
             result.extra["matches"] = result.extra["damage"]["table_ranked"]
             return complete(context, result)
         if select == "rank":
-            self._ranked(context, table, algorithm, heuristic, result, view)
-            result.extra["matches"] = result.extra["search_matches"]
-            result = complete(context, result, auto="damage")
-            if checked and rank_fell_short(context, result):
-                return complete(context, damage_instead(context, table, view, result))
-            return result
+            check = RankCheck(context) if checked else None  # its first plan runs beside rank's search
+            try:
+                self._ranked(context, table, algorithm, heuristic, result, view)
+                result.extra["matches"] = result.extra["search_matches"]
+                result = complete(context, result, auto="damage")
+                fell_short = check is not None and check.fell_short(context, result)
+            finally:
+                if check is not None:
+                    check.close()
+            return complete(context, damage_instead(context, table, view, result)) if fell_short else result
         if select == "plan":
             self._plan_guided(context, table, algorithm, heuristic, result, view)
         if not self._full(context, result) and result.attacked_unsolvable is None:

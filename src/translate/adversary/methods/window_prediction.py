@@ -25,6 +25,18 @@ def prediction_threat(options: dict) -> str:
     return "agent-heuristic" if options.get("threat") == "agent-heuristic" else "blackbox"
 
 
+def agent_predicts(context: AttackContext) -> bool:
+    """Whether threat=auto asks the agent's own search first: a satisficing agent search is known and
+    no planner keys are given."""
+    options = context.spec.options
+    args = tuple(context.agent_search)
+    if options.get("threat", "auto") != "auto" or "--search" not in args:
+        return False
+    if options.get("planner") or options.get("planner-alias") or options.get("planner-time"):
+        return False
+    return not planner_config.is_optimal(args)
+
+
 def agent_first(context: AttackContext) -> PlanningSession | None:
     """threat=auto, a satisficing agent search known and no planner keys: the agent's own session, if
     it answers the unattacked task within AGENT_CAP_S CPU seconds (its answer stays in the cache).
@@ -34,14 +46,10 @@ def agent_first(context: AttackContext) -> PlanningSession | None:
     63 to 81 where the optimal race's reached 62, and data-network p03 to 131-138 where it reached
     101-133. Where the agent is slow (floortile: no plan in 8 s) the race predicts instead, as before.
     An optimal agent's plans are what the race predicts already."""
+    if not agent_predicts(context):
+        return None
     options = context.spec.options
     args = tuple(context.agent_search)
-    if options.get("threat", "auto") != "auto" or "--search" not in args:
-        return None
-    if options.get("planner") or options.get("planner-alias") or options.get("planner-time"):
-        return None
-    if planner_config.is_optimal(args):
-        return None
     _, fallback = planner_config.from_options(options)  # fallback=none: the agent uncapped
     session = PlanningSession(context.task, PlannerConfig(AGENT, args, optimal=False), fallback, context.budget,
                               jobs=options.get("jobs"), log=context.log, primary_cap=AGENT_CAP_S)

@@ -4,64 +4,105 @@ select=rank calls no planner: its removals raise h^FF, which the agent need not 
 paper's agent with cut=none, k <= 4, rank left hiking ptesting-2-2-3 and 2-4-3 at their unattacked cost
 and lowered 2-2-4 (27 -> 23), where select=damage makes all three unsolvable at k=2; on barman rank raised
 every task at every k, by more than damage (k=1: +16.7 against +5.8, 6 tasks). So rank goes first, and
-the prediction (window_prediction: the agent's own search where it is satisficing and answers fast, else
-the optimal race) plans with and without its removals; where the attacked plan costs no more, select=damage
-attacks instead. An optimal plan that avoids the removals answers the second question without a call.
-The check has CHECK_S seconds, so that rank stays fast where the prediction is slow; damage then has
-the attack's budget (it plans the unattacked task again, in that time a small cost).
+the predicting search (the agent's own where threat=auto would ask it first, else the planner keys, else
+lmcut) plans with and without its removals; where the attacked plan costs no more, select=damage attacks
+instead. An optimal plan that avoids the removals answers the second question without a call.
+Each plan may search CHECK_S seconds; FD's max_time stops it (a wall-clock cap of under a second costs FD's
+kill grace and RLIMIT_CPU's whole seconds: about 1 s a call), and the first runs beside rank's search
+(RankCheck). Damage then has the attack's budget.
 """
 
 from __future__ import annotations
 
-from dataclasses import replace
+import threading
+from concurrent.futures import ThreadPoolExecutor
 
+from ...resources import available_cores
 from ..core.budget import Budget
 from ..core.method import AttackContext, AttackResult
-from ..oracle.fd_search import PlanResult
-from ..oracle.planner_config import PlannerConfig
-from ..oracle.session import PlanningSession
+from ..oracle import planner_config
+from ..oracle.fd_search import Oracle, PlanResult
+from ..oracle.planner_config import PlannerConfig, time_capped
 from ..windows.table import WindowTable
 from ..windows.task_view import TaskView
 from .window_damage import DEFAULT_VERIFY, damage_ranked
-from .window_prediction import prediction_session
+from .window_prediction import AGENT, agent_predicts, prediction_threat
 
-# Seconds each of the check's plans may take (a call's wall-clock cap, with FD's 0.5 s of grace and RLIMIT_CPU's
-# whole seconds: about 1 s where it runs out); where the prediction is slower, rank stays unchecked. Without an
-# agent search, barman's and floortile's optimal races took 4-57 s with damage after them, where rank takes
-# 0.1-0.6 s; with this cap, 1.1-1.8 s.
-CHECK_S = 0.5
+# Search seconds for each of the check's plans (FD's max_time; check-time=). air-cargo p06's optimal plan
+# (make example) takes lmcut 0.40-0.75 s, hiking's the paper's agent milliseconds. Where the plan is out of
+# reach, this is what the check costs: without an agent search, barman's and floortile's lmcut plans take
+# 4-57 s, and their attacks ~1.05 s where rank alone takes 0.1-0.6 s (check-time=0.1 makes that ~0.15 s).
+CHECK_S = 1.0
+LOAD_S = 0.5  # wall-clock seconds on top for FD to read the task before max_time starts counting
 
 
-def rank_fell_short(context: AttackContext, result: AttackResult) -> bool:
-    """Whether rank's removals left the predicted plan's cost as it was (select=damage should attack
-    instead), each plan asked within CHECK_S seconds; the figures go to `result.extra["rank_check"]`."""
-    if not result.removals or result.attacked_unsolvable or context.budget.expired():
-        return False
-    remaining = context.budget.remaining()
-    check_budget = Budget(CHECK_S if remaining is None else min(CHECK_S, remaining))  # also the agent's first plan
-    session = prediction_session(replace(context, budget=check_budget))
-    planner = session.oracle.planner
-    planner = planner.portfolio[0] if planner.portfolio else planner  # of the optimal race, lmcut alone
-    try:
-        base = _plan(session, frozenset(), planner)
+class RankCheck:
+    """The check of one select=rank attack. Its first question, the unattacked task's plan, does not depend
+    on rank's removals: with a second core it is asked in the background while rank searches, so that
+    where the plan is out of reach (barman, floortile) the check costs what rank's own search leaves over."""
+
+    def __init__(self, context: AttackContext) -> None:
+        self.seconds = check_seconds(context)
+        self.planner = check_planner(context)
+        capped = time_capped(self.planner, self.seconds)
+        self.limit = self.seconds + LOAD_S if capped else self.seconds
+        self.oracle = Oracle(context.task, capped or self.planner, Budget(context.budget.remaining()), jobs=1)
+        self._stop = threading.Event()
+        self._pool = ThreadPoolExecutor(max_workers=1) if available_cores() > 1 else None
+        self._base = self._pool.submit(self._plan, frozenset()) if self._pool else None
+
+    def _plan(self, removed: frozenset[int]) -> PlanResult:
+        return self.oracle.solve(removed, time_limit=self.limit, cancel=self._stop, cpu_limit=self.limit)
+
+    def fell_short(self, context: AttackContext, result: AttackResult) -> bool:
+        """Whether rank's removals left the predicted plan's cost as it was (select=damage should attack
+        instead); the figures go to `result.extra["rank_check"]`."""
+        if not result.removals or result.attacked_unsolvable or context.budget.expired():
+            return False
+        base = self._base.result() if self._base else self._plan(frozenset())
         removed = frozenset(result.indices)
-        calls = session.oracle.stats.calls
-        if base.solved and planner.optimal and not removed & set(base.plan):
+        if base.solved and self.planner.optimal and not removed & set(base.plan):
             after = base  # an optimal plan that avoids the removals stays optimal: the cost did not rise
         else:
-            after = _plan(session, removed, planner) if base.solved else None
-        result.extra["rank_check"] = {"planner": planner.name, "base": _shown(base),
+            after = self._plan(removed) if base.solved else None
+        result.extra["rank_check"] = {"planner": self.planner.name, "seconds": self.seconds, "base": _shown(base),
                                       "attacked": _shown(after) if after is not None else "not planned",
-                                      "planned_attacked": session.oracle.stats.calls > calls}
-    finally:
-        session.close()
-    if result.base_cost is None:
-        result.base_cost = base.cost
-    if after is not None and after.solved and base.cost is not None and after.cost <= base.cost:
-        context.log(f"Adversary window (rank): the predicted plan costs {after.cost:g} after its removals, "
-                    f"{base.cost:g} before; select=damage instead")
-        return True
-    return False
+                                      "planned_attacked": self.oracle.stats.calls > 1}
+        if result.base_cost is None:
+            result.base_cost = base.cost
+        if after is not None and after.solved and base.cost is not None and after.cost <= base.cost:
+            context.log(f"Adversary window (rank): the predicted plan costs {after.cost:g} after its removals, "
+                        f"{base.cost:g} before; select=damage instead")
+            return True
+        return False
+
+    def close(self) -> None:
+        """Stop a plan still running (rank ended without removals to check) and let the task go."""
+        self._stop.set()
+        if self._pool:
+            self._pool.shutdown(wait=True)
+        self.oracle.close()
+
+
+def check_seconds(context: AttackContext) -> float:
+    """Search seconds for each of the check's plans: check-time= (CHECK_S), and at most a third of what is
+    left (two plans, and damage after them)."""
+    seconds = context.spec.options.get("check-time", CHECK_S)
+    remaining = context.budget.remaining()
+    return seconds if remaining is None else round(min(seconds, remaining / 3), 3)
+
+
+def check_planner(context: AttackContext) -> PlannerConfig:
+    """Whose plans the check predicts, as select=damage would ask first (window_prediction): the agent's own
+    search, else the planner keys, else lmcut (the first of the optimal race, alone: a race would not end
+    within the check's seconds)."""
+    options = context.spec.options
+    args = tuple(context.agent_search)
+    if agent_predicts(context) or (prediction_threat(options) == "agent-heuristic" and "--search" in args):
+        return PlannerConfig(AGENT, args, optimal=planner_config.is_optimal(args))
+    if options.get("planner") or options.get("planner-alias"):
+        return planner_config.from_options(options)[0]
+    return planner_config.optimal_planner(planner_config.AUTO).portfolio[0]
 
 
 def damage_instead(context: AttackContext, table: WindowTable, view: TaskView, rank: AttackResult) -> AttackResult:
@@ -74,11 +115,6 @@ def damage_instead(context: AttackContext, table: WindowTable, view: TaskView, r
     damage_ranked(context, table, view, instead, context.spec.options.get("verify", DEFAULT_VERIFY))
     instead.extra["matches"] = instead.extra["damage"]["table_ranked"]
     return instead
-
-
-def _plan(session: PlanningSession, removed: frozenset[int], planner: PlannerConfig) -> PlanResult:
-    """One plan within CHECK_S seconds (a race of searches or the fallback would take longer)."""
-    return session.oracle.solve(removed, time_limit=CHECK_S, cpu_limit=CHECK_S, planner=planner)
 
 
 def _shown(answer: PlanResult) -> float | str:

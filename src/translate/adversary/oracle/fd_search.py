@@ -26,7 +26,7 @@ from ... import fd_install
 from ...errors import OracleError, code
 from ...resources import available_cores
 from ..core.budget import MIN_CALL_S, Budget
-from .planner_config import PlannerConfig
+from .planner_config import PlannerConfig, with_search_option
 from .processes import CANCEL_POLL_S, LIVE, BinaryRun, outgrown, stop_all_calls  # noqa: F401 (stop_all_calls: the translator's)
 from .render import SASText
 from .symbolic_servers import SymbolicServers
@@ -205,12 +205,9 @@ class Oracle:
                             list(zip(removal_sets, starts)), self.jobs)
 
     def _search_args(self, bound: float | None, planner: PlannerConfig) -> list[str]:
-        args = list(planner.search_args)
-        if bound is not None:
-            index = len(args) - 1 - args[::-1].index("--search")
-            config = args[index + 1]
-            args[index + 1] = _with_bound(config, bound)
-        return args
+        if bound is None:
+            return list(planner.search_args)
+        return list(with_search_option(planner.search_args, f"bound={int(bound)}"))
 
     def run_binary(self, removed: AbstractSet[int], args: Sequence[str], limit: float | None,
                    cancel: threading.Event | None = None, initial: Sequence[int] | None = None,
@@ -342,16 +339,6 @@ def _latest_plan(path: Path) -> Path:
     for older in numbered[:-1]:
         older.unlink()
     return numbered[-1]
-
-
-def _with_bound(config: str, bound: float) -> str:
-    """Add `bound=B` to the outermost search call of an FD search string."""
-    config = config.rstrip()
-    if not config.endswith(")"):
-        raise ValueError(f"cannot add a bound to search {config!r}")
-    inner = config[: -1]
-    separator = "" if inner.endswith("(") else ", "
-    return f"{inner}{separator}bound={int(bound)})"
 
 
 def removal_sets_adding(base: AbstractSet[int], candidates: Iterable[int]) -> list[frozenset[int]]:

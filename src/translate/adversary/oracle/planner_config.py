@@ -94,6 +94,45 @@ def _symbolic(text: str) -> PlannerConfig:
                          whole_task=True)
 
 
+def with_search_option(search_args: tuple[str, ...], option: str) -> tuple[str, ...]:
+    """`search_args` with `option` (`bound=B`, `max_time=T`) added to the outermost call of the last
+    `--search`: FD's search algorithms all take both."""
+    args = list(search_args)
+    index = len(args) - 1 - args[::-1].index("--search")
+    args[index + 1] = _with_option(args[index + 1].strip(), option, depth=0)
+    return tuple(args)
+
+
+def _with_option(config: str, option: str, depth: int) -> str:
+    """`option` in the search call of `config`, inside FD's `let(name, definition, body)` bindings (FD 26's
+    aliases: lama-first is a let of h^lm around a let of h^FF around lazy_greedy)."""
+    call = _CALL.match(config)
+    if call is None or not config.endswith(")") or depth > 20:
+        raise ValueError(f"cannot add {option} to search {config!r}")
+    inner = config[call.end():-1]
+    if call.group(1) == "let":
+        parts = split_top_level(inner)
+        body = _with_option(parts[-1].strip(), option, depth + 1)
+        return f"{config[:call.end()]}{','.join(parts[:-1])}, {body})"
+    return f"{config[:-1]}{'' if not inner.strip() else ', '}{option})"
+
+
+def time_capped(planner: PlannerConfig, seconds: float) -> PlannerConfig | None:
+    """`planner` whose search stops itself after `seconds` of searching (FD's max_time, exit code
+    SEARCH_UNSOLVED_INCOMPLETE), where a sub-second wall-clock cap would cost FD's kill grace and
+    RLIMIT_CPU's whole seconds; None for our own symbolic search or a search FD will not cap."""
+    if planner.command or "--search" not in planner.search_args:
+        return None
+    try:
+        probe = with_search_option(planner.search_args, "max_time=1")
+    except ValueError:
+        return None
+    if planner_check.rejection(probe) is not None:  # asked once per planner (cached)
+        return None
+    return PlannerConfig(f"{planner.name} (max_time={seconds:g})",
+                         with_search_option(planner.search_args, f"max_time={seconds:g}"), planner.optimal)
+
+
 def portfolio_searches() -> tuple[str, ...]:
     """What planner=auto races: FD's A* searches, and the symbolic search where it can run."""
     symbolic_search = (SYMBOLIC,) if symbolic.available() else ()
