@@ -37,6 +37,12 @@ def agent_predicts(context: AttackContext) -> bool:
     return not planner_config.is_optimal(args)
 
 
+def agent_planner(context: AttackContext) -> PlannerConfig | None:
+    """The agent's own search as a planner, when the driver passed one on."""
+    args = tuple(context.agent_search)
+    return PlannerConfig(AGENT, args, optimal=planner_config.is_optimal(args)) if "--search" in args else None
+
+
 def agent_first(context: AttackContext) -> PlanningSession | None:
     """threat=auto, a satisficing agent search known and no planner keys: the agent's own session, if
     it answers the unattacked task within AGENT_CAP_S CPU seconds (its answer stays in the cache).
@@ -79,9 +85,9 @@ def prediction_session(context: AttackContext) -> PlanningSession:
     primary_cap = None if cap else PRIMARY_CAP_S
     if not (cap or options.get("planner") or options.get("planner-alias")):
         primary = planner_config.optimal_planner(planner_config.AUTO)  # lmcut, ipdb and blind race once
-    if prediction_threat(options) == "agent-heuristic" and "--search" in context.agent_search:
-        args = tuple(context.agent_search)
-        primary = PlannerConfig(AGENT, args, optimal=planner_config.is_optimal(args))
+    agent = agent_planner(context)
+    if agent is not None and prediction_threat(options) == "agent-heuristic":
+        primary = agent
         fallback = fallback or planner_config.from_text(planner_config.DEFAULT_FALLBACK)
         primary_cap = None  # the agent's own plans are the prediction: no cap takes them away
     return PlanningSession(context.task, primary, fallback, context.budget, jobs=options.get("jobs"),

@@ -26,7 +26,7 @@ from ..oracle.planner_config import PlannerConfig, time_capped
 from ..windows.table import WindowTable
 from ..windows.task_view import TaskView
 from .window_damage import DEFAULT_VERIFY, damage_ranked
-from .window_prediction import AGENT, agent_predicts, prediction_threat
+from .window_prediction import agent_planner, agent_predicts, prediction_threat
 
 # Search seconds for each of the check's plans (FD's max_time; check-time=). air-cargo p06's optimal plan
 # (make example) takes lmcut 0.40-0.75 s, hiking's the paper's agent milliseconds. Where the plan is out of
@@ -97,9 +97,9 @@ def check_planner(context: AttackContext) -> PlannerConfig:
     search, else the planner keys, else lmcut (the first of the optimal race, alone: a race would not end
     within the check's seconds)."""
     options = context.spec.options
-    args = tuple(context.agent_search)
-    if agent_predicts(context) or (prediction_threat(options) == "agent-heuristic" and "--search" in args):
-        return PlannerConfig(AGENT, args, optimal=planner_config.is_optimal(args))
+    agent = agent_planner(context)
+    if agent is not None and (agent_predicts(context) or prediction_threat(options) == "agent-heuristic"):
+        return agent
     if options.get("planner") or options.get("planner-alias"):
         return planner_config.from_options(options)[0]
     return planner_config.optimal_planner(planner_config.AUTO).portfolio[0]

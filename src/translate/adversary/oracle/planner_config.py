@@ -95,8 +95,8 @@ def _symbolic(text: str) -> PlannerConfig:
 
 
 def with_search_option(search_args: tuple[str, ...], option: str) -> tuple[str, ...]:
-    """`search_args` with `option` (`bound=B`, `max_time=T`) added to the outermost call of the last
-    `--search`: FD's search algorithms all take both."""
+    """`search_args` with `option` (`bound=B`, `max_time=T`) added to the search algorithm's call of the last
+    `--search` (inside any `let` bindings): FD's search algorithms all take both."""
     args = list(search_args)
     index = len(args) - 1 - args[::-1].index("--search")
     args[index + 1] = _with_option(args[index + 1].strip(), option, depth=0)
