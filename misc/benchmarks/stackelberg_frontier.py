@@ -42,19 +42,21 @@ OPEN_STATUS = {"out-of-memory": "memory", "timeout": "timeout", "gave-up": "erro
 
 
 def run_ours(domain: Path, problem: Path, time_limit: float, memory_mb: int,
-             cpus: set[int] | None = None) -> dict[str, Any]:
-    """`./robustness-curve.py` on one task under the limits (on `cpus`): status, seconds, peak MB, frontier."""
+             cpus: set[int] | None = None, extra: Sequence[str] = ()) -> dict[str, Any]:
+    """`./robustness-curve.py` on one task under the limits (on `cpus`, with `extra` options): status,
+    seconds, peak MB, frontier, and the planner that answered (planner=auto: the race's winner)."""
     with tempfile.TemporaryDirectory(prefix="stackelberg-ours-") as folder:
         cwd = Path(folder)
         # Our own time limit a little below the hard one, so an unfinished frontier is reported, not killed.
         command = [sys.executable, str(REPO / "robustness-curve.py"), str(domain.resolve()), str(problem.resolve()),
-                   "--time-limit", str(max(1.0, time_limit - 5)), "--out", str(cwd / "out")]
+                   "--time-limit", str(max(1.0, time_limit - 5)), "--out", str(cwd / "out"), *extra]
         ended, returncode, seconds, peak_mb = run_command(command, cwd, time_limit, memory_mb, cpus)
-        written = cwd / "out" / "frontier.json"
-        frontier, status, message = None, ended, ""
+        written, curve = cwd / "out" / "frontier.json", cwd / "out" / "curve.json"
+        frontier, status, message, planner = None, ended, "", None
         if ended == "exited":
             if returncode == 0 and written.is_file():
                 data = json.loads(written.read_text())
+                planner = json.loads(curve.read_text()).get("planner") if curve.is_file() else None
                 frontier = [{"budget": p["budget"], "optimum": p["optimum"]} for p in data["frontier"]]
                 # an unfinished frontier says why; "memory" and "timeout" as for the peer's runs
                 status = "complete" if data["complete"] else OPEN_STATUS.get(data.get("open_because"), "timeout")
@@ -62,7 +64,7 @@ def run_ours(domain: Path, problem: Path, time_limit: float, memory_mb: int,
                 log = (cwd / "peer.log").read_text(errors="replace").strip().splitlines()
                 status, message = "error", f"exit code {returncode}: {log[-1] if log else ''}"
     return {"status": status, "seconds": round(seconds, 2), "peak_mb": round(peak_mb, 1),
-            "frontier": frontier, "returncode": returncode, "message": message}
+            "frontier": frontier, "returncode": returncode, "message": message, "planner": planner}
 
 
 def run_both(domain: Path, problem: Path, args: argparse.Namespace, cores: list[int]) -> tuple[dict, dict | None]:

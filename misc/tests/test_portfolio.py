@@ -269,8 +269,11 @@ class _TimedOracle:
 
     def solve(self, removed, bound, time_limit, planner, stop, initial, cpu_limit):
         from adversarial_translate.adversary.oracle.fd_search import PlanResult
-        if stop.wait(self.seconds.get(planner.name, 30.0)):
+        seconds = self.seconds.get(planner.name, 30.0)
+        if stop.wait(abs(seconds)):
             return PlanResult("skipped", planner=planner.name)
+        if seconds < 0:  # a negative time: it runs out of memory then
+            return PlanResult("out-of-memory", planner=planner.name)
         return PlanResult("solved", cost=4.0, planner=planner.name)
 
     def switch_planner(self, planner) -> None:
@@ -287,3 +290,42 @@ def test_blind_answering_first_waits_a_moment_for_an_informed_search(monkeypatch
     oracle = _TimedOracle({"astar(blind())": 0.3, "astar(ipdb())": ipdb_s})
     result = portfolio.race(oracle)
     assert result.solved and oracle.planner.name == expected
+
+
+@pytest.mark.parametrize("cores, expected", [(1, "astar(ipdb())"), (2, "astar(lmcut())")])
+def test_on_one_core_lmcut_starts_later(monkeypatch, cores, expected):
+    """On one core every candidate that loses costs the winner its share, and lmcut, the slowest where it loses,
+    starts after ONE_CORE_STARTS: here ipdb answers at 0.3 s, before lmcut has started (it would answer 0.1 s
+    after its start); with two cores lmcut starts at once and answers first."""
+    from adversarial_translate.adversary.oracle import portfolio
+    monkeypatch.setattr(portfolio, "STARTS", {})
+    monkeypatch.setattr(portfolio, "ONE_CORE_STARTS", {"astar(lmcut())": (1.0, 1.0)})
+    monkeypatch.setattr(portfolio, "available_cores", lambda: cores)
+    oracle = _TimedOracle({"astar(lmcut())": 0.1, "astar(ipdb())": 0.3})
+    result = portfolio.race(oracle)
+    assert result.solved and oracle.planner.name == expected
+
+
+def test_a_late_start_on_one_core_needs_another_candidate_starting_at_once():
+    """Raced again among the others (race_again, replace_after_memory), lmcut alone starts at once."""
+    from adversarial_translate.adversary.oracle import portfolio
+    lmcut, ipdb = from_text("astar(lmcut())"), from_text("astar(ipdb())")
+    delays, late = portfolio._delays([lmcut, ipdb], 300.0, 1)
+    assert late == {"astar(lmcut())"} and delays["astar(lmcut())"] > 0
+    assert portfolio._delays([lmcut, ipdb], 300.0, 2) == ({"astar(ipdb())": portfolio._seconds(
+        portfolio.STARTS["astar(ipdb())"], 300.0)}, set())
+    assert portfolio._delays([lmcut], 300.0, 1) == ({}, set())
+
+
+def test_on_one_core_lmcut_starts_once_one_other_candidate_is_left(monkeypatch):
+    """Where the others leave the race early (nomystery prob06: the symbolic search out of memory, blind at its
+    window), lmcut starts then and not at its latest start (30 s here)."""
+    import time
+    from adversarial_translate.adversary.oracle import portfolio
+    monkeypatch.setattr(portfolio, "STARTS", {})
+    monkeypatch.setattr(portfolio, "ONE_CORE_STARTS", {"astar(lmcut())": (30.0, 1.0)})
+    monkeypatch.setattr(portfolio, "available_cores", lambda: 1)
+    oracle = _TimedOracle({"astar(lmcut())": 0.2, "astar(ipdb())": 20.0, "symbolic()": -0.1, "astar(blind())": -0.1})
+    started = time.monotonic()
+    result = portfolio.race(oracle)
+    assert result.solved and oracle.planner.name == "astar(lmcut())" and time.monotonic() - started < 5

@@ -12,7 +12,8 @@ exact attack (relaxed/interdiction.py) it runs out of its short time cap on (rac
 Side by side costs CPU time, which FD's limits count (core/budget.py). So each candidate but the
 first has a window (WINDOWS: seconds, and a share of the time left) after which it stops: blind
 soon (it fills memory on large tasks), ipdb later (its pattern search takes seconds before it
-pays off); lmcut, the former default, goes on to the end. The others start 30 ms later (STARTS).
+pays off); lmcut, the former default, goes on to the end. The others start 30 ms later (STARTS); on one core
+lmcut starts once at most one other is left, or later at the latest (ONE_CORE_STARTS).
 Side by side costs memory too: each candidate but the first stops once it holds more than its memory
 window (MEMORY_WINDOWS), and once they hold more than RACE_MEMORY_MB together the one that started last
 stops, so four searches at once do not hold four searches' worth of memory.
@@ -20,14 +21,16 @@ stops, so four searches at once do not hold four searches' worth of memory.
 
 from __future__ import annotations
 
+import threading
 import time
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from typing import AbstractSet, Callable, Sequence
 
+from ...resources import available_cores
 from ..core.budget import MIN_CALL_S
 from .fd_search import DEFINITIVE, SKIPPED, TIMEOUT, Oracle, PlanResult
 from .planner_config import PlannerConfig
-from .processes import CallStop, SharedWindow
+from .processes import CANCEL_POLL_S, CallStop, SharedWindow
 
 # candidate search -> (seconds, share of the time left): it stops at the smaller; absent: no window.
 WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (2.0, 0.02), "symbolic()": (60.0, 0.20)}
@@ -44,6 +47,18 @@ WINDOWS = {"astar(ipdb())": (60.0, 0.20), "astar(blind())": (2.0, 0.02), "symbol
 # answers within a second took up to 0.4 s more (data-network p09 1.1 -> 1.5 s). Without blind, tetris p05-6 took
 # 40 s and was not proved (blind answers it in 0.47 s alone, lmcut in 11 s; the symbolic search fills CUDD's cap).
 STARTS = {"symbolic()": (0.03, 0.01), "astar(ipdb())": (0.03, 0.01), "astar(blind())": (0.03, 0.01)}
+# On one core (taskset, a one-core Slurm job, stackelberg_frontier.py --concurrent) the candidates share it, and
+# each one that loses costs the winner its share: racing took 2.8x the fastest candidate alone on floortile
+# p01-4-3-2 (compiled; the symbolic search wins) and 3.2-3.9x on Stackelberg transport p02 (ipdb), the whole
+# frontier, 20 tasks' median 1.53x (misc/benchmarks/one_core_race.py). There lmcut, which has no window, is the
+# slowest where it loses (15-52 s on transport where ipdb takes 1-6 s; over 55 s on floortile), and it wins
+# alone only where the others stop early (nomystery prob06: the symbolic search out of memory, blind at its
+# window; lmcut 34-44 s) or answer about as fast (tiny tasks). So on one core such a candidate starts once at
+# most one other is still in the race, or at the latest after (seconds, share of the time left, the smaller).
+# Paired runs, old and new at once on a core each, 300 s, the 20 tasks twice: 0.91x the time (geometric mean;
+# floortile 0.72x, transport p02 0.68-0.82x, hiking ptesting-2-4-3 0.73x), tasks under a second where lmcut
+# had answered first up to 0.35 s slower (1.2x), the same frontiers.
+ONE_CORE_STARTS = {"astar(lmcut())": (10.0, 0.05)}
 # candidate -> the resident MB it may hold while racing (the winner, after, has no window): one that
 # outgrows it stops and answers "out of memory". On nomystery-tc1 prob20 (Stackelberg) lmcut answers
 # in 12 MB while the symbolic search grew to 344 MB and ipdb to 135 MB; where they win they held
@@ -81,7 +96,8 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
     if not candidates:
         return oracle.solve(removed, bound, time_limit, cpu_limit=cpu_limit)
     started, remaining = time.monotonic(), oracle.budget.remaining()
-    delays = {c.name: _seconds(STARTS[c.name], remaining) for c in candidates[1:] if c.name in STARTS}
+    delays, late = _delays(candidates, remaining, available_cores())
+    joins = {name: threading.Event() for name in late}  # set: a late candidate may start now
     closes = {}
     for candidate in candidates[1:]:
         if candidate.name in WINDOWS:
@@ -104,9 +120,13 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
 
     with ThreadPoolExecutor(max_workers=len(candidates)) as pool:
         running = {pool.submit(_after, delays.get(c.name, 0.0), stops[c.name], c.name,
-                               lambda c=c: oracle.solve(removed, bound, time_limit, c, stops[c.name], None, cpu_limit)): c
+                               lambda c=c: oracle.solve(removed, bound, time_limit, c, stops[c.name], None, cpu_limit),
+                               joins.get(c.name)): c
                    for c in candidates}
         while running:
+            if sum(c.name not in joins for c in running.values()) <= 1:
+                for join in joins.values():
+                    join.set()
             deadlines = [closes[c.name] for c in running.values() if c.name in closes and not stops[c.name].is_set()]
             deadlines += [grace_until] if first else []
             timeout = max(0.0, min(deadlines) - time.monotonic()) if deadlines else None
@@ -135,17 +155,36 @@ def race(oracle: Oracle, removed: AbstractSet[int] = frozenset(), cpu_limit: flo
     return results[candidates[0].name]
 
 
+def _delays(candidates: Sequence[PlannerConfig], remaining: float | None,
+            cores: int) -> tuple[dict[str, float], set[str]]:
+    """When each candidate starts at the latest (seconds after the race's start; absent: at once), and which
+    of them start earlier once at most one other is left: STARTS for all but the first, and on one core
+    ONE_CORE_STARTS, unless that would leave no candidate starting at once."""
+    delays = {c.name: _seconds(STARTS[c.name], remaining) for c in candidates[1:] if c.name in STARTS}
+    late = {c.name for c in candidates if c.name in ONE_CORE_STARTS} if cores == 1 else set()
+    if late and all(c.name in late for c in candidates):
+        late = set()
+    delays.update({name: _seconds(ONE_CORE_STARTS[name], remaining) for name in late})
+    return delays, late
+
+
 def _seconds(setting: tuple[float, float], remaining: float | None) -> float:
     """A (seconds, share of the time left) setting: the smaller of the two."""
     seconds, share = setting
     return seconds if remaining is None else min(seconds, share * remaining)
 
 
-def _after(delay: float, stop: CallStop, name: str, call: Callable[[], PlanResult]) -> PlanResult:
-    """`call()` once `delay` seconds have passed, unless the race ended before; after it, the call
-    holds nothing of the race's shared memory window."""
-    if delay > 0 and stop.wait(delay):
-        return PlanResult(SKIPPED, planner=name, message="the race ended before its start")
+def _after(delay: float, stop: CallStop, name: str, call: Callable[[], PlanResult],
+           join: threading.Event | None = None) -> PlanResult:
+    """`call()` once `delay` seconds have passed (or `join` is set), unless the race ended before; after it,
+    the call holds nothing of the race's shared memory window."""
+    until = time.monotonic() + delay
+    while delay > 0 and not (join is not None and join.is_set()):
+        left = until - time.monotonic()
+        if left <= 0:
+            break
+        if stop.wait(left if join is None else min(left, CANCEL_POLL_S)):
+            return PlanResult(SKIPPED, planner=name, message="the race ended before its start")
     try:
         return call()
     finally:
