@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from adversarial_translate import __version__, fd_install
+from adversarial_translate import fd_install, version
 from adversarial_translate.errors import AdversaryError, UsageError, exit_on, signal_exit_code
 
 from . import arguments, online_search, run_lock, stopping, translate_step
@@ -40,7 +40,7 @@ def main(argv: list[str] | None = None) -> None:
         if "-h" in argv or "--help" in argv:
             print(arguments.method_help())
         if "--version" in argv or "-v" in argv:
-            print(f"adversarial-downward {__version__} (Fast Downward {fd_install.fd_version()})")
+            print(f"adversarial-downward {version()} (Fast Downward {fd_install.fd_version()})")
             sys.exit(0)
         fd_argv, options = arguments.split_adversary_args(argv)
         fd_main = fd_install.driver_module("main")

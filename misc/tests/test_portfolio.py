@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 from adversarial_translate.adversary.core.budget import Budget
-from adversarial_translate.adversary.oracle import processes
+from adversarial_translate.adversary.oracle import planner_check, processes
 from adversarial_translate.adversary.oracle.fd_search import Oracle
 from adversarial_translate.adversary.oracle.planner_config import from_text, optimal_planner, portfolio_searches
 from adversarial_translate.adversary.oracle.portfolio import race, replace_after_memory
@@ -18,6 +18,13 @@ def test_auto_is_the_portfolio_and_an_optimal_search():
     assert auto.optimal and [c.name for c in auto.portfolio] == list(portfolio_searches())
     assert optimal_planner(None).portfolio  # the default of the exact methods
     assert not optimal_planner("astar(lmcut())").portfolio
+
+
+def test_fd_accepts_every_candidate():
+    """auto's candidates are not checked at run time (optimal_planner): FD's search binary accepts each."""
+    for candidate in optimal_planner("auto").portfolio:
+        if not candidate.command:  # the symbolic search is ours, not FD's
+            assert planner_check.rejection(candidate.search_args) is None, candidate.name
 
 
 def test_race_gives_the_optimum_and_keeps_the_winner():

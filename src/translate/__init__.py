@@ -1,9 +1,24 @@
 """The translator hook and the adversary: translate once, attack the SAS task in memory, write output.sas."""
 
-from importlib.metadata import PackageNotFoundError as _NotInstalled, version as _version
+from __future__ import annotations
 
-try:
-    # the one version source is pyproject.toml; the installed distribution's metadata carries it
-    __version__ = _version("adversarial-downward")
-except _NotInstalled:  # imported from a tree that was never installed
-    __version__ = "0+unknown"
+from functools import lru_cache
+
+
+@lru_cache(maxsize=1)
+def version() -> str:
+    """This distribution's version: pyproject.toml is the one source, the installed metadata carries it.
+    Looked up on first use, not at import: importlib.metadata takes about 60 ms to import, a tenth of a
+    whole frontier on a small Stackelberg task."""
+    from importlib.metadata import PackageNotFoundError, version as installed_version
+    try:
+        return installed_version("adversarial-downward")
+    except PackageNotFoundError:  # imported from a tree that was never installed
+        return "0+unknown"
+
+
+def __getattr__(name: str) -> str:
+    """`__version__`, looked up when asked for (version())."""
+    if name == "__version__":
+        return version()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -8,7 +8,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from ... import __version__, fd_install
+from ... import fd_install, version
 from ...files import write_atomically
 from .method import AttackResult
 from .spec import AdversarySpec
@@ -41,7 +41,7 @@ def build_report(spec: AdversarySpec, result: AttackResult, operators_before: in
         "adversary_children_peak_memory_kb": memory["children"],
         "notes": result.notes,
         "fd_version": fd_install.fd_version(),
-        "version": __version__,
+        "version": version(),
     }
     report.update(result.extra)
     report.update(extra or {})

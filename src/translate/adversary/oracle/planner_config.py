@@ -195,7 +195,9 @@ def from_options(options: dict) -> tuple[PlannerConfig, PlannerConfig | None]:
 def optimal_planner(text: str | None) -> PlannerConfig:
     """The optimal search the exact methods need (default auto: a portfolio); SpecError otherwise."""
     if (text or AUTO).strip() == AUTO:
-        configs = tuple(from_text(search) for search in portfolio_searches())
+        # our own strings, FD 26.06's syntax (test_portfolio asks FD about each): not asked again on every run,
+        # which cost three FD starts, ~50 ms of a 0.5 s frontier on a small Stackelberg task
+        configs = tuple(from_text(search, check=False) for search in portfolio_searches())
         return PlannerConfig(configs[0].name, configs[0].search_args, True, configs)
     config = from_text(text)
     if not config.optimal:
