@@ -8,6 +8,7 @@ import json
 import math
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -205,6 +206,25 @@ def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+def test_robustness_curve_time_limit_counts_translation(tmp_path, monkeypatch):
+    """--time-limit is the whole run's, as FD's --overall-time-limit: a translation that takes longer leaves
+    no time for the frontier, which is written as open (timeout), not searched for a second limit."""
+    from adversarial_translate.commands import robustness_curve
+
+    original = robustness_curve.translate
+
+    def slow_translate(*args):
+        time.sleep(0.6)
+        return original(*args)
+
+    monkeypatch.setattr(robustness_curve, "translate", slow_translate)
+    robustness_curve.main([str(DOMAIN), str(AIR_CARGO / "p02.pddl"), "--max-k", "1", "--time-limit", "0.5",
+                           "--out", str(tmp_path)])
+    written = json.loads((tmp_path / "frontier.json").read_text())
+    assert not written["complete"] and written["open_because"] == "timeout"
+    assert json.loads((tmp_path / "curve.json").read_text())["base_cost"] is None  # not even k = 0 was searched
 
 
 def test_robustness_curve_plots_a_budget_left_open(tmp_path):

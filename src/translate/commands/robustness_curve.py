@@ -26,25 +26,28 @@ from ..adversary.core.spec import AdversarySpec
 from ..adversary.relaxed.frontier import frontier
 from ..adversary.relaxed.interdiction import InterdictionSolver
 from ..adversary.threat_model import THREAT_KEYS
-from ..adversary.oracle.fd_search import Oracle
+from ..adversary.oracle.fd_search import SKIPPED, TIMEOUT, Oracle
 from ..adversary.relaxed.reachability import require_supported
 from ..translation import translate
 
 PROG = "robustness-curve"
 
 
-def curve(task, model: RemovalModel, planner: planner_config.PlannerConfig, time_limit: float | None) -> dict:
+def curve(task, model: RemovalModel, planner: planner_config.PlannerConfig, budget: Budget) -> dict:
     """The frontier up to the model's budget; the fewest removals to unsolvability come with it."""
-    oracle = Oracle(task, planner, Budget(time_limit))
+    oracle = Oracle(task, planner, budget)
     try:
         solver = InterdictionSolver(oracle, model=model)
         found = frontier(solver, model.budget)
     finally:
         oracle.close()
+    open_because = found.open_because
+    if open_because == SKIPPED and budget.expired():  # the next question was not asked: no time was left
+        open_because = TIMEOUT
     last = found.rows[-1] if found.rows else None
     vital = last if last is not None and last["unsolvable"] else None
     return {"base_cost": solver.base.cost, "rows": found.rows, "frontier": found.points,
-            "frontier_complete": found.complete, "frontier_open_because": found.open_because,
+            "frontier_complete": found.complete, "frontier_open_because": open_because,
             "min_removals_to_unsolvable": vital["budget_used"] if vital else None,
             "min_removals_proved": found.complete,
             "vital_operators": (vital["removed"] if model.is_plain else vital["units"]) if vital else [],
@@ -149,6 +152,9 @@ def main(argv: list[str] | None = None) -> None:
 def run(args: argparse.Namespace) -> None:
     """Translate once, answer every budget, print the table and write the files; raises AdversaryError."""
     started = time.monotonic()
+    # --time-limit counts from here, translation included, as FD's --overall-time-limit does: on Stackelberg
+    # nomystery prob14 translating takes about 12 s, and a 30 s limit had run 42 s
+    budget = Budget(args.time_limit)
     if args.plot and not args.out:
         raise UsageError("--plot needs --out DIR (where curve.png goes)")
     planner = planner_config.optimal_planner(args.planner)
@@ -163,8 +169,8 @@ def run(args: argparse.Namespace) -> None:
             args.out.mkdir(parents=True, exist_ok=True)
         except OSError as error:
             raise OutputError(f"cannot create output directory {args.out}: {error.strerror or error}") from None
-    result = curve(task, model, planner, args.time_limit)
-    # wall clock from the start, translation included (--time-limit counts from the first planner call)
+    result = curve(task, model, planner, budget)
+    # wall clock from the start, translation included
     result.update(domain=args.domain, problem=args.problem, max_k=model.budget,
                   seconds=round(time.monotonic() - started, 3))
     text = markdown(result)
